@@ -1,0 +1,46 @@
+# granular-keff workflow. `make demo` and `make test` do all set-up on a fresh Debian machine.
+SHELL := /bin/bash
+BUILD ?= build
+JOBS ?= 2
+BUILD_TYPE ?= Release
+CMAKE_FLAGS ?=
+
+# Exactly the Debian packages the project needs (installed without recommends: liggghts
+# recommends ParaView).
+DEBS := cmake g++ make pkg-config git \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  libhdf5-dev libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev \
+  libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libnanoflann-dev \
+  liggghts libliggghts-dev gnuplot-nox
+
+BIN := $(BUILD)
+PACKER := $(BIN)/packer/packer
+THERMAL := $(BIN)/thermal/thermal
+
+.PHONY: deps build test demo bench clean sanitize
+
+deps:
+	@missing=""; for p in $(DEBS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y --no-install-recommends $$missing; \
+	else echo "deps: all Debian packages present"; fi
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(JOBS)
+
+sanitize:
+	$(MAKE) build BUILD=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS="-DGK_SANITIZE=ON -DGK_BUILD_BENCH=OFF"
+	cd build-asan && ctest --output-on-failure -j$(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+clean:
+	rm -rf $(BUILD) build-asan runs

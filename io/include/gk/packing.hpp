@@ -1,0 +1,81 @@
+#pragma once
+// The packing format shared by every stage (docs/packing-format.md).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gk {
+
+using Vec3 = std::array<double, 3>;
+
+// Container with its axis along z. The bottom and top plates are the thermal plates; the
+// lateral wall (cylinder mantle or box sides) is adiabatic.
+struct Container {
+  enum class Kind { Cylinder, Box };
+  Kind kind = Kind::Box;
+  double center_x = 0, center_y = 0, radius = 0;     // cylinder
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // box
+  double z_bottom = 0, z_top = 0;                     // plate planes
+  std::string hot_plate = "top";
+  std::string cold_plate = "bottom";
+
+  static Container cylinder(double cx, double cy, double radius, double z_bottom, double z_top);
+  static Container box(double x_min, double x_max, double y_min, double y_max, double z_bottom,
+                       double z_top);
+  double height() const { return z_top - z_bottom; }
+  double cross_section() const;  // m^2
+  double volume() const { return cross_section() * height(); }
+  // Distance from a centre to the lateral wall (positive inside).
+  double lateral_clearance(const Vec3& p) const;
+  std::string kind_name() const { return kind == Kind::Cylinder ? "cylinder" : "box"; }
+};
+
+// Mechanical facts of the DEM run that the thermal stage needs.
+struct DemInfo {
+  std::string material = "unknown";
+  double youngs_modulus = 0;  // Pa, as used in the DEM (may be softened); 0 = unknown
+  double poisson_ratio = 0;
+};
+
+struct Snapshot {
+  std::string label;        // e.g. "settled", "compressed", "vibrated_0.50s"
+  double sim_time = 0;      // simulated time, s
+  std::vector<int64_t> id;
+  std::vector<Vec3> position;  // m
+  std::vector<double> radius;  // m
+  std::vector<int32_t> material;  // optional, empty if single material
+  Container container;
+  DemInfo dem;
+  size_t size() const { return radius.size(); }
+};
+
+struct Provenance {
+  std::string generator;      // e.g. "packer lattice", "packer import"
+  std::string config_text;    // full text of the config or the command line
+  int64_t seed = 0;
+  std::string tool_versions;
+  std::string git_revision;
+  std::string created;        // ISO 8601 UTC
+  int64_t mpi_ranks = 1;
+};
+
+struct PackingFile {
+  Provenance provenance;
+  std::vector<Snapshot> snapshots;
+};
+
+// Throws gk::InputError naming file, dataset and problem.
+void validate(const Snapshot& s, const std::string& file, const std::string& where);
+
+// Reading validates every snapshot. `which` selects a snapshot by index ("0", "-1" = last)
+// or by label; empty = last.
+PackingFile read_packing(const std::string& path);
+Snapshot read_snapshot(const std::string& path, const std::string& which = "");
+// Atomic write of the HDF5 file plus an XDMF file next to it (same stem, .xdmf).
+void write_packing(const std::string& path, const PackingFile& f);
+
+// Packing fraction of the container (solid volume / container volume), no wall correction.
+double container_packing_fraction(const Snapshot& s);
+
+}  // namespace gk

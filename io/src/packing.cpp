@@ -1,0 +1,363 @@
+#include "gk/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_set>
+
+#include "gk/atomic_file.hpp"
+#include "gk/error.hpp"
+#include "gk/h5.hpp"
+#include "gk/xdmf.hpp"
+
+namespace gk {
+
+namespace {
+constexpr const char* kFormat = "granular-keff/packing";
+constexpr int64_t kFormatVersion = 1;
+constexpr double kMaxRadius = 1.0;  // m: larger radii almost surely mean mm or um were given
+// A grain may press into a wall (DEM overlap) but not by more than this share of its radius.
+constexpr double kMaxWallPenetration = 0.5;
+
+std::string snapshot_group_name(size_t i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%03zu", i);
+  return buf;
+}
+
+bool finite3(const Vec3& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+}  // namespace
+
+Container Container::cylinder(double cx, double cy, double r, double zb, double zt) {
+  Container c;
+  c.kind = Kind::Cylinder;
+  c.center_x = cx;
+  c.center_y = cy;
+  c.radius = r;
+  c.z_bottom = zb;
+  c.z_top = zt;
+  return c;
+}
+
+Container Container::box(double x0, double x1, double y0, double y1, double zb, double zt) {
+  Container c;
+  c.kind = Kind::Box;
+  c.x_min = x0;
+  c.x_max = x1;
+  c.y_min = y0;
+  c.y_max = y1;
+  c.z_bottom = zb;
+  c.z_top = zt;
+  return c;
+}
+
+double Container::cross_section() const {
+  if (kind == Kind::Cylinder) return M_PI * radius * radius;
+  return (x_max - x_min) * (y_max - y_min);
+}
+
+double Container::lateral_clearance(const Vec3& p) const {
+  if (kind == Kind::Cylinder)
+    return radius - std::hypot(p[0] - center_x, p[1] - center_y);
+  return std::min({p[0] - x_min, x_max - p[0], p[1] - y_min, y_max - p[1]});
+}
+
+void validate(const Snapshot& s, const std::string& file, const std::string& where) {
+  const auto field = [&](const std::string& f) { return where + "/" + f; };
+  const Container& c = s.container;
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(c.z_bottom) || !finite(c.z_top))
+    throw InputError(file, field("container"), "plate heights are not finite");
+  if (!(c.z_top > c.z_bottom))
+    throw InputError(file, field("container/z_top"),
+                     "top plate (" + std::to_string(c.z_top) + " m) is not above bottom plate (" +
+                         std::to_string(c.z_bottom) + " m)",
+                     "give z_top > z_bottom");
+  if (c.kind == Container::Kind::Cylinder) {
+    if (!finite(c.radius) || !finite(c.center_x) || !finite(c.center_y) || !(c.radius > 0))
+      throw InputError(file, field("container/radius"), "cylinder radius must be positive and finite");
+  } else {
+    if (!finite(c.x_min) || !finite(c.x_max) || !finite(c.y_min) || !finite(c.y_max) ||
+        !(c.x_max > c.x_min) || !(c.y_max > c.y_min))
+      throw InputError(file, field("container"), "box bounds must be finite with max > min");
+  }
+  if (c.hot_plate == c.cold_plate || (c.hot_plate != "top" && c.hot_plate != "bottom") ||
+      (c.cold_plate != "top" && c.cold_plate != "bottom"))
+    throw InputError(file, field("container/hot_plate"),
+                     "hot and cold plates must be 'top' and 'bottom' (one each)");
+
+  const size_t n = s.radius.size();
+  if (n == 0) throw InputError(file, field("radius"), "snapshot holds no grains");
+  if (s.position.size() != n)
+    throw InputError(file, field("position"),
+                     "has " + std::to_string(s.position.size()) + " rows but radius has " +
+                         std::to_string(n));
+  if (s.id.size() != n)
+    throw InputError(file, field("id"),
+                     "has " + std::to_string(s.id.size()) + " entries but radius has " +
+                         std::to_string(n));
+  if (!s.material.empty() && s.material.size() != n)
+    throw InputError(file, field("material"), "length differs from radius");
+  for (int32_t m : s.material)
+    if (m < 0) throw InputError(file, field("material"), "negative material index");
+
+  std::unordered_set<int64_t> seen;
+  seen.reserve(n * 2);
+  for (size_t i = 0; i < n; ++i) {
+    const std::string grain = " (grain id " + std::to_string(s.id[i]) + ", row " +
+                              std::to_string(i) + ")";
+    if (!finite3(s.position[i]))
+      throw InputError(file, field("position"), "NaN or infinite coordinate" + grain);
+    const double r = s.radius[i];
+    if (!std::isfinite(r)) throw InputError(file, field("radius"), "NaN or infinite" + grain);
+    if (!(r > 0)) throw InputError(file, field("radius"), "non-positive radius" + grain);
+    if (r > kMaxRadius)
+      throw InputError(file, field("radius"),
+                       "radius " + std::to_string(r) + " m is implausible" + grain,
+                       "radii are in metres: convert mm or um");
+    if (!seen.insert(s.id[i]).second)
+      throw InputError(file, field("id"), "duplicate grain id " + std::to_string(s.id[i]));
+    const Vec3& p = s.position[i];
+    const double tol = kMaxWallPenetration * r;
+    if (p[2] - c.z_bottom < r - tol || c.z_top - p[2] < r - tol ||
+        c.lateral_clearance(p) < r - tol)
+      throw InputError(file, field("position"),
+                       "grain outside the container (or pressed into a wall by more than half "
+                       "its radius)" + grain,
+                       "check the container geometry and units");
+  }
+}
+
+double container_packing_fraction(const Snapshot& s) {
+  double v = 0;
+  for (double r : s.radius) v += 4.0 / 3.0 * M_PI * r * r * r;
+  return v / s.container.volume();
+}
+
+// ---- writing --------------------------------------------------------------------------
+
+namespace {
+
+void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
+  const std::string name = snapshot_group_name(index);
+  h5::Handle g = h5::create_group(file, "snapshots/" + name);
+  h5::set_attr(g.id(), "label", s.label);
+  h5::set_attr(g.id(), "sim_time", s.sim_time);
+  h5::set_attr(g.id(), "count", static_cast<int64_t>(s.size()));
+  h5::write(g.id(), "id", s.id);
+  std::vector<double> pos(s.size() * 3);
+  for (size_t i = 0; i < s.size(); ++i)
+    for (int k = 0; k < 3; ++k) pos[3 * i + k] = s.position[i][k];
+  h5::write(g.id(), "position", pos, 3);
+  h5::write_unit(g.id(), "position", "m");
+  h5::write(g.id(), "radius", s.radius);
+  h5::write_unit(g.id(), "radius", "m");
+  if (!s.material.empty()) h5::write(g.id(), "material", s.material);
+
+  h5::Handle c = h5::create_group(g.id(), "container");
+  const Container& k = s.container;
+  h5::set_attr(c.id(), "kind", k.kind_name());
+  h5::set_attr(c.id(), "axis", "z");
+  if (k.kind == Container::Kind::Cylinder) {
+    h5::set_attr(c.id(), "center_x", k.center_x);
+    h5::set_attr(c.id(), "center_y", k.center_y);
+    h5::set_attr(c.id(), "radius", k.radius);
+  } else {
+    h5::set_attr(c.id(), "x_min", k.x_min);
+    h5::set_attr(c.id(), "x_max", k.x_max);
+    h5::set_attr(c.id(), "y_min", k.y_min);
+    h5::set_attr(c.id(), "y_max", k.y_max);
+  }
+  h5::set_attr(c.id(), "z_bottom", k.z_bottom);
+  h5::set_attr(c.id(), "z_top", k.z_top);
+  h5::set_attr(c.id(), "hot_plate", k.hot_plate);
+  h5::set_attr(c.id(), "cold_plate", k.cold_plate);
+
+  h5::Handle d = h5::create_group(g.id(), "dem");
+  h5::set_attr(d.id(), "material", s.dem.material);
+  h5::set_attr(d.id(), "youngs_modulus", s.dem.youngs_modulus);
+  h5::set_attr(d.id(), "poisson_ratio", s.dem.poisson_ratio);
+}
+
+void write_provenance(hid_t file, const Provenance& p) {
+  h5::Handle g = h5::create_group(file, "provenance");
+  h5::set_attr(g.id(), "generator", p.generator);
+  h5::set_attr(g.id(), "config_text", p.config_text);
+  h5::set_attr(g.id(), "seed", p.seed);
+  h5::set_attr(g.id(), "tool_versions", p.tool_versions);
+  h5::set_attr(g.id(), "git_revision", p.git_revision);
+  h5::set_attr(g.id(), "created", p.created);
+  h5::set_attr(g.id(), "mpi_ranks", p.mpi_ranks);
+}
+
+}  // namespace
+
+void write_packing(const std::string& path, const PackingFile& f) {
+  for (size_t i = 0; i < f.snapshots.size(); ++i)
+    validate(f.snapshots[i], path, "/snapshots/" + snapshot_group_name(i));
+  AtomicOutput out(path);
+  {
+    h5::Handle file = h5::create_file(out.temp_path());
+    h5::set_attr(file.id(), "format", kFormat);
+    h5::set_attr(file.id(), "format_version", kFormatVersion);
+    write_provenance(file.id(), f.provenance);
+    h5::Handle snaps = h5::create_group(file.id(), "snapshots");
+    h5::set_attr(snaps.id(), "count", static_cast<int64_t>(f.snapshots.size()));
+    for (size_t i = 0; i < f.snapshots.size(); ++i) write_snapshot(file.id(), f.snapshots[i], i);
+  }
+  std::vector<XdmfGrid> grids;
+  for (size_t i = 0; i < f.snapshots.size(); ++i) {
+    const std::string base = "/snapshots/" + snapshot_group_name(i);
+    XdmfGrid g{f.snapshots[i].label.empty() ? snapshot_group_name(i) : f.snapshots[i].label,
+               f.snapshots[i].size(), base + "/position", f.snapshots[i].sim_time, {}};
+    g.fields.push_back({"radius", base + "/radius"});
+    g.fields.push_back({"id", base + "/id", 1, "Int", 8});
+    grids.push_back(g);
+  }
+  write_xdmf(xdmf_path_for(path), file_name_of(path), grids);
+  out.commit();
+}
+
+// ---- reading --------------------------------------------------------------------------
+
+namespace {
+
+double need_double(hid_t loc, const std::string& name, const std::string& file,
+                   const std::string& where) {
+  auto v = h5::get_double(loc, name);
+  if (!v) throw InputError(file, where + "/" + name, "missing attribute", "see docs/packing-format.md");
+  return *v;
+}
+
+Snapshot read_one(hid_t file, const std::string& name, const std::string& path) {
+  const std::string where = "/snapshots/" + name;
+  h5::Handle g = h5::open_group(file, "snapshots/" + name);
+  Snapshot s;
+  s.label = h5::get_string(g.id(), "label").value_or(name);
+  s.sim_time = h5::get_double(g.id(), "sim_time").value_or(0.0);
+
+  for (const char* ds : {"position", "radius", "id"})
+    if (!h5::exists(g.id(), ds))
+      throw InputError(path, where + "/" + ds, "missing dataset", "see docs/packing-format.md");
+  auto pd = h5::dims(g.id(), "position");
+  if (pd.size() != 2 || pd[1] != 3)
+    throw InputError(path, where + "/position", "must have shape N x 3");
+  auto rd = h5::dims(g.id(), "radius");
+  if (rd.size() != 1) throw InputError(path, where + "/radius", "must be one-dimensional (N)");
+  if (h5::dims(g.id(), "id").size() != 1)
+    throw InputError(path, where + "/id", "must be one-dimensional (N)");
+
+  auto pos = h5::read_doubles(g.id(), "position");
+  s.position.resize(pd[0]);
+  for (size_t i = 0; i < pd[0]; ++i) s.position[i] = {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
+  s.radius = h5::read_doubles(g.id(), "radius");
+  s.id = h5::read_int64(g.id(), "id");
+  if (h5::exists(g.id(), "material")) s.material = h5::read_int32(g.id(), "material");
+
+  if (!h5::exists(g.id(), "container"))
+    throw InputError(path, where + "/container", "missing group", "see docs/packing-format.md");
+  h5::Handle c = h5::open_group(g.id(), "container");
+  const std::string cw = where + "/container";
+  auto kind = h5::get_string(c.id(), "kind");
+  if (!kind) throw InputError(path, cw + "/kind", "missing attribute");
+  if (*kind == "cylinder") {
+    s.container = Container::cylinder(need_double(c.id(), "center_x", path, cw),
+                                      need_double(c.id(), "center_y", path, cw),
+                                      need_double(c.id(), "radius", path, cw),
+                                      need_double(c.id(), "z_bottom", path, cw),
+                                      need_double(c.id(), "z_top", path, cw));
+  } else if (*kind == "box") {
+    s.container = Container::box(need_double(c.id(), "x_min", path, cw),
+                                 need_double(c.id(), "x_max", path, cw),
+                                 need_double(c.id(), "y_min", path, cw),
+                                 need_double(c.id(), "y_max", path, cw),
+                                 need_double(c.id(), "z_bottom", path, cw),
+                                 need_double(c.id(), "z_top", path, cw));
+  } else {
+    throw InputError(path, cw + "/kind", "unknown container kind '" + *kind + "'",
+                     "use 'cylinder' or 'box'");
+  }
+  s.container.hot_plate = h5::get_string(c.id(), "hot_plate").value_or("top");
+  s.container.cold_plate = h5::get_string(c.id(), "cold_plate").value_or("bottom");
+
+  if (h5::exists(g.id(), "dem")) {
+    h5::Handle d = h5::open_group(g.id(), "dem");
+    s.dem.material = h5::get_string(d.id(), "material").value_or("unknown");
+    s.dem.youngs_modulus = h5::get_double(d.id(), "youngs_modulus").value_or(0.0);
+    s.dem.poisson_ratio = h5::get_double(d.id(), "poisson_ratio").value_or(0.0);
+  }
+  validate(s, path, where);
+  return s;
+}
+
+h5::Handle open_packing(const std::string& path) {
+  h5::Handle file;
+  try {
+    file = h5::open_read(path);
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("cannot open packing: ") + e.what(),
+                     "give an HDF5 file written by 'packer' (see docs/packing-format.md)");
+  }
+  auto fmt = h5::get_string(file.id(), "format");
+  if (!fmt || *fmt != kFormat)
+    throw InputError(path, "/format", "not a granular-keff packing file",
+                     "convert with 'packer import'");
+  auto ver = h5::get_int(file.id(), "format_version");
+  if (!ver || *ver > kFormatVersion)
+    throw InputError(path, "/format_version", "unsupported format version");
+  if (!h5::exists(file.id(), "snapshots"))
+    throw InputError(path, "/snapshots", "missing group");
+  return file;
+}
+
+std::vector<std::string> snapshot_names(hid_t file, const std::string& path) {
+  h5::Handle g = h5::open_group(file, "snapshots");
+  auto names = h5::list_children(g.id());
+  if (names.empty()) throw InputError(path, "/snapshots", "file holds no snapshot");
+  return names;
+}
+
+}  // namespace
+
+PackingFile read_packing(const std::string& path) {
+  h5::Handle file = open_packing(path);
+  PackingFile f;
+  if (h5::exists(file.id(), "provenance")) {
+    h5::Handle p = h5::open_group(file.id(), "provenance");
+    f.provenance.generator = h5::get_string(p.id(), "generator").value_or("");
+    f.provenance.config_text = h5::get_string(p.id(), "config_text").value_or("");
+    f.provenance.seed = h5::get_int(p.id(), "seed").value_or(0);
+    f.provenance.tool_versions = h5::get_string(p.id(), "tool_versions").value_or("");
+    f.provenance.git_revision = h5::get_string(p.id(), "git_revision").value_or("");
+    f.provenance.created = h5::get_string(p.id(), "created").value_or("");
+    f.provenance.mpi_ranks = h5::get_int(p.id(), "mpi_ranks").value_or(1);
+  }
+  for (const auto& name : snapshot_names(file.id(), path))
+    f.snapshots.push_back(read_one(file.id(), name, path));
+  return f;
+}
+
+Snapshot read_snapshot(const std::string& path, const std::string& which) {
+  h5::Handle file = open_packing(path);
+  auto names = snapshot_names(file.id(), path);
+  if (which.empty() || which == "-1") return read_one(file.id(), names.back(), path);
+  // by index
+  bool numeric = !which.empty() && std::all_of(which.begin(), which.end(), ::isdigit);
+  if (numeric) {
+    size_t i = std::stoul(which);
+    if (i >= names.size())
+      throw InputError(path, "/snapshots", "no snapshot " + which + " (file has " +
+                                               std::to_string(names.size()) + ")");
+    return read_one(file.id(), names[i], path);
+  }
+  for (const auto& n : names) {
+    h5::Handle g = h5::open_group(file.id(), "snapshots/" + n);
+    if (h5::get_string(g.id(), "label").value_or("") == which) return read_one(file.id(), n, path);
+  }
+  throw InputError(path, "/snapshots", "no snapshot labelled '" + which + "'",
+                   "give an index (0, 1, ..., -1 for the last) or an existing label");
+}
+
+}  // namespace gk

@@ -1,0 +1,25 @@
+#pragma once
+// Regular sphere lattices between two plates: packings with known answers for validation.
+#include <string>
+
+#include "gk/packing.hpp"
+
+namespace gk {
+
+enum class LatticeKind { SC, BCC, FCC, HCP };
+LatticeKind parse_lattice_kind(const std::string& name);  // "sc", "bcc", "fcc", "hcp"
+
+struct LatticeSpec {
+  LatticeKind kind = LatticeKind::SC;
+  double radius = 1e-3;       // m
+  double gap = 0;             // surface gap between nearest neighbours, m (< 0: overlap)
+  double plate_gap = 0;       // gap between the outermost grains and each plate, m (< 0: overlap)
+  int nx = 4, ny = 4, nz = 4; // cells (SC/BCC/FCC) or sites per row/layers (HCP)
+  bool cylinder = false;      // cut a cylinder of cylinder_radius out of the lattice
+  double cylinder_radius = 0; // m (lateral wall); grains kept when fully inside
+};
+
+// Box containers are tight around the lattice (outermost grains touch the lateral walls).
+Snapshot make_lattice(const LatticeSpec& spec);
+
+}  // namespace gk

@@ -1,0 +1,135 @@
+#include "gk/import.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "gk/error.hpp"
+
+namespace gk {
+
+namespace {
+
+std::ifstream open_text(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "", "cannot open file", "check the path");
+  return f;
+}
+
+bool parse_double(const std::string& tok, double& v) {
+  char* end = nullptr;
+  v = std::strtod(tok.c_str(), &end);
+  return end != tok.c_str() && *end == '\0';
+}
+
+}  // namespace
+
+std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale) {
+  std::ifstream f = open_text(path);
+  std::vector<Snapshot> frames;
+  std::string line;
+  size_t lineno = 0;
+  long long timestep = 0;
+  size_t natoms = 0;
+  bool have_natoms = false;
+  auto where = [&](size_t n) { return "line " + std::to_string(n); };
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      if (!std::getline(f, line)) throw InputError(path, where(lineno), "truncated after TIMESTEP");
+      ++lineno;
+      timestep = std::atoll(line.c_str());
+    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+      if (!std::getline(f, line)) throw InputError(path, where(lineno), "truncated");
+      ++lineno;
+      natoms = std::strtoull(line.c_str(), nullptr, 10);
+      have_natoms = true;
+    } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+      for (int k = 0; k < 3 && std::getline(f, line); ++k) ++lineno;
+    } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      if (!have_natoms) throw InputError(path, where(lineno), "ATOMS before NUMBER OF ATOMS");
+      std::istringstream hs(line.substr(11));
+      std::map<std::string, size_t> col;
+      std::string name;
+      size_t ncol = 0;
+      while (hs >> name) col[name] = ncol++;
+      for (const char* req : {"id", "x", "y", "z", "radius"})
+        if (!col.count(req))
+          throw InputError(path, where(lineno) + " (ITEM: ATOMS header)",
+                           std::string("no column '") + req + "'",
+                           "dump with 'dump custom ... id type x y z radius'");
+      const bool has_type = col.count("type") > 0;
+      Snapshot s;
+      s.label = "timestep_" + std::to_string(timestep);
+      s.sim_time = 0;
+      s.id.reserve(natoms);
+      std::vector<std::string> tok(ncol);
+      for (size_t a = 0; a < natoms; ++a) {
+        if (!std::getline(f, line))
+          throw InputError(path, where(lineno), "file ends after " + std::to_string(a) + " of " +
+                                                    std::to_string(natoms) + " atoms");
+        ++lineno;
+        std::istringstream ls(line);
+        for (size_t c = 0; c < ncol; ++c)
+          if (!(ls >> tok[c]))
+            throw InputError(path, where(lineno), "expected " + std::to_string(ncol) + " columns");
+        double x, y, z, r, id, type = 1;
+        if (!parse_double(tok[col["id"]], id) || !parse_double(tok[col["x"]], x) ||
+            !parse_double(tok[col["y"]], y) || !parse_double(tok[col["z"]], z) ||
+            !parse_double(tok[col["radius"]], r) ||
+            (has_type && !parse_double(tok[col["type"]], type)))
+          throw InputError(path, where(lineno), "unreadable number");
+        s.id.push_back(static_cast<int64_t>(id));
+        s.position.push_back({x * scale, y * scale, z * scale});
+        s.radius.push_back(r * scale);
+        if (has_type) s.material.push_back(static_cast<int32_t>(type) - 1);
+      }
+      // A single type carries no information: drop it.
+      bool all_same = true;
+      for (int32_t m : s.material) all_same &= (m == s.material.front());
+      if (all_same) s.material.clear();
+      frames.push_back(std::move(s));
+      have_natoms = false;
+    }
+  }
+  if (frames.empty())
+    throw InputError(path, "", "no ITEM: ATOMS frame found", "is this a LIGGGHTS dump custom file?");
+  return frames;
+}
+
+Snapshot read_xyzr(const std::string& path, double scale) {
+  std::ifstream f = open_text(path);
+  Snapshot s;
+  s.label = "imported";
+  std::string line;
+  size_t lineno = 0, data_lines = 0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t') c = ' ';
+    std::istringstream ls(line);
+    std::vector<std::string> tok;
+    std::string t;
+    while (ls >> t) tok.push_back(t);
+    if (tok.empty()) continue;
+    double v[4];
+    bool numeric = tok.size() >= 4;
+    for (int k = 0; k < 4 && numeric; ++k) numeric = parse_double(tok[k], v[k]);
+    if (!numeric) {
+      if (data_lines == 0 && s.radius.empty() && lineno <= 1) continue;  // header line
+      throw InputError(path, "line " + std::to_string(lineno),
+                       "expected four numbers x y z r", "one grain per line, in metres");
+    }
+    ++data_lines;
+    s.position.push_back({v[0] * scale, v[1] * scale, v[2] * scale});
+    s.radius.push_back(v[3] * scale);
+    s.id.push_back(static_cast<int64_t>(data_lines));
+  }
+  if (s.radius.empty()) throw InputError(path, "", "no grains found");
+  return s;
+}
+
+}  // namespace gk

@@ -1,0 +1,111 @@
+#include "gk/lattice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "gk/error.hpp"
+
+namespace gk {
+
+LatticeKind parse_lattice_kind(const std::string& name) {
+  if (name == "sc") return LatticeKind::SC;
+  if (name == "bcc") return LatticeKind::BCC;
+  if (name == "fcc") return LatticeKind::FCC;
+  if (name == "hcp") return LatticeKind::HCP;
+  throw InputError("", "lattice", "unknown lattice '" + name + "'", "use sc, bcc, fcc or hcp");
+}
+
+namespace {
+
+std::vector<Vec3> lattice_sites(const LatticeSpec& s, double a_nn) {
+  std::vector<Vec3> sites;
+  std::vector<Vec3> basis;
+  double a = a_nn;
+  switch (s.kind) {
+    case LatticeKind::SC: basis = {{0, 0, 0}}; break;
+    case LatticeKind::BCC:
+      a = 2 * a_nn / std::sqrt(3.0);
+      basis = {{0, 0, 0}, {0.5, 0.5, 0.5}};
+      break;
+    case LatticeKind::FCC:
+      a = a_nn * std::sqrt(2.0);
+      basis = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+      break;
+    case LatticeKind::HCP: {
+      // Triangular layers (spacing a_nn) stacked ABAB with layer distance a_nn*sqrt(2/3).
+      const double dy = a_nn * std::sqrt(3.0) / 2, dz = a_nn * std::sqrt(2.0 / 3.0);
+      for (int k = 0; k < s.nz; ++k)
+        for (int j = 0; j < s.ny; ++j)
+          for (int i = 0; i < s.nx; ++i) {
+            double x = (i + 0.5 * (j % 2)) * a_nn, y = j * dy;
+            if (k % 2 == 1) {  // B layer over the centroids of A triangles
+              x += 0.5 * a_nn;
+              y += dy / 3.0;
+            }
+            sites.push_back({x, y, k * dz});
+          }
+      return sites;
+    }
+  }
+  for (int k = 0; k < s.nz; ++k)
+    for (int j = 0; j < s.ny; ++j)
+      for (int i = 0; i < s.nx; ++i)
+        for (const auto& b : basis) sites.push_back({(i + b[0]) * a, (j + b[1]) * a, (k + b[2]) * a});
+  return sites;
+}
+
+}  // namespace
+
+Snapshot make_lattice(const LatticeSpec& spec) {
+  if (!(spec.radius > 0) || !std::isfinite(spec.radius))
+    throw InputError("", "lattice.radius", "must be positive");
+  if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1)
+    throw InputError("", "lattice.n", "cell counts must be at least 1");
+  const double a_nn = 2 * spec.radius + spec.gap;
+  if (!(a_nn > 0)) throw InputError("", "lattice.gap", "overlap larger than a diameter");
+  if (-spec.plate_gap >= spec.radius)
+    throw InputError("", "lattice.plate_gap", "plate overlap must be smaller than the radius");
+
+  std::vector<Vec3> sites = lattice_sites(spec, a_nn);
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::max()};
+  Vec3 hi{-lo[0], -lo[1], -lo[2]};
+  for (const auto& p : sites)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  const double r = spec.radius;
+  Snapshot s;
+  s.label = "lattice";
+  // Shift: bottom plate at z = 0, lateral box from 0 or centred cylinder at the origin.
+  const double z0 = lo[2] - r - spec.plate_gap;
+  const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+  for (const auto& p : sites) {
+    Vec3 q{p[0], p[1], p[2] - z0};
+    if (spec.cylinder) {
+      q[0] -= cx;
+      q[1] -= cy;
+      if (std::hypot(q[0], q[1]) > spec.cylinder_radius - r + 1e-12 * r) continue;
+    } else {
+      q[0] -= lo[0] - r;
+      q[1] -= lo[1] - r;
+    }
+    s.position.push_back(q);
+  }
+  if (s.position.empty())
+    throw InputError("", "lattice.cylinder_radius", "no grain fits inside the cylinder");
+  const double z_top = hi[2] - z0 + r + spec.plate_gap;
+  if (spec.cylinder)
+    s.container = Container::cylinder(0, 0, spec.cylinder_radius, 0, z_top);
+  else
+    s.container = Container::box(0, hi[0] - lo[0] + 2 * r, 0, hi[1] - lo[1] + 2 * r, 0, z_top);
+  s.radius.assign(s.position.size(), r);
+  s.id.resize(s.position.size());
+  for (size_t i = 0; i < s.id.size(); ++i) s.id[i] = static_cast<int64_t>(i + 1);
+  return s;
+}
+
+}  // namespace gk

@@ -1,0 +1,154 @@
+// packer: brings packings into the project's HDF5 format (import, lattice) and describes them.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <sstream>
+
+#include "gk/cli_main.hpp"
+#include "gk/error.hpp"
+#include "gk/import.hpp"
+#include "gk/lattice.hpp"
+#include "gk/provenance.hpp"
+
+namespace {
+
+std::string command_line(int argc, char** argv) {
+  std::ostringstream s;
+  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
+  return s.str();
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void print_summary(const std::string& path, const gk::PackingFile& f) {
+  fmt::print("{}: {} snapshot(s), generator '{}'\n", path, f.snapshots.size(), f.provenance.generator);
+  fmt::print("  {:>3}  {:<24} {:>8} {:>10} {:>10} {:>8}  container\n", "#", "label", "grains",
+             "r_mean/mm", "height/mm", "phi");
+  for (size_t i = 0; i < f.snapshots.size(); ++i) {
+    const auto& s = f.snapshots[i];
+    double rm = 0;
+    for (double r : s.radius) rm += r;
+    rm /= s.size();
+    std::string c = s.container.kind == gk::Container::Kind::Cylinder
+                        ? fmt::format("cylinder R={:.4g} mm", s.container.radius * 1e3)
+                        : fmt::format("box {:.4g}x{:.4g} mm", (s.container.x_max - s.container.x_min) * 1e3,
+                                      (s.container.y_max - s.container.y_min) * 1e3);
+    fmt::print("  {:>3}  {:<24} {:>8} {:>10.4f} {:>10.4f} {:>8.4f}  {}\n", i, s.label, s.size(),
+               rm * 1e3, s.container.height() * 1e3, gk::container_packing_fraction(s), c);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return gk::guarded_main([&]() -> int {
+    CLI::App app{"packer: make or import sphere packings in the granular-keff HDF5 format"};
+    app.require_subcommand(1);
+
+    // --- shared DEM facts
+    std::string material = "unknown";
+    double youngs = 0, poisson = 0;
+    auto add_dem = [&](CLI::App* c) {
+      c->add_option("--material", material, "material name recorded with the packing");
+      c->add_option("--youngs-modulus", youngs, "Young's modulus used in the DEM, Pa")->check(CLI::NonNegativeNumber);
+      c->add_option("--poisson", poisson, "Poisson ratio used in the DEM")->check(CLI::Range(0.0, 0.5));
+    };
+
+    // --- lattice
+    auto* lat = app.add_subcommand("lattice", "write an SC, BCC, FCC or HCP lattice between plates");
+    std::string kind = "sc", out_lat;
+    double radius = 1e-3, gap = 0, plate_gap = 0, cyl = 0;
+    std::vector<int> n{4, 4, 4};
+    lat->add_option("--kind", kind, "sc | bcc | fcc | hcp")->check(CLI::IsMember({"sc", "bcc", "fcc", "hcp"}));
+    lat->add_option("--radius", radius, "grain radius, m")->check(CLI::PositiveNumber);
+    lat->add_option("--n", n, "cells (or HCP sites/layers) along x y z")->expected(3)->delimiter(',');
+    lat->add_option("--gap", gap, "surface gap between nearest neighbours, m (negative = overlap)");
+    lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)");
+    lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box");
+    lat->add_option("--out", out_lat, "output HDF5 file")->required();
+    add_dem(lat);
+
+    // --- import
+    auto* imp = app.add_subcommand("import", "convert a LIGGGHTS dump or an x y z r table");
+    std::string in_file, format = "auto", out_imp, frames = "all";
+    double scale = 1.0, cyl_r = 0, zb = NAN, zt = NAN;
+    std::vector<double> center{0, 0}, box;
+    imp->add_option("input", in_file, "dump or table file")->required()->check(CLI::ExistingFile);
+    imp->add_option("--format", format, "dump | xyzr | auto (by extension: .dump/.liggghts = dump)")
+        ->check(CLI::IsMember({"auto", "dump", "xyzr"}));
+    imp->add_option("--scale", scale, "multiply coordinates and radii (1e-3 for mm)")->check(CLI::PositiveNumber);
+    auto* o_cyl = imp->add_option("--cylinder", cyl_r, "cylinder container of this radius, m");
+    imp->add_option("--center", center, "cylinder axis position x,y (m)")->expected(2)->delimiter(',');
+    auto* o_box = imp->add_option("--box", box, "box container xmin,xmax,ymin,ymax (m)")->expected(4)->delimiter(',');
+    o_cyl->excludes(o_box);
+    imp->add_option("--z-bottom", zb, "bottom plate height, m (default: lowest grain surface)");
+    imp->add_option("--z-top", zt, "top plate height, m (default: highest grain surface)");
+    imp->add_option("--frames", frames, "all | last");
+    imp->add_option("--out", out_imp, "output HDF5 file")->required();
+    add_dem(imp);
+
+    // --- info
+    auto* info = app.add_subcommand("info", "describe a packing file");
+    std::string info_file;
+    info->add_option("file", info_file)->required();
+
+    CLI11_PARSE(app, argc, argv);
+    const std::string cmd = command_line(argc, argv);
+    const gk::DemInfo dem{material, youngs, poisson};
+
+    if (*lat) {
+      gk::LatticeSpec spec;
+      spec.kind = gk::parse_lattice_kind(kind);
+      spec.radius = radius;
+      spec.gap = gap;
+      spec.plate_gap = plate_gap;
+      spec.nx = n[0];
+      spec.ny = n[1];
+      spec.nz = n[2];
+      spec.cylinder = cyl > 0;
+      spec.cylinder_radius = cyl;
+      gk::PackingFile f;
+      f.provenance = gk::make_provenance("packer lattice", cmd);
+      f.snapshots.push_back(gk::make_lattice(spec));
+      f.snapshots.back().label = kind;
+      f.snapshots.back().dem = dem;
+      gk::write_packing(out_lat, f);
+      print_summary(out_lat, f);
+      return 0;
+    }
+    if (*imp) {
+      if (!*o_cyl && !*o_box)
+        throw gk::InputError(in_file, "--cylinder/--box", "container not given",
+                             "pass --cylinder R [--center x,y] or --box xmin,xmax,ymin,ymax");
+      if (format == "auto") format = (ends_with(in_file, ".dump") || ends_with(in_file, ".liggghts")) ? "dump" : "xyzr";
+      std::vector<gk::Snapshot> snaps;
+      if (format == "dump") snaps = gk::read_liggghts_dump(in_file, scale);
+      else snaps.push_back(gk::read_xyzr(in_file, scale));
+      if (frames == "last" && snaps.size() > 1) snaps.erase(snaps.begin(), snaps.end() - 1);
+      gk::PackingFile f;
+      f.provenance = gk::make_provenance("packer import", cmd);
+      for (auto& s : snaps) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < s.size(); ++i) {
+          lo = std::min(lo, s.position[i][2] - s.radius[i]);
+          hi = std::max(hi, s.position[i][2] + s.radius[i]);
+        }
+        const double b = std::isnan(zb) ? lo : zb, t = std::isnan(zt) ? hi : zt;
+        s.container = *o_cyl ? gk::Container::cylinder(center[0], center[1], cyl_r, b, t)
+                             : gk::Container::box(box[0], box[1], box[2], box[3], b, t);
+        s.dem = dem;
+      }
+      f.snapshots = std::move(snaps);
+      gk::write_packing(out_imp, f);
+      print_summary(out_imp, f);
+      return 0;
+    }
+    if (*info) {
+      print_summary(info_file, gk::read_packing(info_file));
+      return 0;
+    }
+    return 1;
+  });
+}

@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(io_test io_test.cpp)
+target_link_libraries(io_test PRIVATE gk_packer GTest::gtest_main)
+gtest_discover_tests(io_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

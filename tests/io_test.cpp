@@ -1,0 +1,183 @@
+// Packing format: round trip, validation, lattices and the importers.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "gk/error.hpp"
+#include "gk/h5.hpp"
+#include "gk/import.hpp"
+#include "gk/lattice.hpp"
+#include "gk/packing.hpp"
+#include "gk/provenance.hpp"
+#include "gk/xdmf.hpp"
+
+namespace {
+
+std::string tmp(const std::string& name) { return ::testing::TempDir() + "gk_io_" + name; }
+
+bool file_exists(const std::string& p) { return std::ifstream(p).good(); }
+
+gk::PackingFile two_snapshots() {
+  gk::LatticeSpec s;
+  s.kind = gk::LatticeKind::FCC;
+  s.radius = 1e-3;
+  s.nx = s.ny = s.nz = 2;
+  gk::PackingFile f;
+  f.provenance = gk::make_provenance("test", "config = 1", 42);
+  f.snapshots.push_back(gk::make_lattice(s));
+  f.snapshots.back().dem = {"glass", 5e6, 0.24};
+  s.gap = 1e-5;
+  f.snapshots.push_back(gk::make_lattice(s));
+  f.snapshots.back().label = "second";
+  f.snapshots.back().sim_time = 0.5;
+  return f;
+}
+
+}  // namespace
+
+TEST(PackingFormat, RoundTripKeepsEverything) {
+  const auto path = tmp("roundtrip.h5");
+  auto f = two_snapshots();
+  gk::write_packing(path, f);
+  auto g = gk::read_packing(path);
+  ASSERT_EQ(g.snapshots.size(), 2u);
+  EXPECT_EQ(g.provenance.seed, 42);
+  EXPECT_EQ(g.provenance.config_text, "config = 1");
+  EXPECT_EQ(g.provenance.git_revision, gk::git_revision());
+  const auto& a = f.snapshots[1];
+  const auto& b = g.snapshots[1];
+  EXPECT_EQ(b.label, "second");
+  EXPECT_DOUBLE_EQ(b.sim_time, 0.5);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.id[i], b.id[i]);
+    EXPECT_EQ(a.radius[i], b.radius[i]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.position[i][k], b.position[i][k]);
+  }
+  EXPECT_EQ(g.snapshots[0].dem.material, "glass");
+  EXPECT_DOUBLE_EQ(g.snapshots[0].dem.youngs_modulus, 5e6);
+  EXPECT_EQ(gk::read_snapshot(path, "second").label, "second");
+  EXPECT_EQ(gk::read_snapshot(path, "0").label, f.snapshots[0].label);
+  EXPECT_EQ(gk::read_snapshot(path).label, "second");
+  EXPECT_THROW(gk::read_snapshot(path, "7"), gk::InputError);
+  EXPECT_TRUE(file_exists(gk::xdmf_path_for(path)));
+  EXPECT_FALSE(file_exists(path + ".tmp." + std::to_string(::getpid())));
+}
+
+TEST(PackingFormat, ValidationNamesTheProblem) {
+  auto s = gk::make_lattice({});
+  auto expect_error = [&](gk::Snapshot bad, const std::string& needle) {
+    try {
+      gk::validate(bad, "f.h5", "/snapshots/000");
+      FAIL() << "no error for " << needle;
+    } catch (const gk::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  { auto b = s; b.radius[3] = -1e-3; expect_error(b, "non-positive radius"); }
+  { auto b = s; b.radius[3] = NAN; expect_error(b, "radius: NaN"); }
+  { auto b = s; b.position[2][1] = INFINITY; expect_error(b, "NaN or infinite coordinate"); }
+  { auto b = s; b.id[4] = b.id[5]; expect_error(b, "duplicate grain id"); }
+  { auto b = s; b.position[0][0] = -1.0; expect_error(b, "outside the container"); }
+  { auto b = s; b.container.z_top = -1; expect_error(b, "not above bottom plate"); }
+  { auto b = s; b.radius.pop_back(); expect_error(b, "rows but radius has"); }
+  { auto b = s; for (auto& r : b.radius) r *= 2000; expect_error(b, "implausible"); }
+}
+
+TEST(PackingFormat, RejectsForeignAndIncompleteFiles) {
+  const auto path = tmp("foreign.h5");
+  {
+    auto file = gk::h5::create_file(path);
+    gk::h5::set_attr(file.id(), "format", "something-else");
+  }
+  EXPECT_THROW(gk::read_packing(path), gk::InputError);
+  EXPECT_THROW(gk::read_packing(tmp("does_not_exist.h5")), gk::InputError);
+  // A packing whose radius dataset was removed.
+  const auto p2 = tmp("noradius.h5");
+  gk::write_packing(p2, two_snapshots());
+  {
+    hid_t f = H5Fopen(p2.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Ldelete(f, "snapshots/000/radius", H5P_DEFAULT);
+    H5Fclose(f);
+  }
+  try {
+    gk::read_packing(p2);
+    FAIL();
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/snapshots/000/radius: missing dataset"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Lattice, CountsAndSpacings) {
+  for (auto [kind, per_cell] : {std::pair{gk::LatticeKind::SC, 1}, {gk::LatticeKind::BCC, 2},
+                                {gk::LatticeKind::FCC, 4}, {gk::LatticeKind::HCP, 1}}) {
+    gk::LatticeSpec s;
+    s.kind = kind;
+    s.radius = 0.5e-3;
+    s.nx = 3; s.ny = 4; s.nz = 5;
+    auto snap = gk::make_lattice(s);
+    EXPECT_EQ(snap.size(), size_t(3 * 4 * 5 * per_cell));
+    // nearest-neighbour distance is exactly one diameter
+    double dmin = 1e9;
+    for (size_t i = 0; i < snap.size(); ++i)
+      for (size_t j = i + 1; j < snap.size(); ++j) {
+        double d = std::hypot(snap.position[i][0] - snap.position[j][0],
+                              std::hypot(snap.position[i][1] - snap.position[j][1],
+                                         snap.position[i][2] - snap.position[j][2]));
+        dmin = std::min(dmin, d);
+      }
+    EXPECT_NEAR(dmin, 1e-3, 1e-15);
+    gk::validate(snap, "lattice", "");
+  }
+}
+
+TEST(Lattice, ScColumnTouchesBothPlates) {
+  gk::LatticeSpec s;
+  s.nx = s.ny = 1;
+  s.nz = 7;
+  s.radius = 1e-3;
+  auto snap = gk::make_lattice(s);
+  EXPECT_NEAR(snap.container.z_top, 14e-3, 1e-15);
+  EXPECT_NEAR(snap.position.front()[2], 1e-3, 1e-15);
+  EXPECT_NEAR(snap.container.cross_section(), 4e-6, 1e-18);
+}
+
+TEST(Import, LiggghtsDumpOfFiveThousandGrains) {
+  auto frames = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump");
+  ASSERT_EQ(frames.size(), 1u);
+  auto& s = frames[0];
+  EXPECT_EQ(s.size(), 5000u);
+  EXPECT_TRUE(s.material.empty());  // one type only
+  EXPECT_DOUBLE_EQ(s.radius[0], 0.00115);
+  EXPECT_EQ(s.id[0], 1494);
+  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  gk::validate(s, "dump", "");
+  // 5000 (4/3)pi(1.15 mm)^3 / (pi (20 mm)^2 41.09 mm) = 0.61689
+  EXPECT_NEAR(gk::container_packing_fraction(s), 0.61689, 1e-4);
+}
+
+TEST(Import, PlainTableOfTwentyThousandGrains) {
+  auto s = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
+  EXPECT_EQ(s.size(), 20000u);
+  s.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  gk::validate(s, "box", "");
+  EXPECT_NEAR(gk::container_packing_fraction(s), 0.616, 0.002);
+}
+
+TEST(Import, BadTablesAreNamed) {
+  const auto p = tmp("bad.csv");
+  std::ofstream(p) << "x,y,z,r\n0,0,0.001,0.001\n0,0,zz,0.001\n";
+  try {
+    gk::read_xyzr(p);
+    FAIL();
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  const auto d = tmp("bad.dump");
+  std::ofstream(d) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z\n1 0 0 0\n";
+  EXPECT_THROW(gk::read_liggghts_dump(d), gk::InputError);
+}
