@@ -1,0 +1,20 @@
+add_library(gk_thermal
+  src/bob_formulas.cpp
+  src/thermal_config.cpp
+  src/contact_units.cpp
+  src/conductance_model.cpp
+  src/model_modified_bob.cpp
+  src/model_liggghts_contact.cpp
+  src/network.cpp
+  src/solver_cholmod.cpp
+  src/solver_amg.cpp
+  src/thermal_solve.cpp
+  src/thermal_output.cpp)
+target_include_directories(gk_thermal PUBLIC include PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
+target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(thermal src/thermal_main.cpp)
+target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(thermal PRIVATE gk_thermal fmt::fmt)

@@ -1,0 +1,51 @@
+#pragma once
+// The paper's formulas, one small function each (equation numbers of Dai, Hanaor & Gan, as
+// corrected in shared/model-notes.md). SI units: m, W/mK, Pa, K.
+
+namespace gk::bob {
+
+constexpr double kBoltzmann = 1.380649e-23;  // J/K
+
+// r_ij = 2 r_i r_j / (r_i + r_j) (sec. 2.1); a flat wall is r_iw = 2 r_i.
+double effective_radius(double r_i, double r_j);
+// r_cont = sqrt(r_ij d / 2), Hertz (sec. 2.1).
+double hertz_contact_radius(double r_ij, double overlap);
+// Equal-force Hertz rescaling: r_cont_real = r_cont_DEM (E*_DEM / E*_real)^(1/3) (model-notes).
+double hertz_rescale_factor(double youngs_dem, double poisson_dem, double youngs_real,
+                            double poisson_real);
+
+// Gap branch of eq. 2-1 (r* = r_ij): H / (pi k_g r_ij) for a separated unit with gap h >= 0.
+double gap_factor(double alpha, double h, double r_ij);
+// Contact branch of eq. 2-2: H / (pi k_g r_ij) for beta = alpha r_cont / r_ij (-0.05 beta^2).
+double contact_factor(double alpha, double beta);
+double contact_beta(double alpha, double r_cont, double r_ij);
+
+// Eq. 2-3: R_cyl = r / (pi k_s r_eff^2).
+double cylinder_resistance(double r, double k_s, double r_eff);
+// Eq. 2-5: chi = 1.3121 alpha^-0.19.
+double chi(double alpha);
+
+// Eq. 2-7: energy transfer coefficient from m_r = m_s / m_g.
+double gamma_coefficient(double molar_mass_solid, double molar_mass_gas);
+// Eq. 2-8: Kn = k_B T / (sqrt(2) pi d_g^2 P L_f).
+double knudsen(double temperature, double molecular_diameter, double pressure, double length);
+// Eq. 2-6: k'_g = k_g / (1 + 2 gamma Kn).
+double smoluchowski_conductivity(double k_g, double gamma, double kn);
+
+// Feature lengths L_f of the interstitial space, eq. 2-9 ... 2-12.
+double feature_length_pair_contact(double r_i, double r_j, double r_cont);  // 2-9
+double feature_length_pair_gap(double r_i, double r_j, double h);           // 2-10
+double feature_length_wall_contact(double r_i, double r_cont);              // 2-11
+double feature_length_wall_gap(double r_i, double h);                       // 2-12 (+h)
+
+// Gas correlations of Table 1 (model-notes): helium k = 3.366e-3 T^0.668 (T in K);
+// air k = -1e-11 t^3 - 4e-8 t^2 + 8e-5 t + 0.0241 (t in deg C).
+double power_law_conductivity(double coeff, double exponent, double temperature_k);
+double polynomial_celsius_conductivity(const double* coeffs, int n, double temperature_k);
+
+// Radius of the circle where two spheres (or a sphere and a plane, r_j = infinity via
+// plane_lens_radius_sq) intersect; used by the LIGGGHTS contact model (A = pi a^2).
+double lens_radius_sq(double r_i, double r_j, double distance);
+double plane_lens_radius_sq(double r_i, double distance_to_plane);
+
+}  // namespace gk::bob

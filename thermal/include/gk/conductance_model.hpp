@@ -1,0 +1,41 @@
+#pragma once
+// Physics: conductance of each unit from its geometry and the materials. Models are chosen
+// by name (one model per file, registered in conductance_model.cpp).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gk/contact_units.hpp"
+#include "gk/packing.hpp"
+#include "gk/thermal_config.hpp"
+
+namespace gk {
+
+struct ModelStats {
+  double mean_alpha = 0;        // over units with gas (k_s / k'_g)
+  double mean_chi = 0;          // over units that used cylinders
+  size_t units_with_cylinders = 0;
+  double contact_radius_factor = 1;  // hertz-rescaled factor (1 = overlap as dumped)
+  std::string note;                  // what the model chose (cylinders, rescaling)
+};
+
+class ConductanceModel {
+ public:
+  virtual ~ConductanceModel() = default;
+  virtual std::string name() const = 0;
+  // Conductance (W/K) of every unit at gas pressure `pressure`; 0 means no thermal link.
+  virtual std::vector<double> conductances(const std::vector<ContactUnit>& units, double pressure,
+                                           ModelStats& stats) const = 0;
+};
+
+std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cfg,
+                                                         const Snapshot& snapshot,
+                                                         const std::string& packing_file);
+
+// Implementations (one per file).
+std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& cfg,
+                                                          const Snapshot& snapshot,
+                                                          const std::string& packing_file);
+std::unique_ptr<ConductanceModel> make_liggghts_contact_model(const ThermalConfig& cfg);
+
+}  // namespace gk

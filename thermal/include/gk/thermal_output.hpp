@@ -1,0 +1,23 @@
+#pragma once
+// Thermal results: HDF5 file (+ XDMF), one-line JSON summary, readable table.
+#include <string>
+#include <vector>
+
+#include "gk/packing.hpp"
+#include "gk/thermal_solve.hpp"
+
+namespace gk {
+
+struct ResultProvenance {
+  std::string packing_file, packing_snapshot, packing_generator, packing_git_revision,
+      packing_created, packing_config_text, command_line;
+};
+
+// Atomic write of RESULT.h5 and RESULT.xdmf (format "granular-keff/thermal-result").
+void write_thermal_result(const std::string& path, const ThermalProblem& problem,
+                          const std::vector<SolveResult>& results, const ResultProvenance& prov);
+std::string summary_json(const ThermalProblem& problem, const std::vector<SolveResult>& results);
+std::string summary_table(const ThermalProblem& problem, const std::vector<SolveResult>& results);
+std::string thermal_tool_versions();  // project, HDF5, CHOLMOD, hypre
+
+}  // namespace gk

@@ -1,0 +1,65 @@
+#pragma once
+// The thermal stage as a library: geometry -> physics -> solve -> post-processing.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gk/conductance_model.hpp"
+#include "gk/contact_units.hpp"
+#include "gk/linear_solver.hpp"
+#include "gk/network.hpp"
+#include "gk/packing.hpp"
+#include "gk/thermal_config.hpp"
+
+namespace gk {
+
+struct SolveResult {
+  double pressure = 0;          // Pa
+  double k_eff_flux = 0;        // eq. 2-13
+  double k_eff_gradient = 0;    // eq. 2-14 (NaN when too few bins)
+  double gradient = 0;          // fitted dT/dz, K/m
+  double heat_in = 0, heat_out = 0, heat_balance = 0;  // W, W, |in-out|/in
+  double residual = 0;          // true relative residual of the linear solve
+  double delta_t = 1;           // K, plate difference
+  UnitCounts units;
+  size_t excluded_grains = 0, excluded_clusters = 0;
+  ModelStats model;
+  std::string solver;
+  SolverTimings timings;
+  double build_s = 0;           // geometry + conductances + assembly
+  // per grain (rows of the snapshot)
+  std::vector<double> temperature;   // K above the cold plate; NaN when excluded
+  std::vector<double> heat_flow;     // H_flow = sum of outflows, W
+  std::vector<Vec3> heat_moment;     // sum_c x_c H_c, W m
+  std::vector<uint8_t> included;
+  // per unit
+  std::vector<double> unit_conductance, unit_heat_flow;  // W/K, W (i -> j)
+};
+
+class ThermalProblem {
+ public:
+  ThermalProblem(Snapshot snapshot, ThermalConfig config, std::string packing_file);
+  // One solve per pressure; the pattern is analysed once and refactorised per pressure.
+  std::vector<SolveResult> solve(const std::vector<double>& pressures);
+  const std::vector<ContactUnit>& units() const { return units_; }
+  const Snapshot& snapshot() const { return snapshot_; }
+  const ThermalConfig& config() const { return config_; }
+  double geometry_s() const { return geometry_s_; }
+
+ private:
+  SolveResult post_process(const std::vector<double>& g, const std::vector<double>& x,
+                           double pressure) const;
+  Snapshot snapshot_;
+  ThermalConfig config_;
+  std::string packing_file_;
+  std::vector<ContactUnit> units_;
+  std::unique_ptr<ConductanceModel> model_;
+  double geometry_s_ = 0;
+};
+
+// Eq. 2-14 helper: slope of bin-mean temperature against height, bins of one mean diameter,
+// the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
+double fitted_gradient(const Snapshot& s, const std::vector<double>& temperature,
+                       const std::vector<uint8_t>& included);
+
+}  // namespace gk

@@ -1,0 +1,140 @@
+#include "gk/network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace gk {
+
+namespace {
+
+struct DisjointSets {
+  std::vector<int32_t> parent;
+  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int32_t find(int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int32_t a, int32_t b) { parent[find(a)] = find(b); }
+};
+
+}  // namespace
+
+ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& units,
+                                     const std::vector<double>& g) {
+  ReducedNetwork net;
+  net.n_grains = n;
+  // Clusters, and which of them reach a plate.
+  DisjointSets sets(n);
+  for (size_t u = 0; u < units.size(); ++u)
+    if (g[u] > 0 && !units[u].is_wall()) sets.unite(units[u].i, units[u].j);
+  std::vector<uint8_t> root_has_plate(n, 0), root_seen(n, 0);
+  for (size_t u = 0; u < units.size(); ++u)
+    if (g[u] > 0 && units[u].is_wall()) root_has_plate[sets.find(units[u].i)] = 1;
+  net.unknown_of_grain.assign(n, -1);
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t root = sets.find(static_cast<int32_t>(i));
+    if (root_has_plate[root]) {
+      net.unknown_of_grain[i] = static_cast<int64_t>(net.grain_of_unknown.size());
+      net.grain_of_unknown.push_back(static_cast<int32_t>(i));
+    } else {
+      ++net.excluded_grains;
+      if (!root_seen[root]) {
+        root_seen[root] = 1;
+        ++net.excluded_clusters;
+      }
+    }
+  }
+
+  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair.
+  const size_t m = net.unknowns();
+  net.active.assign(units.size(), 0);
+  std::vector<std::pair<int64_t, int64_t>> entries;  // (col, row), row >= col
+  entries.reserve(m + units.size());
+  for (size_t k = 0; k < m; ++k) entries.push_back({static_cast<int64_t>(k), static_cast<int64_t>(k)});
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!(g[u] > 0)) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i];
+    if (a < 0) continue;
+    net.active[u] = 1;
+    if (units[u].is_wall()) continue;
+    const int64_t b = net.unknown_of_grain[units[u].j];
+    entries.push_back({std::min(a, b), std::max(a, b)});
+  }
+  std::sort(entries.begin(), entries.end());
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  net.col_ptr.assign(m + 1, 0);
+  net.row_idx.resize(entries.size());
+  for (size_t e = 0; e < entries.size(); ++e) {
+    ++net.col_ptr[entries[e].first + 1];
+    net.row_idx[e] = entries[e].second;
+  }
+  for (size_t k = 0; k < m; ++k) net.col_ptr[k + 1] += net.col_ptr[k];
+
+  auto slot = [&](int64_t col, int64_t row) {
+    auto begin = net.row_idx.begin() + net.col_ptr[col], end = net.row_idx.begin() + net.col_ptr[col + 1];
+    return static_cast<int64_t>(std::lower_bound(begin, end, row) - net.row_idx.begin());
+  };
+  net.slot_diag_i.assign(units.size(), -1);
+  net.slot_diag_j.assign(units.size(), -1);
+  net.slot_off.assign(units.size(), -1);
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!net.active[u]) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i];
+    net.slot_diag_i[u] = slot(a, a);
+    if (units[u].is_wall()) continue;
+    const int64_t b = net.unknown_of_grain[units[u].j];
+    net.slot_diag_j[u] = slot(b, b);
+    net.slot_off[u] = slot(std::min(a, b), std::max(a, b));
+  }
+  return net;
+}
+
+bool same_active_set(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
+                     const std::vector<double>& g) {
+  if (net.active.size() != units.size()) return false;
+  for (size_t u = 0; u < units.size(); ++u) {
+    const bool kept = net.unknown_of_grain[units[u].i] >= 0;
+    if (kept && (g[u] > 0) != static_cast<bool>(net.active[u])) return false;
+    if (!kept && g[u] > 0) return false;  // might connect an excluded cluster
+  }
+  return true;
+}
+
+void assemble(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
+              const std::vector<double>& g, const PlateTemperatures& plates,
+              std::vector<double>& values, std::vector<double>& rhs) {
+  values.assign(net.nonzeros(), 0.0);
+  rhs.assign(net.unknowns(), 0.0);
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!net.active[u]) continue;
+    values[net.slot_diag_i[u]] += g[u];
+    if (units[u].is_wall()) {
+      const double t = units[u].j == kBottomPlate ? plates.bottom : plates.top;
+      rhs[net.unknown_of_grain[units[u].i]] += g[u] * t;
+    } else {
+      values[net.slot_diag_j[u]] += g[u];
+      values[net.slot_off[u]] -= g[u];
+    }
+  }
+}
+
+double relative_residual(const ReducedNetwork& net, const std::vector<double>& values,
+                         const std::vector<double>& x, const std::vector<double>& b) {
+  std::vector<double> r(b.size());
+  for (size_t k = 0; k < b.size(); ++k) r[k] = -b[k];
+  for (size_t col = 0; col < net.unknowns(); ++col)
+    for (int64_t e = net.col_ptr[col]; e < net.col_ptr[col + 1]; ++e) {
+      const int64_t row = net.row_idx[e];
+      r[row] += values[e] * x[col];
+      if (row != static_cast<int64_t>(col)) r[col] += values[e] * x[row];
+    }
+  double rn = 0, bn = 0;
+  for (size_t k = 0; k < b.size(); ++k) {
+    rn += r[k] * r[k];
+    bn += b[k] * b[k];
+  }
+  return bn > 0 ? std::sqrt(rn / bn) : std::sqrt(rn);
+}
+
+}  // namespace gk

@@ -1,0 +1,237 @@
+#include "gk/thermal_config.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "gk/bob_formulas.hpp"
+#include "gk/error.hpp"
+
+#ifndef GK_CONFIG_DIR
+#define GK_CONFIG_DIR "configs"
+#endif
+
+namespace gk {
+
+std::string default_database_dir() { return GK_CONFIG_DIR; }
+
+double Gas::conductivity(double t) const {
+  if (correlation == "power") return bob::power_law_conductivity(coeff, exponent, t);
+  if (correlation == "polynomial_celsius")
+    return bob::polynomial_celsius_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), t);
+  return coeff;  // constant
+}
+
+double ThermalConfig::k_gas() const {
+  return fixed_gas_conductivity ? *fixed_gas_conductivity : gas.conductivity(temperature);
+}
+
+namespace {
+
+const std::map<std::string, std::set<std::string>> kSchema = {
+    {"material", {"name", "k_s", "molar_mass", "youngs_modulus", "poisson_ratio", "density"}},
+    {"gas", {"name", "pressure", "temperature", "conductivity"}},
+    {"model", {"name", "cylinders", "original_bob_above_alpha", "smoluchowski", "contact_radius",
+               "gap_cutoff"}},
+    {"solver", {"name", "tolerance", "auto_amg_above"}},
+    {"sweep", {"pressures"}},
+    {"output", {"units"}},
+    {"packing", {"snapshot"}},
+};
+
+void check_keys(const toml::table& t, const std::string& file) {
+  for (auto&& [k, v] : t) {
+    const std::string section(k.str());
+    auto it = kSchema.find(section);
+    if (it == kSchema.end() || !v.is_table())
+      throw InputError(file, section, "unknown section",
+                       "known sections: material, gas, model, solver, sweep, output, packing");
+    for (auto&& [k2, v2] : *v.as_table()) {
+      (void)v2;
+      if (!it->second.count(std::string(k2.str())))
+        throw InputError(file, section + "." + std::string(k2.str()), "unknown key",
+                         "see configs/thermal/default.toml for the keys");
+    }
+  }
+}
+
+// "gas.pressure=1e3" -> table edit, value parsed as TOML (strings may be bare words).
+void apply_override(toml::table& t, const std::string& kv) {
+  auto eq = kv.find('=');
+  if (eq == std::string::npos)
+    throw InputError("--set", kv, "expected section.key=value");
+  std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+  auto dot = key.find('.');
+  if (dot == std::string::npos) throw InputError("--set", key, "expected section.key");
+  const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + val);
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("v = \"" + val + "\"");
+  }
+  if (!t.contains(section)) t.insert(section, toml::table{});
+  auto* sec = t[section].as_table();
+  if (!sec) throw InputError("--set", section, "not a section");
+  sec->insert_or_assign(name, *parsed["v"].node());
+}
+
+template <class T>
+T get(const toml::table& t, const std::string& section, const std::string& key, T dflt,
+      const std::string& file) {
+  auto node = t[section][key];
+  if (!node) return dflt;
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (auto v = node.value<std::string>()) return *v;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (auto v = node.value<bool>()) return *v;
+  } else {
+    if (auto v = node.value<double>()) return static_cast<T>(*v);
+  }
+  throw InputError(file, section + "." + key, "has the wrong type");
+}
+
+toml::table parse_file(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << e.description() << " at line " << e.source().begin.line;
+    throw InputError(path, "", m.str(), "fix the TOML syntax");
+  }
+}
+
+void require_positive(double v, const std::string& file, const std::string& field,
+                      const std::string& unit, const std::string& fix = "") {
+  if (!std::isfinite(v) || !(v > 0))
+    throw InputError(file, field, "must be a positive number (" + unit + ")", fix);
+}
+
+Material load_material(const toml::table& cfg, const std::string& file, const std::string& db) {
+  const std::string name = get<std::string>(cfg, "material", "name", "SiO2", file);
+  Material m;
+  m.name = name;
+  const std::string dbfile = db + "/materials.toml";
+  toml::table mats = parse_file(dbfile);
+  if (auto* e = mats[name].as_table()) {
+    auto num = [&](const char* k) { return (*e)[k].value<double>().value_or(0.0); };
+    m.k_s = num("k_s");
+    m.molar_mass = num("molar_mass");
+    m.youngs_modulus = num("youngs_modulus");
+    m.poisson_ratio = num("poisson_ratio");
+    m.density = num("density");
+  } else if (!cfg["material"]["k_s"]) {
+    std::string known;
+    for (auto&& [k, v] : mats) { (void)v; known += (known.empty() ? "" : ", ") + std::string(k.str()); }
+    throw InputError(file, "material.name", "unknown material '" + name + "' in " + dbfile,
+                     "use one of: " + known + ", or give k_s, molar_mass, ... inline");
+  }
+  m.k_s = get<double>(cfg, "material", "k_s", m.k_s, file);
+  m.molar_mass = get<double>(cfg, "material", "molar_mass", m.molar_mass, file);
+  m.youngs_modulus = get<double>(cfg, "material", "youngs_modulus", m.youngs_modulus, file);
+  m.poisson_ratio = get<double>(cfg, "material", "poisson_ratio", m.poisson_ratio, file);
+  m.density = get<double>(cfg, "material", "density", m.density, file);
+  require_positive(m.k_s, file, "material.k_s", "W/mK");
+  if (m.k_s > 5000)
+    throw InputError(file, "material.k_s", "above any solid's conductivity", "units are W/mK");
+  require_positive(m.molar_mass, file, "material.molar_mass", "g/mol");
+  if (m.poisson_ratio < 0 || m.poisson_ratio >= 0.5)
+    throw InputError(file, "material.poisson_ratio", "must lie in [0, 0.5)");
+  return m;
+}
+
+Gas load_gas(const toml::table& cfg, const std::string& file, const std::string& db) {
+  const std::string name = get<std::string>(cfg, "gas", "name", "helium", file);
+  const std::string dbfile = db + "/gases.toml";
+  toml::table gases = parse_file(dbfile);
+  auto* e = gases[name].as_table();
+  if (!e) {
+    std::string known;
+    for (auto&& [k, v] : gases) { (void)v; known += (known.empty() ? "" : ", ") + std::string(k.str()); }
+    throw InputError(file, "gas.name", "unknown gas '" + name + "' in " + dbfile, "use one of: " + known);
+  }
+  Gas g;
+  g.name = name;
+  g.correlation = (*e)["correlation"].value_or(std::string("constant"));
+  g.coeff = (*e)["coeff"].value_or(0.0);
+  g.exponent = (*e)["exponent"].value_or(0.0);
+  if (auto* arr = (*e)["coeffs"].as_array())
+    for (auto&& c : *arr) g.coeffs.push_back(c.value_or(0.0));
+  g.molecular_diameter = (*e)["molecular_diameter"].value_or(0.0);
+  g.molar_mass = (*e)["molar_mass"].value_or(0.0);
+  require_positive(g.molecular_diameter, dbfile, name + ".molecular_diameter", "m");
+  require_positive(g.molar_mass, dbfile, name + ".molar_mass", "g/mol");
+  return g;
+}
+
+}  // namespace
+
+ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
+                                  const std::string& db) {
+  toml::table t = path.empty() ? toml::table{} : parse_file(path);
+  const std::string file = path.empty() ? "<defaults>" : path;
+  for (const auto& o : overrides) apply_override(t, o);
+  check_keys(t, file);
+
+  ThermalConfig c;
+  c.source = file;
+  c.material = load_material(t, file, db);
+  c.gas = load_gas(t, file, db);
+  c.pressure = get<double>(t, "gas", "pressure", c.pressure, file);
+  c.temperature = get<double>(t, "gas", "temperature", c.temperature, file);
+  if (t["gas"]["conductivity"]) c.fixed_gas_conductivity = get<double>(t, "gas", "conductivity", 0.0, file);
+  c.model = get<std::string>(t, "model", "name", c.model, file);
+  c.cylinders = get<std::string>(t, "model", "cylinders", c.cylinders, file);
+  c.original_bob_above_alpha = get<double>(t, "model", "original_bob_above_alpha", c.original_bob_above_alpha, file);
+  c.smoluchowski = get<bool>(t, "model", "smoluchowski", c.smoluchowski, file);
+  c.contact_radius = get<std::string>(t, "model", "contact_radius", c.contact_radius, file);
+  c.gap_cutoff = get<double>(t, "model", "gap_cutoff", c.gap_cutoff, file);
+  c.solver = get<std::string>(t, "solver", "name", c.solver, file);
+  c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
+  c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);
+  c.write_units = get<bool>(t, "output", "units", c.write_units, file);
+  if (auto n = t["packing"]["snapshot"]) {
+    if (auto s = n.value<std::string>()) c.snapshot = *s;
+    else if (auto i = n.value<int64_t>()) c.snapshot = std::to_string(*i);
+  }
+  if (auto* arr = t["sweep"]["pressures"].as_array()) {
+    for (auto&& p : *arr) {
+      auto v = p.value<double>();
+      if (!v) throw InputError(file, "sweep.pressures", "must be a list of numbers (Pa)");
+      c.sweep_pressures.push_back(*v);
+    }
+    if (c.sweep_pressures.empty()) throw InputError(file, "sweep.pressures", "is empty");
+  }
+
+  // Validation: values and units that cannot be right.
+  require_positive(c.pressure, file, "gas.pressure", "Pa");
+  for (double p : c.sweep_pressures) require_positive(p, file, "sweep.pressures", "Pa");
+  require_positive(c.temperature, file, "gas.temperature", "K", "temperatures are absolute, in K");
+  if (c.temperature > 3000)
+    throw InputError(file, "gas.temperature", "above 3000 K", "temperatures are in K");
+  if (c.fixed_gas_conductivity) require_positive(*c.fixed_gas_conductivity, file, "gas.conductivity", "W/mK");
+  if (!(c.k_gas() > 0))
+    throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive k_g here");
+  if (c.model != "modified-bob" && c.model != "liggghts-contact")
+    throw InputError(file, "model.name", "unknown model '" + c.model + "'",
+                     "use modified-bob or liggghts-contact");
+  if (c.cylinders != "auto" && c.cylinders != "on" && c.cylinders != "off")
+    throw InputError(file, "model.cylinders", "must be auto, on or off");
+  if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled")
+    throw InputError(file, "model.contact_radius", "must be overlap or hertz-rescaled");
+  if (!(c.gap_cutoff >= 0) || c.gap_cutoff > 10)
+    throw InputError(file, "model.gap_cutoff", "must lie in [0, 10] (units of r_ij)");
+  if (c.solver != "auto" && c.solver != "cholmod" && c.solver != "amg")
+    throw InputError(file, "solver.name", "must be cholmod, amg or auto");
+  require_positive(c.amg_tolerance, file, "solver.tolerance", "relative residual");
+
+  std::ostringstream s;
+  s << t;
+  c.resolved_text = s.str();
+  return c;
+}
+
+}  // namespace gk

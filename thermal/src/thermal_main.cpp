@@ -1,0 +1,83 @@
+// thermal: steady heat conduction through a packing by the modified BOB network.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "gk/atomic_file.hpp"
+#include "gk/cli_main.hpp"
+#include "gk/error.hpp"
+#include "gk/thermal_output.hpp"
+#include "gk/thermal_solve.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string command_line(int argc, char** argv) {
+  std::ostringstream s;
+  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
+  return s.str();
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return gk::guarded_main([&]() -> int {
+    CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
+    app.require_subcommand(1);
+    auto* solve = app.add_subcommand("solve", "solve the steady network of one packing snapshot");
+    std::string packing, config, out, snapshot, solver, json_path, database = gk::default_database_dir();
+    std::vector<std::string> sets;
+    std::vector<double> pressures;
+    bool units = false, quiet = false;
+    solve->add_option("packing", packing, "packing HDF5 file")->required();
+    solve->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
+    solve->add_option("--out", out, "result HDF5 file (an XDMF and a JSON file go next to it)")->required();
+    solve->add_option("--set", sets, "override, e.g. --set gas.pressure=1e3 (repeatable)");
+    solve->add_option("--pressures", pressures, "sweep: gas pressures in Pa, comma separated")->delimiter(',');
+    solve->add_option("--snapshot", snapshot, "snapshot index or label (default: last)");
+    solve->add_option("--solver", solver, "cholmod | amg | auto")->check(CLI::IsMember({"cholmod", "amg", "auto"}));
+    solve->add_option("--database", database, "directory with materials.toml and gases.toml");
+    solve->add_option("--json", json_path, "also write the one-line JSON summary here");
+    solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
+    solve->add_flag("--quiet", quiet, "print only the JSON summary");
+    CLI11_PARSE(app, argc, argv);
+
+    if (same_file(packing, out))
+      throw gk::InputError(out, "--out", "is the input packing file", "write results to a new file");
+    if (!fs::exists(packing))
+      throw gk::InputError(packing, "", "packing file does not exist", "check the path");
+    if (!config.empty() && !fs::exists(config))
+      throw gk::InputError(config, "", "config file does not exist", "check the path");
+    if (!solver.empty()) sets.push_back("solver.name=" + solver);
+    if (!snapshot.empty()) sets.push_back("packing.snapshot=\"" + snapshot + "\"");
+    if (units) sets.push_back("output.units=true");
+    gk::ThermalConfig cfg = gk::load_thermal_config(config, sets, database);
+    if (!pressures.empty()) cfg.sweep_pressures = pressures;
+    for (double p : cfg.sweep_pressures)
+      if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
+
+    gk::PackingFile file = gk::read_packing(packing);
+    gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
+    gk::ThermalProblem problem(snap, cfg, packing);
+    const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
+    auto results = problem.solve(ps);
+
+    gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", file.provenance.generator,
+                              file.provenance.git_revision, file.provenance.created,
+                              file.provenance.config_text, command_line(argc, argv)};
+    gk::write_thermal_result(out, problem, results, prov);
+    const std::string json = gk::summary_json(problem, results);
+    gk::write_text_atomic(json_path.empty() ? out.substr(0, out.find_last_of('.')) + ".json" : json_path, json + "\n");
+    if (!quiet) fmt::print("{}", gk::summary_table(problem, results));
+    fmt::print("{}\n", json);
+    return 0;
+  });
+}

@@ -1,0 +1,153 @@
+#include "gk/thermal_solve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "gk/error.hpp"
+
+namespace gk {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+constexpr double kPlateDifference = 1.0;  // K, Delta T_gap of the paper
+}  // namespace
+
+ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::string packing_file)
+    : snapshot_(std::move(snapshot)), config_(std::move(config)), packing_file_(std::move(packing_file)) {
+  auto t0 = std::chrono::steady_clock::now();
+  try {
+    units_ = find_contact_units(snapshot_, config_.gap_cutoff);
+  } catch (const InputError& e) {
+    throw InputError(packing_file_, e.field(), e.what());
+  }
+  model_ = make_conductance_model(config_, snapshot_, packing_file_);
+  geometry_s_ = seconds_since(t0);
+}
+
+std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressures) {
+  std::vector<SolveResult> out;
+  ReducedNetwork net;
+  std::unique_ptr<LinearSolver> solver;
+  PlateTemperatures plates;
+  if (snapshot_.container.hot_plate == "top") plates = {0.0, kPlateDifference};
+  else plates = {kPlateDifference, 0.0};
+  for (double p : pressures) {
+    auto t0 = std::chrono::steady_clock::now();
+    ModelStats stats;
+    std::vector<double> g = model_->conductances(units_, p, stats);
+    if (!solver || !same_active_set(net, units_, g)) {
+      net = build_reduced_network(snapshot_.size(), units_, g);
+      if (net.unknowns() == 0)
+        throw InputError(packing_file_, "position",
+                         "no grain has a thermal path to a plate (" + std::to_string(net.excluded_grains) +
+                             " grains excluded)",
+                         "check plate heights and model.gap_cutoff");
+      solver = make_linear_solver(config_.solver, net.unknowns(),
+                                  static_cast<size_t>(config_.auto_amg_above), config_.amg_tolerance);
+      solver->analyse(net);
+    }
+    std::vector<double> values, rhs;
+    assemble(net, units_, g, plates, values, rhs);
+    double build_s = seconds_since(t0) + (out.empty() ? geometry_s_ : 0.0);
+    solver->factorize(values);
+    std::vector<double> x = solver->solve(rhs);
+
+    std::vector<double> temperature(snapshot_.size(), std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < x.size(); ++k) temperature[net.grain_of_unknown[k]] = x[k];
+    SolveResult r = post_process(g, temperature, p);
+    r.residual = relative_residual(net, values, x, rhs);
+    r.excluded_grains = net.excluded_grains;
+    r.excluded_clusters = net.excluded_clusters;
+    r.model = stats;
+    r.solver = solver->name();
+    r.timings = solver->timings();
+    r.build_s = build_s;
+    // The cold plate is the zero: report temperatures above it.
+    (void)plates;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+SolveResult ThermalProblem::post_process(const std::vector<double>& g, const std::vector<double>& temp,
+                                         double pressure) const {
+  const Snapshot& s = snapshot_;
+  const bool top_hot = s.container.hot_plate == "top";
+  const double t_top = top_hot ? kPlateDifference : 0.0, t_bottom = top_hot ? 0.0 : kPlateDifference;
+  SolveResult r;
+  r.pressure = pressure;
+  r.delta_t = kPlateDifference;
+  r.units = count_units(units_);
+  r.temperature = temp;
+  r.included.resize(s.size());
+  for (size_t i = 0; i < s.size(); ++i) r.included[i] = std::isfinite(temp[i]) ? 1 : 0;
+  r.heat_flow.assign(s.size(), 0.0);
+  r.heat_moment.assign(s.size(), Vec3{0, 0, 0});
+  r.unit_conductance = g;
+  r.unit_heat_flow.assign(units_.size(), 0.0);
+  double into_hot_side = 0, out_cold_side = 0;
+  for (size_t u = 0; u < units_.size(); ++u) {
+    const ContactUnit& c = units_[u];
+    if (!r.included[c.i] || !(g[u] > 0)) continue;
+    const double t_j = c.j == kBottomPlate ? t_bottom : c.j == kTopPlate ? t_top : temp[c.j];
+    const double h = g[u] * (temp[c.i] - t_j);  // heat leaving i through this unit
+    r.unit_heat_flow[u] = h;
+    // grain i: contact point at r_i along the normal
+    for (int k = 0; k < 3; ++k) r.heat_moment[c.i][k] += c.r_i * c.normal[k] * h;
+    r.heat_flow[c.i] += std::max(h, 0.0);
+    if (c.is_wall()) {
+      const bool hot_plate = (c.j == kTopPlate) == top_hot;
+      if (hot_plate) into_hot_side -= h;
+      else out_cold_side += h;
+    } else {
+      for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += -c.r_j * c.normal[k] * (-h);
+      r.heat_flow[c.j] += std::max(-h, 0.0);
+    }
+  }
+  r.heat_in = into_hot_side;
+  r.heat_out = out_cold_side;
+  r.heat_balance = std::abs(into_hot_side - out_cold_side) / std::abs(into_hot_side);
+  const double area = s.container.cross_section(), length = s.container.height();
+  r.k_eff_flux = r.heat_in * length / (area * kPlateDifference);  // eq. 2-13
+  r.gradient = fitted_gradient(s, temp, r.included);
+  // eq. 2-14: heat flows against the gradient; the magnitude is the conductivity.
+  r.k_eff_gradient = (r.heat_in / area) / std::abs(r.gradient);
+  return r;
+}
+
+double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,
+                       const std::vector<uint8_t>& included) {
+  double d_mean = 0;
+  for (double r : s.radius) d_mean += 2 * r;
+  d_mean /= s.size();
+  const double z0 = s.container.z_bottom, height = s.container.height();
+  const int nbins = std::max(1, static_cast<int>(std::ceil(height / d_mean - 1e-9)));
+  std::vector<double> sum(nbins, 0.0);
+  std::vector<size_t> count(nbins, 0);
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (!included[i]) continue;
+    int b = static_cast<int>((s.position[i][2] - z0) / d_mean);
+    b = std::min(std::max(b, 0), nbins - 1);
+    sum[b] += temp[i];
+    ++count[b];
+  }
+  // Least squares over the bins not touching a plate.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int m = 0;
+  for (int b = 1; b < nbins - 1; ++b) {
+    if (!count[b]) continue;
+    const double zc = z0 + (b + 0.5) * d_mean, t = sum[b] / count[b];
+    sx += zc;
+    sy += t;
+    sxx += zc * zc;
+    sxy += zc * t;
+    ++m;
+  }
+  if (m < 2) return std::numeric_limits<double>::quiet_NaN();
+  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
+}  // namespace gk
