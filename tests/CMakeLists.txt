@@ -3,3 +3,11 @@ include(GoogleTest)
 add_executable(io_test io_test.cpp)
 target_link_libraries(io_test PRIVATE gk_packer GTest::gtest_main)
 gtest_discover_tests(io_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(thermal_formulas_test thermal_formulas_test.cpp)
+target_link_libraries(thermal_formulas_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(thermal_formulas_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+add_executable(thermal_network_test thermal_network_test.cpp)
+target_link_libraries(thermal_network_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
+gtest_discover_tests(thermal_network_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

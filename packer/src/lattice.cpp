@@ -90,18 +90,20 @@ Snapshot make_lattice(const LatticeSpec& spec) {
       q[1] -= cy;
       if (std::hypot(q[0], q[1]) > spec.cylinder_radius - r + 1e-12 * r) continue;
     } else {
-      q[0] -= lo[0] - r;
-      q[1] -= lo[1] - r;
+      q[0] -= lo[0] - (r + 0.5 * spec.gap);
+      q[1] -= lo[1] - (r + 0.5 * spec.gap);
     }
     s.position.push_back(q);
   }
   if (s.position.empty())
     throw InputError("", "lattice.cylinder_radius", "no grain fits inside the cylinder");
   const double z_top = hi[2] - z0 + r + spec.plate_gap;
+  // Half the neighbour gap beyond the outer grains: an SC box is then exactly n cells wide.
+  const double margin = r + 0.5 * spec.gap;
   if (spec.cylinder)
     s.container = Container::cylinder(0, 0, spec.cylinder_radius, 0, z_top);
   else
-    s.container = Container::box(0, hi[0] - lo[0] + 2 * r, 0, hi[1] - lo[1] + 2 * r, 0, z_top);
+    s.container = Container::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
   s.radius.assign(s.position.size(), r);
   s.id.resize(s.position.size());
   for (size_t i = 0; i < s.id.size(); ++i) s.id[i] = static_cast<int64_t>(i + 1);

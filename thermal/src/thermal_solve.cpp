@@ -123,13 +123,16 @@ double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,
   double d_mean = 0;
   for (double r : s.radius) d_mean += 2 * r;
   d_mean /= s.size();
+  // Bins of one mean diameter, stretched to tile the plate gap exactly so that the fit is the
+  // same for a packing and its mirror image.
   const double z0 = s.container.z_bottom, height = s.container.height();
-  const int nbins = std::max(1, static_cast<int>(std::ceil(height / d_mean - 1e-9)));
+  const int nbins = std::max(1, static_cast<int>(std::lround(height / d_mean)));
+  const double width = height / nbins;
   std::vector<double> sum(nbins, 0.0);
   std::vector<size_t> count(nbins, 0);
   for (size_t i = 0; i < s.size(); ++i) {
     if (!included[i]) continue;
-    int b = static_cast<int>((s.position[i][2] - z0) / d_mean);
+    int b = static_cast<int>(std::floor((s.position[i][2] - z0) / width));
     b = std::min(std::max(b, 0), nbins - 1);
     sum[b] += temp[i];
     ++count[b];
@@ -139,7 +142,7 @@ double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,
   int m = 0;
   for (int b = 1; b < nbins - 1; ++b) {
     if (!count[b]) continue;
-    const double zc = z0 + (b + 0.5) * d_mean, t = sum[b] / count[b];
+    const double zc = z0 + (b + 0.5) * width, t = sum[b] / count[b];
     sx += zc;
     sy += t;
     sxx += zc * zc;

@@ -19,7 +19,8 @@ struct LatticeSpec {
   double cylinder_radius = 0; // m (lateral wall); grains kept when fully inside
 };
 
-// Box containers are tight around the lattice (outermost grains touch the lateral walls).
+// Box containers reach half the neighbour gap beyond the outer grains (touching lattices:
+// the outer grains touch the lateral walls), so an SC box is exactly n cells wide.
 Snapshot make_lattice(const LatticeSpec& spec);
 
 }  // namespace gk

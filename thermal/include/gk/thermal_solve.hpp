@@ -57,8 +57,8 @@ class ThermalProblem {
   double geometry_s_ = 0;
 };
 
-// Eq. 2-14 helper: slope of bin-mean temperature against height, bins of one mean diameter,
-// the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
+// Eq. 2-14 helper: slope of bin-mean temperature against bin centre height; bins of about one
+// mean diameter (H / round(H / d_mean)), the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
 double fitted_gradient(const Snapshot& s, const std::vector<double>& temperature,
                        const std::vector<uint8_t>& included);
 

@@ -1,0 +1,244 @@
+// Whole-network tests with exact answers: lattices, heat balance, symmetry, exclusion, sweeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gk/bob_formulas.hpp"
+#include "gk/error.hpp"
+#include "gk/import.hpp"
+#include "gk/lattice.hpp"
+#include "gk/thermal_solve.hpp"
+
+namespace {
+
+// 2^-10 m and 2^-19 m: binary-exact, so "touching" lattices touch to the last bit.
+constexpr double kR = 0.0009765625, kGap = 1.9073486328125e-06;
+
+gk::ThermalConfig config(const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> all = {"model.contact_radius=overlap"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return gk::load_thermal_config("", all, gk::default_database_dir());
+}
+
+gk::Snapshot sc_column(int layers, double radius, double gap, int nx = 1) {
+  gk::LatticeSpec s;
+  s.kind = gk::LatticeKind::SC;
+  s.radius = radius;
+  s.gap = gap;
+  s.plate_gap = gap / 2;
+  s.nx = s.ny = nx;
+  s.nz = layers;
+  return gk::make_lattice(s);
+}
+
+// Conductance of one unit computed straight from the formulas (independent of the network).
+double unit_conductance(const gk::ThermalConfig& c, bool wall, double r, double overlap, double p) {
+  using namespace gk::bob;
+  const double r_eff = wall ? 2 * r : r;
+  const double r_cont = overlap > 0 ? hertz_contact_radius(r_eff, overlap) : 0;
+  const double h = overlap > 0 ? 0 : -overlap;
+  const double lf = wall ? (overlap > 0 ? feature_length_wall_contact(r, r_cont) : feature_length_wall_gap(r, h))
+                         : (overlap > 0 ? feature_length_pair_contact(r, r, r_cont) : feature_length_pair_gap(r, r, h));
+  const double kg = smoluchowski_conductivity(
+      c.k_gas(), gamma_coefficient(c.material.molar_mass, c.gas.molar_mass),
+      knudsen(c.temperature, c.gas.molecular_diameter, p, lf));
+  const double alpha = c.material.k_s / kg;
+  const double f = overlap > 0 ? contact_factor(alpha, contact_beta(alpha, r_cont, r_eff)) : gap_factor(alpha, h, r_eff);
+  double res = 1 / (M_PI * kg * r_eff * f);
+  const double rc = chi(alpha) * r;
+  res += (wall ? 1 : 2) * cylinder_resistance(r, c.material.k_s, rc);
+  return 1 / res;
+}
+
+double series_keff(const gk::ThermalConfig& c, int layers, double r, double gap, double p) {
+  const double gp = unit_conductance(c, false, r, -gap, p);
+  const double gw = unit_conductance(c, true, r, -gap / 2, p);
+  const double g_total = 1 / ((layers - 1) / gp + 2 / gw);
+  const double pitch = 2 * r + gap;  // the box is one lattice pitch wide
+  return g_total * layers * pitch / (pitch * pitch);
+}
+
+}  // namespace
+
+TEST(Network, ScColumnEqualsSeriesSum) {
+  for (double gap : {0.0, kGap, -kGap}) {  // touching, small gap, small overlap
+    const auto cfg = config({"model.cylinders=on"});
+    gk::ThermalProblem prob(sc_column(8, kR, gap), cfg, "column");
+    auto r = prob.solve({1e3}).front();
+    const double expected = series_keff(cfg, 8, kR, gap, 1e3);
+    EXPECT_NEAR(r.k_eff_flux / expected, 1.0, 1e-12) << "gap " << gap;
+    EXPECT_LE(r.heat_balance, 1e-10);
+    EXPECT_EQ(r.units.pair_contact + r.units.pair_gap, 7u);
+    EXPECT_EQ(r.units.wall_contact + r.units.wall_gap, 2u);
+    EXPECT_EQ(gap < 0 ? r.units.pair_contact : r.units.pair_gap, 7u);
+  }
+}
+
+TEST(Network, ParallelColumnsGiveTheSameConductivity) {
+  const auto cfg = config({"model.cylinders=on"});
+  gk::ThermalProblem one(sc_column(6, kR, -kGap, 1), cfg, "1x1");
+  gk::ThermalProblem nine(sc_column(6, kR, -kGap, 3), cfg, "3x3");
+  const auto a = one.solve({1e5}).front(), b = nine.solve({1e5}).front();
+  EXPECT_NEAR(b.k_eff_flux / a.k_eff_flux, 1.0, 1e-12);
+  EXPECT_NEAR(b.heat_in / a.heat_in, 9.0, 1e-11);
+  EXPECT_NEAR(b.k_eff_flux / series_keff(cfg, 6, kR, -kGap, 1e5), 1.0, 1e-12);
+  // lateral contacts carry no heat in a perfect lattice
+  for (size_t u = 0; u < nine.units().size(); ++u)
+    if (!nine.units()[u].is_wall() && std::abs(nine.units()[u].normal[2]) < 0.5)
+      EXPECT_NEAR(b.unit_heat_flow[u], 0.0, 1e-15);
+}
+
+TEST(Network, GradientDefinitionOnLongColumn) {
+  // In a long column the inner bins see only pair units: eq. 2-14 gives the pair-only value
+  // k = g_pair d / d^2, without the plate units that lower eq. 2-13.
+  const auto cfg = config({"model.cylinders=on"});
+  const int n = 20;
+  gk::ThermalProblem prob(sc_column(n, kR, 0.0), cfg, "column");
+  auto r = prob.solve({1e5}).front();
+  const double gp = unit_conductance(cfg, false, kR, 0.0, 1e5);
+  const double k_inner = gp / (2 * kR);
+  EXPECT_GT(r.k_eff_gradient, r.k_eff_flux);
+  EXPECT_NEAR(r.k_eff_gradient / k_inner, 1.0, 1e-10);
+  EXPECT_GT(r.gradient, 0);  // top plate hot
+}
+
+TEST(Network, HeatBalanceOnRealPackings) {
+  auto dump = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
+  dump.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  dump.dem = {"glass", 5e6, 0.24};
+  auto box = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
+  box.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  for (const auto* s : {&dump, &box}) {
+    gk::ThermalProblem prob(*s, config({"material.name=glass", "gas.name=air"}), "real");
+    auto r = prob.solve({1e5}).front();
+    EXPECT_LE(r.heat_balance, 1e-10);
+    EXPECT_LE(r.residual, 1e-12);
+    EXPECT_EQ(r.excluded_grains, 0u);
+    // glass beads in air: k_eff between k_g and k_s, near the measured 0.15-0.25 W/mK
+    EXPECT_GT(r.k_eff_flux, 0.1);
+    EXPECT_LT(r.k_eff_flux, 0.35);
+    // every grain conserves heat
+    std::vector<double> net(s->size(), 0.0);
+    for (size_t u = 0; u < prob.units().size(); ++u) {
+      net[prob.units()[u].i] += r.unit_heat_flow[u];
+      if (!prob.units()[u].is_wall()) net[prob.units()[u].j] -= r.unit_heat_flow[u];
+    }
+    double worst = 0;
+    for (double v : net) worst = std::max(worst, std::abs(v));
+    EXPECT_LE(worst / r.heat_in, 1e-10);
+  }
+}
+
+TEST(Network, MirrorSymmetry) {
+  auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
+  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  auto m = s;  // mirror z and swap the hot plate: the same physical problem
+  for (auto& p : m.position) p[2] = s.container.z_top - p[2];
+  m.container.hot_plate = "bottom";
+  m.container.cold_plate = "top";
+  auto x = s;  // mirror x: the same k_eff
+  for (auto& p : x.position) p[0] = -p[0];
+  const auto cfg = config();
+  auto a = gk::ThermalProblem(s, cfg, "a").solve({1e4}).front();
+  auto b = gk::ThermalProblem(m, cfg, "b").solve({1e4}).front();
+  auto c = gk::ThermalProblem(x, cfg, "c").solve({1e4}).front();
+  EXPECT_NEAR(b.heat_in / a.heat_in, 1.0, 1e-12);
+  EXPECT_NEAR(c.heat_in / a.heat_in, 1.0, 1e-12);
+  EXPECT_NEAR(b.k_eff_gradient / a.k_eff_gradient, 1.0, 1e-9);
+  for (size_t i = 0; i < s.size(); i += 97) EXPECT_NEAR(b.temperature[i], a.temperature[i], 1e-12);
+}
+
+TEST(Network, DisconnectedGrainIsExcludedAndReported) {
+  auto s = sc_column(5, 1e-3, 0.0, 1);
+  // widen the box and put a lone grain (and a lone pair) far from everything
+  s.container.x_max = 0.02;
+  const std::vector<gk::Vec3> extra = {{0.010, 1e-3, 5e-3}, {0.016, 1e-3, 5e-3}, {0.018, 1e-3, 5e-3}};
+  for (const auto& p : extra) {
+    s.position.push_back(p);
+    s.radius.push_back(1e-3);
+    s.id.push_back(static_cast<int64_t>(s.id.size() + 1));
+  }
+  const auto cfg = config();
+  auto r = gk::ThermalProblem(s, cfg, "lonely").solve({1e5}).front();
+  EXPECT_EQ(r.excluded_grains, 3u);
+  EXPECT_EQ(r.excluded_clusters, 2u);
+  EXPECT_FALSE(r.included[5]);
+  EXPECT_TRUE(std::isnan(r.temperature[5]));
+  auto column = gk::ThermalProblem(sc_column(5, 1e-3, 0.0, 1), cfg, "col").solve({1e5}).front();
+  EXPECT_NEAR(r.heat_in / column.heat_in, 1.0, 1e-12);
+  EXPECT_LE(r.heat_balance, 1e-10);
+}
+
+TEST(Network, GrainsLinkedToOnePlateTakeItsTemperature) {
+  auto s = sc_column(4, 1e-3, 0.0, 1);
+  s.container.x_max = 0.01;
+  s.position.push_back({0.008, 1e-3, 1e-3});  // sits on the cold plate, touches nobody else
+  s.radius.push_back(1e-3);
+  s.id.push_back(99);
+  auto r = gk::ThermalProblem(s, config(), "one-plate").solve({1e5}).front();
+  EXPECT_EQ(r.excluded_grains, 0u);
+  EXPECT_NEAR(r.temperature.back(), 0.0, 1e-14);
+}
+
+TEST(Network, SweepEqualsSeparateSolves) {
+  auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
+  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.dem = {"glass", 5e6, 0.24};
+  const auto cfg = gk::load_thermal_config("", {}, gk::default_database_dir());  // hertz-rescaled
+  const std::vector<double> ps = {10, 1e3, 1e5};
+  gk::ThermalProblem sweep(s, cfg, "sweep");
+  auto all = sweep.solve(ps);
+  ASSERT_EQ(all.size(), 3u);
+  for (size_t k = 0; k < ps.size(); ++k) {
+    auto one = gk::ThermalProblem(s, cfg, "one").solve({ps[k]}).front();
+    EXPECT_NEAR(all[k].k_eff_flux / one.k_eff_flux, 1.0, 1e-13);
+    EXPECT_NEAR(all[k].k_eff_gradient / one.k_eff_gradient, 1.0, 1e-12);
+  }
+  // lower pressure, lower gas conductivity, higher alpha, lower k_eff (Fig. 7a)
+  EXPECT_GT(all[0].model.mean_alpha, all[2].model.mean_alpha);
+  EXPECT_LT(all[0].k_eff_flux, all[1].k_eff_flux);
+  EXPECT_LT(all[1].k_eff_flux, all[2].k_eff_flux);
+  EXPECT_GT(all[0].model.mean_alpha, 300);   // ~1e4 at 1 Pa down to ~10 at 1e5 Pa
+  EXPECT_LT(all[2].model.mean_alpha, 10);
+}
+
+TEST(Network, CholmodAndAmgAgree) {
+  auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
+  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.dem = {"glass", 5e6, 0.24};
+  auto a = gk::ThermalProblem(s, config({"solver.name=cholmod"}), "c").solve({10, 1e5});
+  auto b = gk::ThermalProblem(s, config({"solver.name=amg"}), "a").solve({10, 1e5});
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a[k].solver, "cholmod");
+    EXPECT_EQ(b[k].solver, "amg");
+    EXPECT_GT(b[k].timings.iterations, 0);
+    EXPECT_NEAR(b[k].k_eff_flux / a[k].k_eff_flux, 1.0, 1e-8);
+    EXPECT_NEAR(b[k].k_eff_gradient / a[k].k_eff_gradient, 1.0, 1e-8);
+    EXPECT_LE(b[k].heat_balance, 1e-10);
+  }
+}
+
+TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {
+  auto s = sc_column(2, 1e-3, -4e-5, 1);  // overlaps 40 um between grains, 20 um at plates
+  const auto cfg = config({"model.name=liggghts-contact", "material.name=glass"});
+  auto r = gk::ThermalProblem(s, cfg, "ligg").solve({1e5}).front();
+  // by hand: k_s = 1.2; pair lens a^2 = r^2 - (D/2)^2, plate a^2 = r^2 - (r - 20 um)^2
+  const double r0 = 1e-3, d = 2e-3 - 4e-5;
+  const double gp = 2 * 1.2 * std::sqrt(M_PI * (r0 * r0 - d * d / 4));
+  const double gw = 2 * 1.2 * std::sqrt(M_PI * (r0 * r0 - (r0 - 2e-5) * (r0 - 2e-5)));
+  EXPECT_NEAR(r.heat_in / (1 / (1 / gp + 2 / gw)), 1.0, 1e-12);
+}
+
+TEST(Network, HertzRescaledNeedsTheDemModulus) {
+  auto s = sc_column(3, 1e-3, -1e-6);
+  EXPECT_THROW(gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),
+               gk::InputError);
+  s.dem = {"SiO2", 72e9, 0.17};  // DEM ran at the real modulus: factor 1, same as overlap
+  auto a = gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x").solve({1e5});
+  auto b = gk::ThermalProblem(s, config(), "y").solve({1e5});
+  EXPECT_NEAR(a[0].k_eff_flux / b[0].k_eff_flux, 1.0, 1e-14);
+  s.dem = {"SiO2", 72e9 / 1000, 0.17};  // 1000x softer DEM: contact radii shrink by 10
+  auto c = gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "z").solve({1e5});
+  EXPECT_NEAR(c[0].model.contact_radius_factor, 0.1, 1e-12);
+  EXPECT_LT(c[0].k_eff_flux, a[0].k_eff_flux);
+}
