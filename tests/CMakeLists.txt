@@ -11,3 +11,8 @@ gtest_discover_tests(thermal_formulas_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
 add_executable(thermal_network_test thermal_network_test.cpp)
 target_link_libraries(thermal_network_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
 gtest_discover_tests(thermal_network_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+add_executable(thermal_cli_test thermal_cli_test.cpp)
+target_link_libraries(thermal_cli_test PRIVATE gk_packer GTest::gtest_main)
+add_dependencies(thermal_cli_test thermal packer)
+gtest_discover_tests(thermal_cli_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
