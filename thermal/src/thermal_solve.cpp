@@ -21,7 +21,7 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   try {
     units_ = find_contact_units(snapshot_, config_.gap_cutoff);
   } catch (const InputError& e) {
-    throw InputError(packing_file_, e.field(), e.what());
+    throw e.in_file(packing_file_);
   }
   model_ = make_conductance_model(config_, snapshot_, packing_file_);
   geometry_s_ = seconds_since(t0);

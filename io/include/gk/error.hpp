@@ -10,9 +10,11 @@ class InputError : public std::runtime_error {
   InputError(const std::string& file, const std::string& field, const std::string& problem,
              const std::string& fix = "")
       : std::runtime_error(compose(file, field, problem, fix)),
-        file_(file), field_(field) {}
+        file_(file), field_(field), problem_(problem), fix_(fix) {}
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  // The same error attributed to `file` (for errors found by code that never saw the path).
+  InputError in_file(const std::string& file) const { return {file, field_, problem_, fix_}; }
 
  private:
   static std::string compose(const std::string& file, const std::string& field,
@@ -23,7 +25,7 @@ class InputError : public std::runtime_error {
     if (!fix.empty()) m += " (fix: " + fix + ")";
     return m;
   }
-  std::string file_, field_;
+  std::string file_, field_, problem_, fix_;
 };
 
 }  // namespace gk
