@@ -1,0 +1,60 @@
+#pragma once
+// Joins a thermal result with the structure: grain conductivity tensor column and correlations
+// (paper eq. 4-1, 4-2; model-notes, Grain-scale analysis).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gk/packing.hpp"
+#include "gk/structure.hpp"
+
+namespace gk {
+
+inline constexpr const char* kThermalResultFormat = "granular-keff/thermal-result";
+
+struct ThermalSolve {
+  std::string group;  // e.g. "/solves/000"
+  double gas_pressure = 0, k_eff_flux = 0, k_eff_gradient = 0, gradient = 0, k_s = 0,
+         alpha_mean = 0;
+  std::vector<double> temperature, H_flow;
+  std::vector<Vec3> heat_moment;   // sum_c x_c H_c, W m
+  std::vector<uint8_t> included;   // 0: no path to a plate
+};
+
+struct ThermalResult {
+  std::string path;
+  std::vector<int64_t> id;
+  std::vector<Vec3> position;
+  std::vector<double> radius;
+  std::vector<ThermalSolve> solves;
+};
+
+ThermalResult read_thermal_result(const std::string& path);
+// InputError unless the result's grains are those of the structure file (same order).
+void check_same_grains(const ThermalResult& t, const std::vector<int64_t>& id,
+                       const std::string& structure_path);
+
+struct GrainTensor {
+  std::vector<double> k_zx, k_zy, k_zz, theta_z;  // W/mK, rad; NaN where excluded or no volume
+};
+
+// z column of k*_i = -heat_moment_i / (V_i * gradient) (eq. 4-2, sign of model-notes).
+Vec3 grain_conductivity_z(const Vec3& heat_moment, double volume, double gradient);
+// theta_z = arccos(k_zz / |(k_zx, k_zy, k_zz)|).
+double tensor_tilt(const Vec3& k_column);
+GrainTensor grain_tensor(const ThermalSolve& s, const std::vector<double>& volume);
+
+struct GrainCorrelation {
+  size_t grains = 0;  // interior grains with a thermal solution
+  double pearson_s6_kzz = 0, pearson_s6_theta = 0, pearson_phi_kzz = 0;
+  double kzz_volume_mean = 0;           // over every included grain with a bounded cell
+  double kzz_volume_mean_interior = 0;  // over interior grains
+  double mean_theta_z = 0;              // interior
+};
+GrainCorrelation correlate(const GrainStructure& g, const ThermalSolve& s, const GrainTensor& t);
+
+// Thermal per-grain fields by name: temperature, H_flow, k_zx, k_zy, k_zz, theta_z, included.
+std::vector<double> thermal_field(const ThermalSolve& s, const GrainTensor& t, const std::string& name);
+std::vector<std::string> thermal_field_names();
+
+}  // namespace gk

@@ -1,0 +1,123 @@
+#include "gk/structure.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "gk/bond_order.hpp"
+#include "gk/error.hpp"
+#include "gk/neighbours.hpp"
+#include "gk/statistics.hpp"
+#include "gk/voronoi.hpp"
+
+namespace gk {
+namespace {
+
+std::string grain_label(const Snapshot& s, size_t i) {
+  return "grain id " + std::to_string(s.id.empty() ? int64_t(i) : s.id[i]) + " (row " +
+         std::to_string(i) + ")";
+}
+
+void check_input(const Snapshot& s, const std::string& source) {
+  constexpr size_t kMin = NeighbourTable::kNearest + 1;
+  if (s.size() < kMin)
+    throw InputError(source, "radius",
+                     "has " + std::to_string(s.size()) + " grains; S6 needs at least " +
+                         std::to_string(kMin) + " (a grain and its 12 neighbours)",
+                     "analyse a larger packing");
+  if (s.position.size() != s.size())
+    throw InputError(source, "position", "row count differs from radius");
+  for (size_t i = 0; i < s.size(); ++i) {
+    const auto& p = s.position[i];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw InputError(source, "position", "non-finite centre at " + grain_label(s, i));
+    if (!std::isfinite(s.radius[i]) || !(s.radius[i] > 0))
+      throw InputError(source, "radius", "non-positive or non-finite radius at " + grain_label(s, i));
+  }
+}
+
+void check_distinct_centres(const Snapshot& s, const NeighbourTable& t, const std::string& source) {
+  for (size_t i = 0; i < s.size(); ++i)
+    if (t.nearest_dist[i * NeighbourTable::kNearest] <= 1e-9 * s.radius[i]) {
+      const size_t j = t.nearest[i * NeighbourTable::kNearest];
+      throw InputError(source, "position",
+                       "coincident centres: " + grain_label(s, i) + " and " + grain_label(s, j),
+                       "remove duplicated grains");
+    }
+}
+
+}  // namespace
+
+double wall_distance(const Container& c, const Vec3& p) {
+  return std::min({p[2] - c.z_bottom, c.z_top - p[2], c.lateral_clearance(p)});
+}
+
+double voronoi_packing_fraction(double radius, double cell_volume) {
+  return 4.0 / 3.0 * M_PI * radius * radius * radius / cell_volume;
+}
+
+StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
+                                  const std::string& source) {
+  check_input(s, source);
+  const size_t n = s.size();
+  const NeighbourTable table = build_neighbours(s.position, s.radius, o.gap_epsilon);
+  check_distinct_centres(s, table, source);
+
+  StructureResult res;
+  res.options = o;
+  GrainStructure& g = res.grains;
+  {
+    PowerCells cells = radical_cells(s, o.image_depth_diameters);
+    g.volume = std::move(cells.volume);
+    g.faces = std::move(cells.faces);
+    g.cell_flags = std::move(cells.flags);
+  }
+  BondOrder bo = bond_order(s.position, table, o.s6_threshold);
+  g.s6 = std::move(bo.s6);
+  g.q6 = std::move(bo.q6);
+
+  g.phi_v.resize(n);
+  g.near_wall.resize(n);
+  g.interior.resize(n);
+  g.contacts.assign(n, 0);
+  g.gap_neighbours.assign(n, 0);
+  ExclusionCounts& ec = res.globals.counts;
+  for (size_t i = 0; i < n; ++i) {
+    g.phi_v[i] = voronoi_packing_fraction(s.radius[i], g.volume[i]);
+    g.near_wall[i] = wall_distance(s.container, s.position[i]) <
+                     o.wall_exclusion_diameters * 2 * s.radius[i];
+    g.interior[i] = !g.near_wall[i] && g.cell_flags[i] == 0;
+    for (uint64_t a = table.linked_offset[i]; a < table.linked_offset[i + 1]; ++a) {
+      const uint32_t j = table.linked[a];
+      const Vec3 &p = s.position[i], &q = s.position[j];
+      const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                 (p[2] - q[2]) * (p[2] - q[2]));
+      if (pair_overlap(s.radius[i], s.radius[j], d) > 0)
+        ++g.contacts[i];
+      else
+        ++g.gap_neighbours[i];
+    }
+    const uint8_t f = g.cell_flags[i];
+    ec.unbounded += (f & kCellUnbounded) != 0;
+    ec.cut_by_wall += (f & kCellCutByWall) != 0;
+    ec.outside += (f & kCellOutside) != 0;
+    ec.hidden += (f & kCellHidden) != 0;
+    ec.near_wall += g.near_wall[i];
+    ec.interior += g.interior[i];
+  }
+  ec.excluded = n - ec.interior;
+
+  StructureGlobals& gl = res.globals;
+  gl.grains = n;
+  gl.container_packing_fraction = container_packing_fraction(s);
+  gl.mean_phi_v = masked_mean(g.phi_v, g.interior).mean;
+  gl.mean_s6 = masked_mean(as_doubles(g.s6), g.interior).mean;
+  gl.mean_q6 = masked_mean(g.q6, g.interior).mean;
+  std::vector<double> ordered(n);
+  for (size_t i = 0; i < n; ++i) ordered[i] = g.s6[i] >= o.ordered_s6;
+  gl.ordered_fraction = masked_mean(ordered, g.interior).mean;
+  gl.mean_coordination = masked_mean(as_doubles(g.contacts), g.interior).mean;
+  gl.mean_gap_neighbours = masked_mean(as_doubles(g.gap_neighbours), g.interior).mean;
+  return res;
+}
+
+}  // namespace gk

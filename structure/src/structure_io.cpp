@@ -1,0 +1,251 @@
+#include "gk/structure_io.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gk/atomic_file.hpp"
+#include "gk/error.hpp"
+#include "gk/h5.hpp"
+#include "gk/statistics.hpp"
+#include "gk/xdmf.hpp"
+
+namespace gk {
+namespace {
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out(v.size() * 3);
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = v[i][k];
+  return out;
+}
+
+std::vector<uint8_t> as_bytes(const std::vector<int32_t>& v) {
+  return std::vector<uint8_t>(v.begin(), v.end());
+}
+
+// Attribute names of the globals, in output order, with their values.
+std::vector<std::pair<const char*, double>> global_values(const StructureGlobals& g) {
+  return {{"container_packing_fraction", g.container_packing_fraction},
+          {"mean_phi_V", g.mean_phi_v},
+          {"mean_S6", g.mean_s6},
+          {"mean_q6", g.mean_q6},
+          {"ordered_fraction", g.ordered_fraction},
+          {"mean_coordination", g.mean_coordination},
+          {"mean_gap_neighbours", g.mean_gap_neighbours}};
+}
+std::vector<std::pair<const char*, size_t*>> count_fields(ExclusionCounts& c) {
+  return {{"grains_unbounded", &c.unbounded}, {"grains_cut_by_wall", &c.cut_by_wall},
+          {"grains_cell_outside", &c.outside}, {"grains_hidden", &c.hidden},
+          {"grains_near_wall", &c.near_wall},  {"grains_excluded", &c.excluded},
+          {"grains_interior", &c.interior}};
+}
+std::vector<std::pair<const char*, double*>> option_fields(StructureOptions& o) {
+  return {{"s6_threshold", &o.s6_threshold},
+          {"gap_epsilon", &o.gap_epsilon},
+          {"wall_exclusion_diameters", &o.wall_exclusion_diameters},
+          {"image_depth_diameters", &o.image_depth_diameters}};
+}
+
+std::string require_string(hid_t loc, const std::string& file, const std::string& name) {
+  auto v = h5::get_string(loc, name);
+  if (!v) throw InputError(file, name, "missing attribute", "write the file with `structure analyse`");
+  return *v;
+}
+
+}  // namespace
+
+void write_structure(const std::string& path, const Snapshot& s, const StructureResult& r,
+                     const Provenance& prov, const std::string& source_packing,
+                     const std::string& snapshot_index) {
+  const GrainStructure& g = r.grains;
+  AtomicOutput out(path);
+  {
+    h5::Handle file = h5::create_file(out.temp_path());
+    const hid_t f = file.id();
+    h5::set_attr(f, "format", kStructureFormat);
+    h5::set_attr(f, "format_version", int64_t{1});
+    h5::set_attr(f, "source_packing", std::filesystem::absolute(source_packing).string());
+    h5::set_attr(f, "snapshot", snapshot_index);
+    h5::set_attr(f, "label", s.label);
+    h5::set_attr(f, "sim_time", s.sim_time);
+    {
+      h5::Handle p = h5::create_group(f, "provenance");
+      for (const auto& [k, v] : {std::pair{"generator", prov.generator},
+                                 {"config_text", prov.config_text},
+                                 {"tool_versions", prov.tool_versions},
+                                 {"git_revision", prov.git_revision},
+                                 {"created", prov.created}})
+        h5::set_attr(p.id(), k, v);
+    }
+    {
+      h5::Handle o = h5::create_group(f, "options");
+      StructureOptions opt = r.options;
+      for (const auto& [k, v] : option_fields(opt)) h5::set_attr(o.id(), k, *v);
+      h5::set_attr(o.id(), "ordered_s6", int64_t{opt.ordered_s6});
+    }
+    {
+      h5::Handle gl = h5::create_group(f, "globals");
+      for (const auto& [k, v] : global_values(r.globals)) h5::set_attr(gl.id(), k, v);
+      ExclusionCounts c = r.globals.counts;
+      for (const auto& [k, v] : count_fields(c)) h5::set_attr(gl.id(), k, int64_t(*v));
+      h5::set_attr(gl.id(), "grains", int64_t(r.globals.grains));
+    }
+    h5::Handle gr = h5::create_group(f, "grains");
+    const hid_t gi = gr.id();
+    h5::write(gi, "id", s.id);
+    h5::write(gi, "position", flatten(s.position), 3);
+    h5::write_unit(gi, "position", "m");
+    h5::write(gi, "radius", s.radius);
+    h5::write_unit(gi, "radius", "m");
+    h5::write(gi, "volume", g.volume);
+    h5::write_unit(gi, "volume", "m^3");
+    h5::write(gi, "phi_V", g.phi_v);
+    h5::write(gi, "faces", g.faces);
+    h5::write(gi, "cell_flags", g.cell_flags);
+    h5::write(gi, "near_wall", g.near_wall);
+    h5::write(gi, "interior", g.interior);
+    h5::write(gi, "S6", g.s6);
+    h5::write(gi, "q6", g.q6);
+    h5::write(gi, "contacts", g.contacts);
+    h5::write(gi, "gap_neighbours", g.gap_neighbours);
+  }
+  XdmfGrid grid{s.label.empty() ? "structure" : s.label, s.size(), "/grains/position", s.sim_time, {}};
+  for (const char* name : {"radius", "volume", "phi_V", "q6"}) grid.fields.push_back({name, std::string("/grains/") + name});
+  for (const char* name : {"faces", "S6", "contacts", "gap_neighbours"})
+    grid.fields.push_back({name, std::string("/grains/") + name, 1, "Int", 4});
+  for (const char* name : {"cell_flags", "near_wall", "interior"})
+    grid.fields.push_back({name, std::string("/grains/") + name, 1, "UChar", 1});
+  write_xdmf(xdmf_path_for(path), file_name_of(path), {grid});
+  out.commit();
+}
+
+StructureFile read_structure(const std::string& path) {
+  h5::Handle file = h5::open_read(path);
+  const hid_t f = file.id();
+  if (h5::get_string(f, "format").value_or("") != kStructureFormat)
+    throw InputError(path, "format", "not a structure file (format attribute is not '" +
+                                         std::string(kStructureFormat) + "')",
+                     "give the output of `structure analyse`");
+  StructureFile sf;
+  sf.path = path;
+  sf.source_packing = require_string(f, path, "source_packing");
+  sf.snapshot = require_string(f, path, "snapshot");
+  sf.label = h5::get_string(f, "label").value_or("");
+  sf.sim_time = h5::get_double(f, "sim_time").value_or(0);
+  {
+    h5::Handle o = h5::open_group(f, "options");
+    for (const auto& [k, v] : option_fields(sf.result.options)) *v = h5::get_double(o.id(), k).value_or(*v);
+    sf.result.options.ordered_s6 = int(h5::get_int(o.id(), "ordered_s6").value_or(10));
+  }
+  {
+    h5::Handle gl = h5::open_group(f, "globals");
+    StructureGlobals& g = sf.result.globals;
+    g.grains = size_t(h5::get_int(gl.id(), "grains").value_or(0));
+    g.container_packing_fraction = h5::get_double(gl.id(), "container_packing_fraction").value_or(NAN);
+    g.mean_phi_v = h5::get_double(gl.id(), "mean_phi_V").value_or(NAN);
+    g.mean_s6 = h5::get_double(gl.id(), "mean_S6").value_or(NAN);
+    g.mean_q6 = h5::get_double(gl.id(), "mean_q6").value_or(NAN);
+    g.ordered_fraction = h5::get_double(gl.id(), "ordered_fraction").value_or(NAN);
+    g.mean_coordination = h5::get_double(gl.id(), "mean_coordination").value_or(NAN);
+    g.mean_gap_neighbours = h5::get_double(gl.id(), "mean_gap_neighbours").value_or(NAN);
+    for (const auto& [k, v] : count_fields(g.counts)) *v = size_t(h5::get_int(gl.id(), k).value_or(0));
+  }
+  h5::Handle gr = h5::open_group(f, "grains");
+  const hid_t gi = gr.id();
+  sf.id = h5::read_int64(gi, "id");
+  const auto pos = h5::read_doubles(gi, "position");
+  sf.radius = h5::read_doubles(gi, "radius");
+  const size_t n = sf.radius.size();
+  if (pos.size() != 3 * n || sf.id.size() != n)
+    throw InputError(path, "/grains/position", "row counts of id, position and radius differ");
+  sf.position.resize(n);
+  for (size_t i = 0; i < n; ++i) sf.position[i] = {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
+  GrainStructure& g = sf.result.grains;
+  g.volume = h5::read_doubles(gi, "volume");
+  g.phi_v = h5::read_doubles(gi, "phi_V");
+  g.faces = h5::read_int32(gi, "faces");
+  g.cell_flags = as_bytes(h5::read_int32(gi, "cell_flags"));
+  g.near_wall = as_bytes(h5::read_int32(gi, "near_wall"));
+  g.interior = as_bytes(h5::read_int32(gi, "interior"));
+  g.s6 = h5::read_int32(gi, "S6");
+  g.q6 = h5::read_doubles(gi, "q6");
+  g.contacts = h5::read_int32(gi, "contacts");
+  g.gap_neighbours = h5::read_int32(gi, "gap_neighbours");
+  for (size_t len : {g.volume.size(), g.phi_v.size(), g.faces.size(), g.cell_flags.size(),
+                     g.near_wall.size(), g.interior.size(), g.s6.size(), g.q6.size(),
+                     g.contacts.size(), g.gap_neighbours.size()})
+    if (len != n) throw InputError(path, "/grains", "a per-grain field has the wrong length");
+  return sf;
+}
+
+Snapshot structure_snapshot(const StructureFile& f, const std::string& packing) {
+  const std::string src = packing.empty() ? f.source_packing : packing;
+  if (!std::filesystem::exists(src))
+    throw InputError(f.path, "source_packing", "packing file '" + src + "' not found",
+                     "pass --packing PACKING.h5");
+  Snapshot s = read_snapshot(src, f.snapshot);
+  if (s.id != f.id)
+    throw InputError(src, "snapshots/" + f.snapshot + "/id",
+                     "grains differ from those in " + f.path, "give the packing that was analysed");
+  return s;
+}
+
+std::vector<std::string> structure_field_names() {
+  return {"phi_V", "volume", "S6", "q6", "faces", "contacts", "gap_neighbours",
+          "interior", "near_wall", "cell_flags", "radius"};
+}
+
+std::vector<double> structure_field(const StructureFile& f, const std::string& name) {
+  const GrainStructure& g = f.result.grains;
+  if (name == "phi_V") return g.phi_v;
+  if (name == "volume") return g.volume;
+  if (name == "S6") return as_doubles(g.s6);
+  if (name == "q6") return g.q6;
+  if (name == "faces") return as_doubles(g.faces);
+  if (name == "contacts") return as_doubles(g.contacts);
+  if (name == "gap_neighbours") return as_doubles(g.gap_neighbours);
+  if (name == "interior") return as_doubles(g.interior);
+  if (name == "near_wall") return as_doubles(g.near_wall);
+  if (name == "cell_flags") return as_doubles(g.cell_flags);
+  if (name == "radius") return f.radius;
+  return {};
+}
+
+std::string structure_summary_text(const StructureResult& r) {
+  const auto& g = r.globals;
+  const auto& c = g.counts;
+  return fmt::format(
+      "grains                      {}\n"
+      "container packing fraction  {:.5f}\n"
+      "mean phi_V (interior)       {:.5f}\n"
+      "mean S6 (interior)          {:.3f}   (threshold d6 > {})\n"
+      "mean q6 (interior)          {:.5f}\n"
+      "ordered fraction S6 >= {}   {:.4f}\n"
+      "mean coordination           {:.3f}   (+ {:.3f} gap neighbours, eps = {})\n"
+      "interior grains             {}\n"
+      "excluded grains             {}: unbounded cell {}, cut by wall {}, cell outside {}, "
+      "hidden {}, within {} diameter(s) of a wall {}\n",
+      g.grains, g.container_packing_fraction, g.mean_phi_v, g.mean_s6, r.options.s6_threshold,
+      g.mean_q6, r.options.ordered_s6, g.ordered_fraction, g.mean_coordination,
+      g.mean_gap_neighbours, r.options.gap_epsilon, c.interior, c.excluded, c.unbounded,
+      c.cut_by_wall, c.outside, c.hidden, r.options.wall_exclusion_diameters, c.near_wall);
+}
+
+std::string structure_summary_json(const StructureResult& r, const std::string& out_path) {
+  nlohmann::json j;
+  j["stage"] = "structure";
+  j["output"] = out_path;
+  j["grains"] = r.globals.grains;
+  // NaN has no JSON spelling: null.
+  for (const auto& [k, v] : global_values(r.globals)) j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  ExclusionCounts c = r.globals.counts;
+  for (const auto& [k, v] : count_fields(c)) j[k] = *v;
+  StructureOptions o = r.options;
+  for (const auto& [k, v] : option_fields(o)) j[k] = *v;
+  return j.dump();
+}
+
+}  // namespace gk

@@ -1,0 +1,74 @@
+// Wall images bound the radical cells of near-wall grains by the container itself.
+#include <algorithm>
+#include <cmath>
+
+#include "gk/voronoi.hpp"
+
+namespace gk {
+namespace {
+
+void add_site(PowerSites& s, const Vec3& c, double w) {
+  s.centre.push_back(c);
+  s.weight.push_back(w);
+}
+
+// Mirror of p across the plane x_axis = plane (the radical plane of p and its image).
+Vec3 mirror(const Vec3& p, int axis, double plane) {
+  Vec3 m = p;
+  m[axis] = 2 * plane - p[axis];
+  return m;
+}
+
+// Point at radial distance 2R - rho on the same azimuth: the radial reflection in the mantle.
+Vec3 radial_reflection(const Vec3& p, const Container& c) {
+  const double dx = p[0] - c.center_x, dy = p[1] - c.center_y;
+  const double rho = std::hypot(dx, dy);
+  const double scale = (2 * c.radius - rho) / rho;
+  return {c.center_x + dx * scale, c.center_y + dy * scale, p[2]};
+}
+
+}  // namespace
+
+PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
+  PowerSites out;
+  out.n_real = s.size();
+  out.centre = s.position;
+  out.weight.reserve(s.size());
+  for (double r : s.radius) out.weight.push_back(r * r);
+  const Container& c = s.container;
+  // An image closer than this to its grain would nearly coincide with it: such a grain
+  // straddles the wall and is flagged through its cell vertices instead.
+  auto wants_image = [&](double distance, double r) {
+    return distance < image_depth && distance > 1e-9 * r;
+  };
+  for (size_t i = 0; i < s.size(); ++i) {
+    const Vec3& p = s.position[i];
+    const double w = out.weight[i], r = s.radius[i];
+    if (wants_image(p[2] - c.z_bottom, r)) add_site(out, mirror(p, 2, c.z_bottom), w);
+    if (wants_image(c.z_top - p[2], r)) add_site(out, mirror(p, 2, c.z_top), w);
+    if (c.kind == Container::Kind::Box) {
+      if (wants_image(p[0] - c.x_min, r)) add_site(out, mirror(p, 0, c.x_min), w);
+      if (wants_image(c.x_max - p[0], r)) add_site(out, mirror(p, 0, c.x_max), w);
+      if (wants_image(p[1] - c.y_min, r)) add_site(out, mirror(p, 1, c.y_min), w);
+      if (wants_image(c.y_max - p[1], r)) add_site(out, mirror(p, 1, c.y_max), w);
+    } else if (wants_image(c.lateral_clearance(p), r)) {
+      add_site(out, radial_reflection(p, c), w);
+    }
+  }
+  return out;
+}
+
+bool inside_container(const Container& c, const Vec3& x, double tolerance) {
+  if (x[2] < c.z_bottom - tolerance || x[2] > c.z_top + tolerance) return false;
+  return c.lateral_clearance(x) >= -tolerance;
+}
+
+PowerCells radical_cells(const Snapshot& s, double image_depth_diameters) {
+  const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
+  const PowerSites sites = sites_with_wall_images(s, image_depth_diameters * 2 * r_max);
+  // Vertices on a wall come out within round-off of it.
+  const double tolerance = 1e-9 * std::max(s.container.height(), 2 * r_max);
+  return power_cells(sites, [&](const Vec3& x) { return inside_container(s.container, x, tolerance); });
+}
+
+}  // namespace gk

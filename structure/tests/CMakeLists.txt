@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(structure_test structure_test.cpp thermal_structure_test.cpp cli_test.cpp)
+target_link_libraries(structure_test PRIVATE gk_structure gk_packer Boost::headers
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(structure_test PRIVATE GK_STRUCTURE_BIN="$<TARGET_FILE:structure>")
+gtest_discover_tests(structure_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_dependencies(structure_test structure)
