@@ -39,15 +39,19 @@ NeighbourTable build_neighbours(const std::vector<Vec3>& position, const std::ve
   const double r_max = *std::max_element(radius.begin(), radius.end());
 
   std::vector<std::vector<uint32_t>> linked(n);
+  // A few more than 12 + self, so that the thermal links of a dense mono-disperse packing
+  // (up to ~14) nearly always come from this one query without a radius search.
+  constexpr int kQuery = k + 6;
+  const size_t query = std::min<size_t>(kQuery, n);
   parallel_for(n, [&](size_t begin, size_t end) {
-    uint32_t idx[k + 1];
-    double d2[k + 1];
+    uint32_t idx[kQuery];
+    double d2[kQuery];
     std::vector<std::pair<uint32_t, double>> found;
     for (size_t i = begin; i < end; ++i) {
-      tree.knnSearch(position[i].data(), k + 1, idx, d2);
+      const size_t got = tree.knnSearch(position[i].data(), query, idx, d2);
       // The query point itself comes first unless another centre coincides with it.
       int out = 0;
-      for (int a = 0; a <= k && out < k; ++a) {
+      for (size_t a = 0; a < got && out < k; ++a) {
         if (idx[a] == i) continue;
         t.nearest[i * k + out] = idx[a];
         t.nearest_dist[i * k + out] = std::sqrt(d2[a]);
@@ -55,12 +59,10 @@ NeighbourTable build_neighbours(const std::vector<Vec3>& position, const std::ve
       }
       const double reach = link_reach(radius[i], r_max, gap_epsilon);
       auto& li = linked[i];
-      if (t.nearest_dist[i * k + k - 1] > reach) {  // all candidates are among the 12
-        for (int a = 0; a < k; ++a) {
-          const uint32_t j = t.nearest[i * k + a];
-          if (thermally_linked(radius[i], radius[j], t.nearest_dist[i * k + a], gap_epsilon))
-            li.push_back(j);
-        }
+      if (got == n || std::sqrt(d2[got - 1]) > reach) {  // every candidate is in hand
+        for (size_t a = 0; a < got; ++a)
+          if (idx[a] != i && thermally_linked(radius[i], radius[idx[a]], std::sqrt(d2[a]), gap_epsilon))
+            li.push_back(idx[a]);
       } else {
         tree.radiusSearch(position[i].data(), reach * reach, found, nanoflann::SearchParams(0, 0, true));
         for (const auto& [j, dd] : found)
