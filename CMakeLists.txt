@@ -22,6 +22,10 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GkDependencies)
 include(GkRevision)
 
+if(GK_BUILD_TESTS)
+  enable_testing()  # before the stages, which register their own tests
+endif()
+
 add_subdirectory(io)
 add_subdirectory(packer)
 add_subdirectory(thermal)
@@ -30,7 +34,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/structure/CMakeLists.txt)
 endif()
 
 if(GK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(GK_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
