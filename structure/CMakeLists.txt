@@ -19,6 +19,5 @@ target_include_directories(structure PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(structure PRIVATE gk_structure nlohmann_json::nlohmann_json fmt::fmt)
 
 if(GK_BUILD_TESTS)
-  enable_testing()  # the root enables testing only after adding this directory
   add_subdirectory(tests)
 endif()

@@ -37,13 +37,12 @@ RunResult run(const std::string& cmd) {
   return {WEXITSTATUS(status), out};
 }
 
+// One directory per test: ctest runs tests in parallel and each checks its own leftovers.
 std::string dir() {
-  static std::string d = [] {
-    auto p = fs::path(::testing::TempDir()) / "gk_cli";
-    fs::create_directories(p);
-    return p.string();
-  }();
-  return d;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto p = fs::path(::testing::TempDir()) / (std::string("gk_cli_") + info->name());
+  fs::create_directories(p);
+  return p.string();
 }
 
 std::string good_packing(const std::string& name, const std::function<void(gk::Snapshot&)>& edit = {}) {
