@@ -1,7 +1,10 @@
-// packer: brings packings into the project's HDF5 format (import, lattice) and describes them.
+// packer: makes packings (DEM run through LIGGGHTS, lattices), imports them into the project's
+// HDF5 format and describes them.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <mpi.h>
 
+#include <filesystem>
 #include <sstream>
 
 #include "gk/cli_main.hpp"
@@ -9,6 +12,9 @@
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
 #include "gk/provenance.hpp"
+#include "gk/run_config.hpp"
+#include "gk/run_output.hpp"
+#include "gk/run_protocol.hpp"
 
 namespace {
 
@@ -38,6 +44,29 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
     fmt::print("  {:>3}  {:<24} {:>8} {:>10.4f} {:>10.4f} {:>8.4f}  {}\n", i, s.label, s.size(),
                rm * 1e3, s.container.height() * 1e3, gk::container_packing_fraction(s), c);
   }
+}
+
+// `packer run`: every rank reads and checks the config (so a bad one fails before LIGGGHTS
+// starts), all ranks drive LIGGGHTS, rank 0 writes.
+int run_dem(const std::string& config_path, const std::string& out) {
+  const gk::RunOutputPaths paths = gk::run_output_paths(out);
+  const gk::RunConfig cfg = gk::load_run_config(config_path);
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (rank == 0) std::filesystem::create_directories(paths.work_dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  gk::RunResult result = gk::run_protocol(cfg, paths.work_dir, MPI_COMM_WORLD);
+  if (rank == 0) {
+    gk::write_run_outputs(paths, cfg, result, ranks);
+    fmt::print("{}", gk::run_summary(result));
+    fmt::print("wrote {} ({} snapshots, {} rank(s)), {}, {}\n", paths.packing, result.packing.snapshots.size(), ranks,
+               paths.script, paths.sidecar);
+  }
+  MPI_Finalize();
+  return 0;
 }
 
 }  // namespace
@@ -94,7 +123,15 @@ int main(int argc, char** argv) {
     std::string info_file;
     info->add_option("file", info_file)->required();
 
+    // --- run
+    auto* run = app.add_subcommand("run", "DEM packing through LIGGGHTS: insert, settle, compress, vibrate");
+    std::string run_config, run_out;
+    run->add_option("config", run_config, "protocol config (TOML), e.g. configs/packer/small.toml")->required();
+    run->add_option("--out", run_out, "output packing (.h5); X.in, X.run.json and X.liggghts/ are written beside it")
+        ->required();
+
     CLI11_PARSE(app, argc, argv);
+    if (*run) return run_dem(run_config, run_out);
     const std::string cmd = command_line(argc, argv);
     const gk::DemInfo dem{material, youngs, poisson};
 

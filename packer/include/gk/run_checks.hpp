@@ -1,0 +1,17 @@
+#pragma once
+// Geometric checks of a DEM snapshot, done outside LIGGGHTS from positions and radii alone.
+#include "gk/packing.hpp"
+
+namespace gk {
+
+struct OverlapStats {
+  double max_pair = 0;    // largest grain-grain overlap / diameter of the smaller grain
+  double mean_pair = 0;   // over contacting pairs
+  double max_plate = 0;   // largest grain-plate overlap / diameter
+  size_t contacts = 0;
+};
+
+// Cell-list search, O(N).
+OverlapStats overlap_stats(const Snapshot& s);
+
+}  // namespace gk

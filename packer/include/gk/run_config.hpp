@@ -1,0 +1,80 @@
+#pragma once
+// Configuration of `packer run`: the DEM protocol (insert, settle, compress, vibrate) read from
+// TOML and checked completely before LIGGGHTS starts.
+#include <string>
+#include <vector>
+
+#include "gk/packing.hpp"
+
+namespace gk {
+
+// Mechanical constants of one solid from configs/materials.toml.
+struct MaterialProps {
+  std::string name;
+  double youngs_modulus = 0, poisson_ratio = 0, density = 0, restitution = 0, friction = 0;
+};
+
+enum class Stage { Insert = 0, Settle = 1, Compress = 2, Vibrate = 3 };
+const char* stage_name(Stage s);
+
+struct RunConfig {
+  std::string file;         // config path (for messages)
+  std::string text;         // config text (recorded in provenance)
+  int64_t seed = 1;
+  Stage stop_after = Stage::Vibrate;
+  MaterialProps material;
+
+  // container (axis z, bottom plate at z = 0)
+  Container::Kind kind = Container::Kind::Cylinder;
+  double diameter = 0;            // cylinder
+  double size_x = 0, size_y = 0;  // box
+  double height = 0;              // nominal container height
+
+  // grains: number fractions of each radius (mono-disperse: one radius)
+  int count = 0;
+  std::vector<double> radii, number_fractions;
+
+  // DEM
+  double soft_modulus = 5e6;      // fill, settle, vibration
+  double stiff_modulus = 20e9;    // final compression of every written snapshot
+  double timestep_safety = 0.2;   // fraction of the Rayleigh time
+  double insertion_fraction = 0.15;
+  double insertion_velocity = 0.5;  // m/s downwards
+  int ranks_x = 0;                // processors grid hint; 0 = "* * 1"
+
+  // settle
+  double settle_ke_ratio = 1e-6;  // KE / (N m g d) at rest
+  double settle_max_time = 3.0;
+
+  // compress
+  double target_pressure = 1e6;
+  std::vector<double> sweep;      // extra target loads, a snapshot each (from the settled state)
+  double pressure_tolerance = 0.01;
+  double compress_ke_ratio = 1e-4;
+  double plate_vel_max = 0.05;
+  double servo_kp = 5;
+  double compress_max_time = 0.5;
+
+  // vibrate
+  double frequency = 50;          // Hz
+  double amplitude = 0;           // m (from gamma if not given)
+  std::vector<double> durations;  // vibration durations of the snapshots, s
+
+  // derived
+  double r_min() const;
+  double r_max() const;
+  double mean_grain_volume() const;
+  double cross_section() const;
+  double period() const { return 1.0 / frequency; }
+};
+
+// Reads and validates; throws gk::InputError naming file, field and fix.
+RunConfig load_run_config(const std::string& path);
+RunConfig parse_run_config(const std::string& text, const std::string& path);
+
+// Rayleigh time of the smallest grain for modulus E (LIGGGHTS' formula).
+double rayleigh_time(const RunConfig& c, double youngs_modulus);
+// Hertz estimate of the largest overlap (fraction of d) at pressure P: F_max ~ 4 P d^2.
+double estimated_max_overlap(const RunConfig& c, double pressure, double youngs_modulus);
+
+}  // namespace gk

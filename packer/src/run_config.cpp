@@ -1,0 +1,346 @@
+#include "gk/run_config.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "gk/error.hpp"
+
+namespace gk {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDensestFraction = 0.7405;  // FCC: no packing of spheres holds more
+
+// Tables and keys the config may contain; anything else is a typo and is refused.
+const std::map<std::string, std::set<std::string>> kSchema = {
+    {"run", {"seed", "materials", "material", "stop_after", "processors_x"}},
+    {"container", {"kind", "diameter", "size_x", "size_y", "height"}},
+    {"grains", {"count", "radius", "radii", "number_fractions"}},
+    {"dem", {"soft_youngs_modulus", "stiff_youngs_modulus", "timestep_safety",
+             "insertion_volume_fraction", "insertion_velocity"}},
+    {"settle", {"ke_ratio", "max_time"}},
+    {"compress", {"target_pressure", "sweep", "tolerance", "ke_ratio", "vel_max", "kp", "max_time"}},
+    {"vibrate", {"frequency", "amplitude", "gamma", "durations"}},
+};
+
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string file) : t_(t), file_(std::move(file)) {}
+
+  void check_keys() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      auto it = kSchema.find(key);
+      if (it == kSchema.end())
+        throw InputError(file_, key, "unknown table", "use one of [run] [container] [grains] [dem] [settle] [compress] [vibrate]");
+      if (!v.is_table()) throw InputError(file_, key, "must be a table");
+      for (const auto& [k2, v2] : *v.as_table()) {
+        (void)v2;
+        if (!it->second.count(std::string(k2.str())))
+          throw InputError(file_, key + "." + std::string(k2.str()), "unknown key", "check the spelling against configs/packer/README or packer/README.md");
+      }
+    }
+  }
+  bool has(const std::string& table, const std::string& key) const {
+    return static_cast<bool>(t_[table][key]);
+  }
+  double number(const std::string& table, const std::string& key, double fallback) const {
+    auto n = t_[table][key];
+    if (!n) return fallback;
+    if (auto v = n.value<double>()) return *v;
+    throw InputError(file_, table + "." + key, "must be a number");
+  }
+  std::string text(const std::string& table, const std::string& key, const std::string& fallback) const {
+    auto n = t_[table][key];
+    if (!n) return fallback;
+    if (auto v = n.value<std::string>()) return *v;
+    throw InputError(file_, table + "." + key, "must be a string");
+  }
+  std::vector<double> numbers(const std::string& table, const std::string& key) const {
+    std::vector<double> out;
+    auto n = t_[table][key];
+    if (!n) return out;
+    const toml::array* a = n.as_array();
+    if (!a) throw InputError(file_, table + "." + key, "must be an array of numbers");
+    for (const auto& e : *a) {
+      auto v = e.value<double>();
+      if (!v) throw InputError(file_, table + "." + key, "must be an array of numbers");
+      out.push_back(*v);
+    }
+    return out;
+  }
+  bool is_string(const std::string& table, const std::string& key) const {
+    return t_[table][key].is_string();
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::table& t_;
+  std::string file_;
+};
+
+void require_positive(const std::string& file, const std::string& field, double v, const std::string& fix = "") {
+  if (!(v > 0) || !std::isfinite(v)) throw InputError(file, field, "must be a positive number, got " + std::to_string(v), fix);
+}
+
+void require_range(const std::string& file, const std::string& field, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi))
+    throw InputError(file, field, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+MaterialProps read_material(const std::string& materials_path, const std::string& name, const std::string& config_file) {
+  toml::table t;
+  try {
+    t = toml::parse_file(materials_path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(materials_path, "", std::string("cannot read materials: ") + std::string(e.description()),
+                     "set run.materials to configs/materials.toml (relative to the config file)");
+  }
+  if (!t[name].is_table())
+    throw InputError(config_file, "run.material", "material '" + name + "' not in " + materials_path, "use a table name from that file");
+  MaterialProps m;
+  m.name = name;
+  auto get = [&](const char* key) {
+    auto v = t[name][key].value<double>();
+    if (!v) throw InputError(materials_path, name + "." + key, "missing or not a number");
+    return *v;
+  };
+  m.youngs_modulus = get("youngs_modulus");
+  m.poisson_ratio = get("poisson_ratio");
+  m.density = get("density");
+  m.restitution = get("restitution");
+  m.friction = get("friction");
+  require_positive(materials_path, name + ".youngs_modulus", m.youngs_modulus);
+  require_positive(materials_path, name + ".density", m.density);
+  require_range(materials_path, name + ".poisson_ratio", m.poisson_ratio, 0.0, 0.5);
+  require_range(materials_path, name + ".restitution", m.restitution, 0.05, 1.0);
+  require_range(materials_path, name + ".friction", m.friction, 0.0, 10.0);
+  return m;
+}
+
+Stage parse_stage(const std::string& file, const std::string& s) {
+  for (Stage st : {Stage::Insert, Stage::Settle, Stage::Compress, Stage::Vibrate})
+    if (s == stage_name(st)) return st;
+  throw InputError(file, "run.stop_after", "unknown stage '" + s + "'", "use insert, settle, compress or vibrate");
+}
+
+void read_grains(const Reader& r, RunConfig& c) {
+  const std::string& f = r.file();
+  const double count = r.number("grains", "count", 0);
+  if (!(count >= 1) || count != std::floor(count) || count > 1e7)
+    throw InputError(f, "grains.count", "must be a whole number of grains between 1 and 1e7");
+  c.count = static_cast<int>(count);
+  if (r.has("grains", "radius") == r.has("grains", "radii"))
+    throw InputError(f, "grains.radius", "give either radius (mono-disperse) or radii + number_fractions");
+  if (r.has("grains", "radius")) {
+    c.radii = {r.number("grains", "radius", 0)};
+    c.number_fractions = {1.0};
+  } else {
+    c.radii = r.numbers("grains", "radii");
+    c.number_fractions = r.numbers("grains", "number_fractions");
+    if (c.radii.empty() || c.radii.size() != c.number_fractions.size())
+      throw InputError(f, "grains.number_fractions", "needs one fraction per radius");
+    double sum = 0;
+    for (double w : c.number_fractions) {
+      require_positive(f, "grains.number_fractions", w);
+      sum += w;
+    }
+    if (std::abs(sum - 1) > 1e-6) throw InputError(f, "grains.number_fractions", "must sum to 1");
+  }
+  for (double rad : c.radii)
+    require_positive(f, c.radii.size() == 1 ? "grains.radius" : "grains.radii", rad, "radii are in metres and positive");
+  if (c.r_max() > 0.5) throw InputError(f, "grains.radius", "radius above 0.5 m", "radii are in metres (2.3 mm grains: 0.00115)");
+}
+
+void read_container(const Reader& r, RunConfig& c) {
+  const std::string& f = r.file();
+  const std::string kind = r.text("container", "kind", "cylinder");
+  c.height = r.number("container", "height", 0);
+  require_positive(f, "container.height", c.height);
+  const double d = 2 * c.r_max();
+  if (kind == "cylinder") {
+    c.kind = Container::Kind::Cylinder;
+    c.diameter = r.number("container", "diameter", 0);
+    require_positive(f, "container.diameter", c.diameter);
+    if (c.diameter <= d) throw InputError(f, "container.diameter", "smaller than one grain", "make it several grain diameters");
+  } else if (kind == "box") {
+    c.kind = Container::Kind::Box;
+    c.size_x = r.number("container", "size_x", 0);
+    c.size_y = r.number("container", "size_y", 0);
+    require_positive(f, "container.size_x", c.size_x);
+    require_positive(f, "container.size_y", c.size_y);
+    if (c.size_x <= d) throw InputError(f, "container.size_x", "smaller than one grain", "make it several grain diameters");
+    if (c.size_y <= d) throw InputError(f, "container.size_y", "smaller than one grain", "make it several grain diameters");
+  } else {
+    throw InputError(f, "container.kind", "unknown kind '" + kind + "'", "use cylinder or box");
+  }
+  if (c.height <= d) throw InputError(f, "container.height", "lower than one grain", "make it several grain diameters");
+  const double needed = c.count * c.mean_grain_volume() / (kDensestFraction * c.cross_section());
+  if (needed > c.height)
+    throw InputError(f, "grains.count", "more grains than fit: even at the densest packing they fill " +
+                                            std::to_string(needed * 1e3) + " mm of the " + std::to_string(c.height * 1e3) + " mm container",
+                     "reduce grains.count or enlarge the container");
+}
+
+void read_dem(const Reader& r, RunConfig& c) {
+  const std::string& f = r.file();
+  c.soft_modulus = r.number("dem", "soft_youngs_modulus", c.soft_modulus);
+  require_positive(f, "dem.soft_youngs_modulus", c.soft_modulus);
+  if (r.is_string("dem", "stiff_youngs_modulus")) {
+    if (r.text("dem", "stiff_youngs_modulus", "") != "real")
+      throw InputError(f, "dem.stiff_youngs_modulus", "must be a number (Pa) or \"real\"");
+    c.stiff_modulus = c.material.youngs_modulus;
+  } else {
+    c.stiff_modulus = r.number("dem", "stiff_youngs_modulus", c.stiff_modulus);
+  }
+  require_positive(f, "dem.stiff_youngs_modulus", c.stiff_modulus);
+  if (c.stiff_modulus < 1e9)
+    throw InputError(f, "dem.stiff_youngs_modulus", "below 1 GPa: overlaps at the target load would be too large", "use >= 1e9 or \"real\"");
+  if (c.soft_modulus > c.stiff_modulus)
+    throw InputError(f, "dem.soft_youngs_modulus", "above the stiff modulus", "soften the fill modulus (e.g. 5e6)");
+  c.timestep_safety = r.number("dem", "timestep_safety", c.timestep_safety);
+  require_range(f, "dem.timestep_safety", c.timestep_safety, 0.01, 0.3);
+  c.insertion_fraction = r.number("dem", "insertion_volume_fraction", c.insertion_fraction);
+  require_range(f, "dem.insertion_volume_fraction", c.insertion_fraction, 0.01, 0.3);
+  c.insertion_velocity = r.number("dem", "insertion_velocity", c.insertion_velocity);
+  require_range(f, "dem.insertion_velocity", c.insertion_velocity, 0.0, 10.0);
+}
+
+void read_protocol(const Reader& r, RunConfig& c) {
+  const std::string& f = r.file();
+  c.settle_ke_ratio = r.number("settle", "ke_ratio", c.settle_ke_ratio);
+  require_positive(f, "settle.ke_ratio", c.settle_ke_ratio);
+  c.settle_max_time = r.number("settle", "max_time", c.settle_max_time);
+  require_positive(f, "settle.max_time", c.settle_max_time);
+
+  c.target_pressure = r.number("compress", "target_pressure", c.target_pressure);
+  c.sweep = r.numbers("compress", "sweep");
+  std::vector<double> loads = c.sweep;
+  loads.push_back(c.target_pressure);
+  for (double p : loads) {
+    const std::string field = p == c.target_pressure ? "compress.target_pressure" : "compress.sweep";
+    require_positive(f, field, p, "pressures are in Pa");
+    const double ov = estimated_max_overlap(c, p, c.stiff_modulus);
+    if (ov > 0.01)
+      throw InputError(f, field, "the grains cannot carry " + std::to_string(p) + " Pa at the stiff modulus: estimated largest overlap " +
+                                     std::to_string(ov * 100) + " % of the diameter (limit 1 %)",
+                       "lower the load or raise dem.stiff_youngs_modulus (or \"real\")");
+  }
+  c.pressure_tolerance = r.number("compress", "tolerance", c.pressure_tolerance);
+  require_range(f, "compress.tolerance", c.pressure_tolerance, 1e-4, 0.05);
+  c.compress_ke_ratio = r.number("compress", "ke_ratio", c.compress_ke_ratio);
+  require_positive(f, "compress.ke_ratio", c.compress_ke_ratio);
+  c.plate_vel_max = r.number("compress", "vel_max", c.plate_vel_max);
+  require_positive(f, "compress.vel_max", c.plate_vel_max);
+  c.servo_kp = r.number("compress", "kp", c.servo_kp);
+  require_positive(f, "compress.kp", c.servo_kp);
+  c.compress_max_time = r.number("compress", "max_time", c.compress_max_time);
+  require_positive(f, "compress.max_time", c.compress_max_time);
+
+  c.frequency = r.number("vibrate", "frequency", c.frequency);
+  require_positive(f, "vibrate.frequency", c.frequency);
+  if (r.has("vibrate", "amplitude") && r.has("vibrate", "gamma"))
+    throw InputError(f, "vibrate.gamma", "give amplitude or gamma, not both");
+  const double omega = 2 * kPi * c.frequency;
+  c.amplitude = r.has("vibrate", "amplitude") ? r.number("vibrate", "amplitude", 0)
+                                              : r.number("vibrate", "gamma", 2.0) * 9.81 / (omega * omega);
+  require_positive(f, r.has("vibrate", "amplitude") ? "vibrate.amplitude" : "vibrate.gamma", c.amplitude);
+  if (c.amplitude > c.r_min())
+    throw InputError(f, "vibrate.amplitude", "larger than a grain radius", "use Gamma = A w^2/g of order 1-5");
+  c.durations = r.numbers("vibrate", "durations");
+  if (c.stop_after == Stage::Vibrate && c.durations.empty())
+    throw InputError(f, "vibrate.durations", "no snapshot durations", "e.g. durations = [0.5, 1.0, 2.0]");
+  double last = 0;
+  for (double t : c.durations) {
+    if (!(t > last)) throw InputError(f, "vibrate.durations", "must be positive and increasing (s)");
+    last = t;
+  }
+}
+
+}  // namespace
+
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::Insert: return "insert";
+    case Stage::Settle: return "settle";
+    case Stage::Compress: return "compress";
+    case Stage::Vibrate: return "vibrate";
+  }
+  return "?";
+}
+
+double RunConfig::r_min() const { return radii.empty() ? 0 : *std::min_element(radii.begin(), radii.end()); }
+double RunConfig::r_max() const { return radii.empty() ? 0 : *std::max_element(radii.begin(), radii.end()); }
+double RunConfig::mean_grain_volume() const {
+  double v = 0;
+  for (size_t i = 0; i < radii.size(); ++i) v += number_fractions[i] * 4.0 / 3.0 * kPi * std::pow(radii[i], 3);
+  return v;
+}
+double RunConfig::cross_section() const {
+  return kind == Container::Kind::Cylinder ? kPi * diameter * diameter / 4 : size_x * size_y;
+}
+
+double rayleigh_time(const RunConfig& c, double E) {
+  const double nu = c.material.poisson_ratio;
+  const double G = E / (2 * (1 + nu));
+  return kPi * c.r_min() * std::sqrt(c.material.density / G) / (0.1631 * nu + 0.8766);
+}
+
+double estimated_max_overlap(const RunConfig& c, double pressure, double E) {
+  const double d = 2 * c.r_max();
+  const double nu = c.material.poisson_ratio;
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double r_star = c.r_max() / 2;
+  const double f_max = 4 * pressure * d * d;  // force chains carry a few times the mean force
+  const double delta = std::pow(3 * f_max / (4 * e_star * std::sqrt(r_star)), 2.0 / 3.0);
+  return delta / d;
+}
+
+RunConfig parse_run_config(const std::string& text, const std::string& path) {
+  toml::table t;
+  try {
+    t = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << e.description() << " at line " << e.source().begin.line;
+    throw InputError(path, "", "TOML syntax: " + m.str());
+  }
+  Reader r(t, path);
+  r.check_keys();
+  RunConfig c;
+  c.file = path;
+  c.text = text;
+  const double seed = r.number("run", "seed", 1);
+  if (!(seed >= 0) || seed != std::floor(seed) || seed > 1e9) throw InputError(path, "run.seed", "must be a whole number in [0, 1e9]");
+  c.seed = static_cast<int64_t>(seed);
+  c.stop_after = parse_stage(path, r.text("run", "stop_after", "vibrate"));
+  const double px = r.number("run", "processors_x", 0);
+  if (px < 0 || px != std::floor(px)) throw InputError(path, "run.processors_x", "must be 0 (automatic) or a whole number");
+  c.ranks_x = static_cast<int>(px);
+  namespace fs = std::filesystem;
+  std::string mat_file = r.text("run", "materials", "../materials.toml");
+  if (fs::path(mat_file).is_relative()) mat_file = (fs::path(path).parent_path() / mat_file).lexically_normal().string();
+  c.material = read_material(mat_file, r.text("run", "material", "glass"), path);
+  read_grains(r, c);
+  read_container(r, c);
+  read_dem(r, c);
+  read_protocol(r, c);
+  return c;
+}
+
+RunConfig load_run_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the config", "check the path");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_run_config(s.str(), path);
+}
+
+}  // namespace gk

@@ -1,0 +1,424 @@
+#include "gk/run_protocol.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <stdexcept>
+
+#include "gk/liggghts_session.hpp"
+#include "gk/liggghts_stl.hpp"
+#include "gk/run_checks.hpp"
+
+namespace gk {
+
+long next_prime(long n) {
+  auto prime = [](long v) {
+    if (v < 2) return false;
+    for (long d = 2; d * d <= v; ++d)
+      if (v % d == 0) return false;
+    return true;
+  };
+  while (!prime(n)) ++n;
+  return n;
+}
+
+namespace {
+
+constexpr double kG = 9.81;
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kChunk = 1000;  // steps between checks, progress lines and time-step checks
+
+// What the controller sees after each chunk of steps.
+struct Probe {
+  double t = 0;          // simulated time in this stage, s
+  double ke_ratio = 0;   // kinetic energy / (N m g d): 1 = every grain moving at ~sqrt(g d)
+  double pressure = 0;   // top plate force / cross-section, Pa
+  long steps = 0;
+};
+
+class Protocol {
+ public:
+  Protocol(const RunConfig& c, const std::string& dir, MPI_Comm comm)
+      : c_(c), dir_(dir), s_(comm, dir + "/liggghts.screen") {
+    container_ = c.kind == Container::Kind::Cylinder
+                     ? Container::cylinder(0, 0, c.diameter / 2, 0, c.height)
+                     : Container::box(-c.size_x / 2, c.size_x / 2, -c.size_y / 2, c.size_y / 2, 0, c.height);
+    double m = 0, d = 0;
+    for (size_t i = 0; i < c.radii.size(); ++i) {
+      m += c.number_fractions[i] * c.material.density * 4.0 / 3.0 * kPi * std::pow(c.radii[i], 3);
+      d += c.number_fractions[i] * 2 * c.radii[i];
+    }
+    ke_scale_ = c.count * m * kG * d;
+    soft_dt_ = c.timestep_safety * rayleigh_time(c, c.soft_modulus);
+    // Vibration needs a whole number of steps per period so that snapshots fall on the plate's rest position.
+    steps_per_period_ = static_cast<long>(std::ceil(c.period() / soft_dt_));
+    soft_dt_ = c.period() / steps_per_period_;
+    stiff_dt_ = c.timestep_safety * rayleigh_time(c, c.stiff_modulus);
+    if (s_.rank() == 0) {
+      const double margin = 0.1 * c.r_max();
+      write_plate_stl(dir_ + "/bottom.stl", container_, margin);
+      write_plate_stl(dir_ + "/top.stl", container_, margin);
+    }
+    MPI_Barrier(comm);
+  }
+
+  RunResult run() {
+    const double t0 = MPI_Wtime();
+    insert();
+    if (c_.stop_after >= Stage::Settle) settle_after_insert();
+    if (c_.stop_after >= Stage::Compress) compress_loads();
+    if (c_.stop_after >= Stage::Vibrate) vibrate();
+    r_.script = s_.script();
+    r_.times.assign(times_.begin(), times_.end());
+    r_.wall_seconds = MPI_Wtime() - t0;
+    r_.engine_seconds = s_.engine_seconds();
+    r_.soft_timestep = soft_dt_;
+    r_.stiff_timestep = stiff_dt_;
+    return std::move(r_);
+  }
+
+ private:
+  // ---- LIGGGHTS set-up -------------------------------------------------------------------
+  void header(const std::string& data_file) {
+    s_.command("atom_style granular");
+    s_.command("atom_modify map array");
+    s_.command("boundary f f f");
+    s_.command("newton off");
+    s_.command("communicate single vel yes");
+    s_.command("units si");
+    s_.command("hard_particles yes");  // needed above 1 GPa
+    // z is not split: a 1x1x2 split was slower in narrow containers.
+    s_.command(c_.ranks_x > 0 ? fmt::format("processors {} * 1", c_.ranks_x) : "processors * * 1");
+    if (data_file.empty()) {
+      const double m = 2 * c_.r_max() + c_.amplitude;
+      const double xy = c_.kind == Container::Kind::Cylinder ? c_.diameter / 2 : std::max(c_.size_x, c_.size_y) / 2;
+      s_.command(fmt::format("region gk_domain block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box", -xy - m,
+                             xy + m, -xy - m, xy + m, -m - c_.amplitude, domain_top()));
+      s_.command("create_box 1 gk_domain");
+    } else {
+      s_.command("read_data " + data_file);
+    }
+    s_.command(fmt::format("neighbor {:.10g} bin", 0.4 * 2 * c_.r_min()));
+    s_.command("neigh_modify delay 0");
+    const auto& mat = c_.material;
+    s_.command(fmt::format("fix gk_nu all property/global poissonsRatio peratomtype {:.10g}", mat.poisson_ratio));
+    s_.command(fmt::format("fix gk_e all property/global coefficientRestitution peratomtypepair 1 {:.10g}", mat.restitution));
+    s_.command(fmt::format("fix gk_mu all property/global coefficientFriction peratomtypepair 1 {:.10g}", mat.friction));
+    set_modulus(c_.soft_modulus, soft_dt_);
+    s_.command("pair_style gran model hertz tangential history");
+    s_.command("pair_coeff * *");
+    s_.command(fmt::format("fix gk_gravity all gravity {} vector 0 0 -1", kG));
+    lateral_walls();
+    s_.command(fmt::format("fix gk_bottom all mesh/surface file {}/bottom.stl type 1", dir_));
+    s_.command("fix gk_nve all nve/sphere");
+    s_.command("compute gk_ke all ke");
+    s_.command("thermo_style custom step atoms c_gk_ke");
+    s_.command(fmt::format("thermo {}", kChunk));
+    s_.command("thermo_modify lost error");  // a grain escaping the container is a failure, not a warning
+    has_top_ = false;
+  }
+
+  double domain_top() const {
+    return std::max(c_.height, insertion_top()) + 10 * 2 * c_.r_max();
+  }
+  double insertion_bottom() const { return 1.1 * c_.r_max(); }
+  double insertion_top() const {
+    const double area = c_.kind == Container::Kind::Cylinder
+                            ? kPi * std::pow(c_.diameter / 2 - 1.05 * c_.r_max(), 2)
+                            : (c_.size_x - 2.1 * c_.r_max()) * (c_.size_y - 2.1 * c_.r_max());
+    return insertion_bottom() + c_.count * c_.mean_grain_volume() / (c_.insertion_fraction * area) + 2 * c_.r_max();
+  }
+
+  void lateral_walls() {
+    const std::string w = "wall/gran model hertz tangential history primitive type 1";
+    if (c_.kind == Container::Kind::Cylinder) {
+      s_.command(fmt::format("fix gk_side all {} zcylinder {:.10g} 0 0", w, c_.diameter / 2));
+    } else {
+      s_.command(fmt::format("fix gk_xlo all {} xplane {:.10g}", w, -c_.size_x / 2));
+      s_.command(fmt::format("fix gk_xhi all {} xplane {:.10g}", w, c_.size_x / 2));
+      s_.command(fmt::format("fix gk_ylo all {} yplane {:.10g}", w, -c_.size_y / 2));
+      s_.command(fmt::format("fix gk_yhi all {} yplane {:.10g}", w, c_.size_y / 2));
+    }
+  }
+
+  // One wall/gran fix for all meshes (compute wall/gran/local reads the last one).
+  void mesh_walls(bool with_top) {
+    if (walls_defined_) s_.command("unfix gk_walls");
+    s_.command(std::string("fix gk_walls all wall/gran model hertz tangential history mesh n_meshes ") +
+               (with_top ? "2 meshes gk_bottom gk_top" : "1 meshes gk_bottom"));
+    walls_defined_ = true;
+  }
+
+  void set_modulus(double E, double dt) {
+    s_.command(fmt::format("fix gk_E all property/global youngsModulus peratomtype {:.10g}", E));
+    s_.command(fmt::format("timestep {:.12g}", dt));
+    // Warn thresholds a little above the intended fraction; the controller enforces them.
+    s_.command(fmt::format("fix gk_dt all check/timestep/gran {} {:.4g} 0.5", kChunk, c_.timestep_safety * 1.02));
+    modulus_ = E;
+    dt_ = dt;
+  }
+
+  // ---- controlled running -------------------------------------------------------------------
+  Probe probe(double t, long steps) {
+    Probe p;
+    p.t = t;
+    p.steps = steps;
+    p.ke_ratio = s_.compute_scalar("gk_ke") / ke_scale_;
+    if (has_top_) p.pressure = s_.fix_vector("gk_top", 2) / container_.cross_section();
+    const double rayleigh = s_.fix_vector("gk_dt", 0), hertz = s_.fix_vector("gk_dt", 1);
+    if (rayleigh > c_.timestep_safety * 1.02 || hertz > 0.5)
+      throw std::runtime_error(fmt::format("time step {:.3g} s is {:.3g} of the Rayleigh time and {:.3g} of the Hertz time "
+                                           "(fix check/timestep/gran); lower dem.timestep_safety",
+                                           dt_, rayleigh, hertz));
+    return p;
+  }
+
+  void progress(const std::string& stage, const Probe& p, double wall, double t_end, bool last) {
+    if (s_.rank() != 0) return;
+    const double now = MPI_Wtime();
+    if (!last && now - last_print_ < 2.0) return;
+    last_print_ = now;
+    const double rate = wall > 0 ? p.steps / wall : 0;
+    const double eta = rate > 0 ? (t_end - p.t) / dt_ / rate : 0;
+    fmt::print("[{:<18}] t={:8.4f} s  KE/NmgD={:9.3e}  P={:10.4g} Pa  {:7.0f} steps/s  {} {:5.0f} s\n", stage, p.t,
+               p.ke_ratio, p.pressure, rate, last ? "done" : "ETA<=", last ? wall : eta);
+    std::fflush(stdout);
+  }
+
+  // Runs chunks until done(probe) or t_max of simulated time; returns the last probe.
+  Probe advance(const std::string& stage, double t_max, const std::function<bool(const Probe&)>& done, StageTime* time) {
+    const double w0 = MPI_Wtime();
+    const long max_steps = static_cast<long>(std::llround(t_max / dt_));
+    Probe p;
+    long steps = 0;
+    while (steps < max_steps) {
+      const long n = std::min<long>(kChunk, max_steps - steps);
+      s_.command(fmt::format("run {} post no", n));
+      steps += n;
+      p = probe(steps * dt_, steps);
+      const bool finished = done(p);
+      progress(stage, p, MPI_Wtime() - w0, t_max, finished || steps >= max_steps);
+      if (finished) break;
+    }
+    if (time) {
+      time->wall_seconds += MPI_Wtime() - w0;
+      time->sim_seconds += steps * dt_;
+      time->steps += steps;
+    }
+    return p;
+  }
+
+  // A deque keeps references to earlier stages valid while later ones are added.
+  StageTime& stage_time(const std::string& name) {
+    times_.push_back({name, 0, 0, 0});
+    return times_.back();
+  }
+
+  Snapshot snapshot(const std::string& label, double sim_time, double z_top) {
+    Snapshot s;
+    s.label = label;
+    s.sim_time = sim_time;
+    s_.gather(s.id, s.position, s.radius);
+    s.container = container_;
+    double top = 0;
+    for (size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position[i][2] + s.radius[i]);
+    s.container.z_top = z_top > 0 ? z_top : top;  // no plate: the free surface
+    s.dem = {c_.material.name, modulus_, c_.material.poisson_ratio};
+    return s;
+  }
+
+  void record(Snapshot s, double target, double ke_ratio, double pressure, double wall) {
+    SnapshotFacts f;
+    f.label = s.label;
+    f.pressure = pressure;
+    f.target_pressure = target;
+    const OverlapStats o = overlap_stats(s);
+    f.max_overlap = o.max_pair;
+    f.mean_overlap = o.mean_pair;
+    f.max_plate_overlap = o.max_plate;
+    f.packing_fraction = container_packing_fraction(s);
+    f.ke_ratio = ke_ratio;
+    f.youngs_modulus = s.dem.youngs_modulus;
+    f.wall_seconds = wall;
+    r_.facts.push_back(f);
+    r_.packing.snapshots.push_back(std::move(s));
+  }
+
+  // ---- stages ----------------------------------------------------------------------------------
+  void insert() {
+    StageTime& time = stage_time("insert");
+    const double w0 = MPI_Wtime();
+    s_.comment(fmt::format("granular-keff packer run: {} grains of {} in a {} (seed {})", c_.count, c_.material.name,
+                           container_.kind_name(), c_.seed));
+    header("");
+    mesh_walls(false);
+    const double r_in = c_.kind == Container::Kind::Cylinder ? c_.diameter / 2 - 1.05 * c_.r_max() : 0;
+    if (c_.kind == Container::Kind::Cylinder)
+      s_.command(fmt::format("region gk_ins cylinder z 0 0 {:.10g} {:.10g} {:.10g} units box", r_in, insertion_bottom(),
+                             insertion_top()));
+    else
+      s_.command(fmt::format("region gk_ins block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box",
+                             -c_.size_x / 2 + 1.05 * c_.r_max(), c_.size_x / 2 - 1.05 * c_.r_max(),
+                             -c_.size_y / 2 + 1.05 * c_.r_max(), c_.size_y / 2 - 1.05 * c_.r_max(), insertion_bottom(),
+                             insertion_top()));
+    // LIGGGHTS distributes by mass fraction: convert the configured number fractions.
+    double mass_total = 0;
+    for (size_t i = 0; i < c_.radii.size(); ++i) mass_total += c_.number_fractions[i] * std::pow(c_.radii[i], 3);
+    std::string dist = fmt::format("fix gk_pdd all particledistribution/discrete {} {}", seed(1), c_.radii.size());
+    for (size_t i = 0; i < c_.radii.size(); ++i) {
+      s_.command(fmt::format("fix gk_pts{} all particletemplate/sphere {} atom_type 1 density constant {:.10g} radius constant {:.10g}",
+                             i, seed(10 + static_cast<long>(i)), c_.material.density, c_.radii[i]));
+      dist += fmt::format(" gk_pts{} {:.12g}", i, c_.number_fractions[i] * std::pow(c_.radii[i], 3) / mass_total);
+    }
+    s_.command(dist);
+    s_.command(fmt::format("fix gk_ins all insert/pack seed {} distributiontemplate gk_pdd vel constant 0 0 {:.10g} "
+                           "insert_every once overlapcheck yes all_in yes particles_in_region {} region gk_ins ntry_mc 10000",
+                           seed(2), -c_.insertion_velocity, c_.count));
+    s_.command("run 1");
+    s_.command("unfix gk_ins");
+    const int n = s_.natoms();
+    if (n != c_.count)
+      throw std::runtime_error(fmt::format("fix insert/pack placed {} of {} grains; lower dem.insertion_volume_fraction "
+                                           "(now {}) so they fit in the insertion region",
+                                           n, c_.count, c_.insertion_fraction));
+    time.wall_seconds = MPI_Wtime() - w0;
+    time.steps = 1;
+    time.sim_seconds = dt_;
+    t_settled_ = dt_;
+    if (c_.stop_after == Stage::Insert) record(snapshot("inserted", dt_, 0), 0, 0, 0, 0);
+  }
+
+  long seed(long k) const { return next_prime(10007 + 100003 * (c_.seed % 10000) + 1009 * k); }
+
+  void settle_after_insert() {
+    StageTime& time = stage_time("settle");
+    // Wait at least the free-fall time from the top of the insertion region.
+    const double t_fall = std::sqrt(2 * insertion_top() / kG) + 0.05;
+    const Probe p = settle("settle", t_fall, &time);
+    t_settled_ += p.t;
+    s_.command(fmt::format("write_data {}/settled.data", dir_));
+    record(snapshot("settled", t_settled_, 0), 0, p.ke_ratio, 0, time.wall_seconds);
+  }
+
+  Probe settle(const std::string& stage, double t_min, StageTime* time) {
+    const Probe p = advance(stage, c_.settle_max_time, [&](const Probe& q) { return q.t >= t_min && q.ke_ratio < c_.settle_ke_ratio; },
+                            time);
+    if (p.ke_ratio >= c_.settle_ke_ratio)
+      throw std::runtime_error(fmt::format("{}: kinetic energy ratio {:.3g} still above settle.ke_ratio {:.3g} after "
+                                           "settle.max_time = {} s; raise settle.max_time",
+                                           stage, p.ke_ratio, c_.settle_ke_ratio, c_.settle_max_time));
+    return p;
+  }
+
+  void compress_loads() {
+    std::vector<double> loads = c_.sweep;
+    loads.push_back(c_.target_pressure);
+    for (double p : loads) {
+      const std::string label = p == c_.target_pressure ? "compressed" : fmt::format("loaded_{:g}Pa", p);
+      restart_from(dir_ + "/settled.data", false);
+      compress_copy(label, p, t_settled_, false);
+    }
+  }
+
+  void restart_from(const std::string& data, bool vibrating) {
+    s_.clear();
+    walls_defined_ = false;
+    header(data);
+    if (vibrating)
+      s_.command(fmt::format("fix gk_vib all move/mesh mesh gk_bottom wiggle amplitude 0 0 {:.10g} period {:.12g}",
+                             c_.amplitude, c_.period()));
+    mesh_walls(false);
+  }
+
+  // The state in the instance is brought to rest, stiffened and pressed to `target` by the servo
+  // plate; the result is a snapshot. The instance is used up (restart_from afterwards).
+  void compress_copy(const std::string& label, double target, double state_time, bool vibrating) {
+    StageTime& time = stage_time("compress " + label);
+    const double w0 = MPI_Wtime();
+    if (vibrating) {
+      s_.command("unfix gk_vib");
+      settle("settle " + label, 0, &time);
+    }
+    // Stiffen in decades: a jump of 1000x in modulus on soft overlaps throws grains out.
+    s_.command("velocity all set 0 0 0");
+    for (double E = c_.soft_modulus * 10; E < c_.stiff_modulus; E *= 10) {
+      set_modulus(E, c_.timestep_safety * rayleigh_time(c_, E));
+      advance("stiffen " + label, 0.05, [&](const Probe& q) { return q.steps >= 2 * kChunk && q.ke_ratio < c_.compress_ke_ratio; },
+              &time);
+    }
+    set_modulus(c_.stiff_modulus, stiff_dt_);
+    // Start the plate just above the highest grain: from the container top it would take far
+    // longer to arrive than the compression itself.
+    std::vector<int64_t> id;
+    std::vector<Vec3> pos;
+    std::vector<double> rad;
+    s_.gather(id, pos, rad);
+    double top = 0;
+    for (size_t i = 0; i < pos.size(); ++i) top = std::max(top, pos[i][2] + rad[i]);
+    top += 0.02 * 2 * c_.r_max();
+    const double force = target * container_.cross_section();
+    s_.command(fmt::format("fix gk_top all mesh/surface/stress/servo file {}/top.stl type 1 move 0 0 {:.10g} com 0 0 {:.10g} "
+                           "ctrlPV force axis 0 0 -1 target_val {:.10g} vel_max {:.10g} kp {:.10g}",
+                           dir_, top, top, force, c_.plate_vel_max, c_.servo_kp));
+    has_top_ = true;
+    mesh_walls(true);
+    int good = 0;
+    const Probe p = advance("compress " + label, c_.compress_max_time, [&](const Probe& q) {
+      const bool ok = std::abs(q.pressure - target) <= c_.pressure_tolerance * target && q.ke_ratio < c_.compress_ke_ratio;
+      good = ok ? good + 1 : 0;
+      return good >= 3;  // held within tolerance and at rest for three checks in a row
+    }, &time);
+    if (good < 3)
+      throw std::runtime_error(fmt::format("{}: plate pressure {:.4g} Pa (target {:.4g}, tolerance {}) and kinetic energy "
+                                           "ratio {:.3g} not settled after compress.max_time = {} s; raise compress.max_time",
+                                           label, p.pressure, target, c_.pressure_tolerance, p.ke_ratio, c_.compress_max_time));
+    const double z_plate = s_.fix_vector("gk_top", 8);
+    Snapshot snap = snapshot(label, state_time, z_plate);
+    record(std::move(snap), target, p.ke_ratio, p.pressure, MPI_Wtime() - w0);
+    (void)time;
+  }
+
+  void vibrate() {
+    StageTime& vib_time = stage_time("vibrate");
+    double t_done = 0;
+    long periods_done = 0;
+    std::string state = dir_ + "/settled.data";
+    for (size_t k = 0; k < c_.durations.size(); ++k) {
+      restart_from(state, true);
+      // Whole periods: the bottom plate is then at its rest position and the wiggle restarts in phase.
+      const long periods = std::max<long>(1, std::llround(c_.durations[k] * c_.frequency));
+      const double t_run = (periods - periods_done) * c_.period();
+      const double t_end = periods * c_.period();
+      const std::string label = fmt::format("vibrated_{:.2f}s", t_end);
+      advance("vibrate", t_run, [](const Probe&) { return false; }, &vib_time);
+      periods_done = periods;
+      t_done = t_end;
+      state = fmt::format("{}/vibrated_{:03d}.data", dir_, k);
+      s_.command("write_data " + state);
+      compress_copy(label, c_.target_pressure, t_done, true);
+    }
+  }
+
+  const RunConfig& c_;
+  std::string dir_;
+  LiggghtsSession s_;
+  Container container_;
+  RunResult r_;
+  std::deque<StageTime> times_;
+  double ke_scale_ = 1, soft_dt_ = 0, stiff_dt_ = 0, dt_ = 0, modulus_ = 0;
+  long steps_per_period_ = 1;
+  double t_settled_ = 0, last_print_ = 0;
+  bool has_top_ = false, walls_defined_ = false;
+};
+
+}  // namespace
+
+RunResult run_protocol(const RunConfig& c, const std::string& work_dir, MPI_Comm comm) {
+  Protocol p(c, work_dir, comm);
+  return p.run();
+}
+
+}  // namespace gk
