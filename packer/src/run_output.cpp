@@ -38,6 +38,7 @@ void write_run_outputs(const RunOutputPaths& paths, const RunConfig& c, RunResul
     j["snapshots"].push_back({{"label", f.label}, {"pressure", f.pressure}, {"target_pressure", f.target_pressure},
                               {"max_overlap_over_d", f.max_overlap}, {"mean_overlap_over_d", f.mean_overlap},
                               {"max_plate_overlap_over_d", f.max_plate_overlap}, {"packing_fraction", f.packing_fraction},
+                              {"interior_packing_fraction", f.interior_packing_fraction},
                               {"ke_ratio", f.ke_ratio}, {"youngs_modulus", f.youngs_modulus}, {"wall_seconds", f.wall_seconds}});
   for (const auto& t : r.times)
     j["stages"].push_back({{"stage", t.stage}, {"wall_seconds", t.wall_seconds}, {"sim_seconds", t.sim_seconds}, {"steps", t.steps}});
@@ -48,11 +49,12 @@ void write_run_outputs(const RunOutputPaths& paths, const RunConfig& c, RunResul
 }
 
 std::string run_summary(const RunResult& r) {
-  std::string out = fmt::format("{:<20} {:>11} {:>11} {:>10} {:>10} {:>8} {:>9}\n", "snapshot", "P/Pa", "target/Pa",
-                                "max ov/d", "mean ov/d", "phi", "E/Pa");
+  std::string out = fmt::format("{:<20} {:>11} {:>11} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "snapshot", "P/Pa", "target/Pa",
+                                "max ov/d", "mean ov/d", "phi", "phi_in", "E/Pa");
   for (const auto& f : r.facts)
-    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>9.3g}\n", f.label, f.pressure,
-                       f.target_pressure, f.max_overlap, f.mean_overlap, f.packing_fraction, f.youngs_modulus);
+    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>8.4f} {:>9.3g}\n", f.label, f.pressure,
+                       f.target_pressure, f.max_overlap, f.mean_overlap, f.packing_fraction, f.interior_packing_fraction,
+                       f.youngs_modulus);
   out += fmt::format("{:<28} {:>10} {:>10} {:>10}\n", "stage", "wall/s", "sim/s", "steps");
   for (const auto& t : r.times)
     out += fmt::format("{:<28} {:>10.2f} {:>10.4f} {:>10}\n", t.stage, t.wall_seconds, t.sim_seconds, t.steps);

@@ -240,6 +240,7 @@ class Protocol {
     f.mean_overlap = o.mean_pair;
     f.max_plate_overlap = o.max_plate;
     f.packing_fraction = container_packing_fraction(s);
+    f.interior_packing_fraction = interior_packing_fraction(s, 2 * c_.r_max());
     f.ke_ratio = ke_ratio;
     f.youngs_modulus = s.dem.youngs_modulus;
     f.wall_seconds = wall;

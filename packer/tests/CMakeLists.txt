@@ -1,7 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(packer_run_test run_config_test.cpp run_end_to_end_test.cpp)
-target_link_libraries(packer_run_test PRIVATE gk_packer_run GTest::gtest_main)
+target_link_libraries(packer_run_test PRIVATE gk_packer_run nlohmann_json::nlohmann_json GTest::gtest_main)
+# One DEM run of the small config on 2 ranks, shared by the end-to-end tests (each discovered
+# test is its own process, so running it per test would multiply the cost).
+set(GK_SMALL_RUN ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5)
+set(GK_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+add_test(NAME packer_run_small
+         COMMAND ${CMAKE_COMMAND} -E env ${GK_MPI_ENV} ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                 $<TARGET_FILE:packer> run configs/packer/small.toml --out ${GK_SMALL_RUN}
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(packer_run_small PROPERTIES FIXTURES_SETUP packer_small TIMEOUT 900)
 gtest_discover_tests(packer_run_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-                     TIMEOUT 900)
+                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR};GK_SMALL_RUN=${GK_SMALL_RUN};${GK_MPI_ENV}"
+                                FIXTURES_REQUIRED packer_small TIMEOUT 900)

@@ -1,1 +1,99 @@
+// Config errors of `packer run` are named InputErrors raised before LIGGGHTS starts.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "gk/error.hpp"
+#include "gk/run_config.hpp"
+
+namespace {
+
+// Path inside configs/packer so that "../materials.toml" resolves (tests run in the source dir).
+const std::string kPath = "configs/packer/test_case.toml";
+
+std::string small_config() {
+  std::ifstream in("configs/packer/small.toml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+struct BadCase {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* field;  // the field the error must name
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+class RunConfigErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(RunConfigErrors, NamesTheField) {
+  const BadCase& c = GetParam();
+  const std::string text = replace(small_config(), c.from, c.to);
+  try {
+    gk::parse_run_config(text, kPath);
+    FAIL() << c.name << ": accepted";
+  } catch (const gk::InputError& e) {
+    EXPECT_EQ(e.field(), c.field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(kPath), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, RunConfigErrors,
+    ::testing::Values(
+        BadCase{"unknown_key", "count = 400", "count = 400\ncuont = 3", "grains.cuont"},
+        BadCase{"unknown_table", "[settle]", "[setle]", "setle"},
+        BadCase{"negative_radius", "radius = 0.00115", "radius = -0.00115", "grains.radius"},
+        BadCase{"radius_in_mm", "radius = 0.00115", "radius = 1.15", "grains.radius"},
+        BadCase{"container_smaller_than_grain", "size_x = 0.0207", "size_x = 0.002", "container.size_x"},
+        BadCase{"cylinder_smaller_than_grain", "kind = \"box\"", "kind = \"cylinder\"\ndiameter = 0.0015", "container.diameter"},
+        BadCase{"load_grains_cannot_carry", "target_pressure = 1e6", "target_pressure = 5e8", "compress.target_pressure"},
+        BadCase{"sweep_load_too_high", "target_pressure = 1e6", "target_pressure = 1e6\nsweep = [1e5, 1e9]", "compress.sweep"},
+        BadCase{"negative_load", "target_pressure = 1e6", "target_pressure = -1e6", "compress.target_pressure"},
+        BadCase{"more_grains_than_fit", "count = 400", "count = 40000", "grains.count"},
+        BadCase{"fractional_count", "count = 400", "count = 400.5", "grains.count"},
+        BadCase{"unknown_material", "material = \"glass\"", "material = \"unobtainium\"", "run.material"},
+        BadCase{"stiff_below_1GPa", "stiff_youngs_modulus = \"real\"", "stiff_youngs_modulus = 1e8", "dem.stiff_youngs_modulus"},
+        BadCase{"durations_not_increasing", "durations = [0.4]", "durations = [0.4, 0.2]", "vibrate.durations"},
+        BadCase{"amplitude_and_gamma", "gamma = 2.0", "gamma = 2.0\namplitude = 1e-4", "vibrate.gamma"},
+        BadCase{"fractions_not_summing", "radius = 0.00115", "radii = [0.001, 0.0012]\nnumber_fractions = [0.5, 0.6]",
+                "grains.number_fractions"},
+        BadCase{"unknown_stage", "material = \"glass\"", "material = \"glass\"\nstop_after = \"shake\"", "run.stop_after"},
+        BadCase{"unknown_kind", "kind = \"box\"", "kind = \"sphere\"", "container.kind"},
+        BadCase{"wrong_type", "count = 400", "count = \"many\"", "grains.count"}),
+    [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
+
+TEST(RunConfig, SmallConfigIsValidAndDerivesTheProtocol) {
+  const gk::RunConfig c = gk::parse_run_config(small_config(), kPath);
+  EXPECT_EQ(c.count, 400);
+  EXPECT_EQ(c.material.name, "glass");
+  EXPECT_DOUBLE_EQ(c.stiff_modulus, c.material.youngs_modulus);  // "real"
+  // Gamma = A w^2 / g = 2 at 50 Hz.
+  EXPECT_NEAR(c.amplitude * std::pow(2 * M_PI * 50, 2) / 9.81, 2.0, 1e-12);
+  // Rayleigh time of 2.3 mm glass at 5 MPa, as LIGGGHTS' fix check/timestep/gran computes it
+  // (a step of 2e-5 s was reported as 14.396 % of it).
+  EXPECT_NEAR(2e-5 / gk::rayleigh_time(c, 5e6), 0.14396122, 1e-6);
+}
+
+TEST(RunConfig, PolyDisperseConfigsAreAccepted) {
+  const std::string text =
+      replace(small_config(), "radius = 0.00115", "radii = [0.001, 0.0012]\nnumber_fractions = [0.25, 0.75]");
+  const gk::RunConfig c = gk::parse_run_config(text, kPath);
+  EXPECT_DOUBLE_EQ(c.r_min(), 0.001);
+  EXPECT_DOUBLE_EQ(c.r_max(), 0.0012);
+}
+
+}  // namespace

@@ -1,1 +1,211 @@
+// `packer run` on the small config, end to end through LIGGGHTS on 2 MPI ranks: geometry,
+// overlaps, plate pressure, packing fraction, the effect of vibration, and determinism.
+#include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gk/packing.hpp"
+#include "gk/run_checks.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bin() {
+  const char* b = std::getenv("GK_BIN");
+  return b ? b : "build";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `packer run` and returns its exit code; output goes to LOG.
+int packer_run(const std::string& config, const std::string& out, int ranks) {
+  const std::string cmd = (ranks > 1 ? "mpirun --oversubscribe -np " + std::to_string(ranks) + " " : std::string()) +
+                          bin() + "/packer/packer run " + config + " --out " + out + " > " + out + ".log 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class SmallRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // ctest runs the DEM once (fixture packer_run_small) and passes its output; alone, run it here.
+    const char* shared = std::getenv("GK_SMALL_RUN");
+    if (shared && fs::exists(shared)) {
+      out_ = shared;
+      dir_ = fs::path(out_).parent_path();
+      rc_ = 0;
+    } else {
+      dir_ = fs::temp_directory_path() / "gk_packer_run_test";
+      fs::remove_all(dir_);
+      fs::create_directories(dir_);
+      out_ = (dir_ / "small.h5").string();
+      rc_ = packer_run("configs/packer/small.toml", out_, 2);
+    }
+    if (rc_ == 0) {
+      file_ = gk::read_packing(out_);
+      facts_ = nlohmann::json::parse(slurp(sibling(".run.json")));
+    }
+  }
+  void SetUp() override { ASSERT_EQ(rc_, 0) << slurp(out_ + ".log"); }
+  static std::string sibling(const std::string& suffix) {
+    return out_.substr(0, out_.size() - 3) + suffix;  // X.h5 -> X<suffix>
+  }
+
+  const gk::Snapshot& snap(const std::string& label) {
+    for (const auto& s : file_.snapshots)
+      if (s.label == label) return s;
+    ADD_FAILURE() << "no snapshot " << label;
+    return file_.snapshots.front();
+  }
+  // Every snapshot that was compressed to the target load (all but "settled").
+  std::vector<const gk::Snapshot*> loaded() {
+    std::vector<const gk::Snapshot*> v;
+    for (const auto& s : file_.snapshots)
+      if (s.label != "settled") v.push_back(&s);
+    return v;
+  }
+
+  static fs::path dir_;
+  static std::string out_;
+  static int rc_;
+  static gk::PackingFile file_;
+  static nlohmann::json facts_;
+};
+fs::path SmallRun::dir_;
+std::string SmallRun::out_;
+int SmallRun::rc_ = -1;
+gk::PackingFile SmallRun::file_;
+nlohmann::json SmallRun::facts_;
+
+TEST_F(SmallRun, WritesSettledCompressedAndVibratedSnapshotsWithProvenance) {
+  ASSERT_EQ(file_.snapshots.size(), 3u);
+  EXPECT_EQ(file_.snapshots[0].label, "settled");
+  EXPECT_EQ(file_.snapshots[1].label, "compressed");
+  EXPECT_EQ(file_.snapshots[2].label, "vibrated_0.40s");
+  EXPECT_EQ(file_.provenance.mpi_ranks, 2);
+  EXPECT_EQ(file_.provenance.generator, "packer run");
+  // The LIGGGHTS script is in provenance and beside the HDF5 file.
+  EXPECT_NE(file_.provenance.config_text.find("mesh/surface/stress/servo"), std::string::npos);
+  const std::string script = slurp(sibling(".in"));
+  ASSERT_FALSE(script.empty());
+  EXPECT_NE(script.find("fix gk_ins all insert/pack"), std::string::npos);
+  EXPECT_NE(script.find("wiggle amplitude"), std::string::npos);
+  for (const auto& s : file_.snapshots) EXPECT_EQ(s.size(), 400u) << s.label;
+  // The soft modulus for the free state, the stiff (real) one for the loaded snapshots.
+  EXPECT_DOUBLE_EQ(snap("settled").dem.youngs_modulus, 5e6);
+  for (const auto* s : loaded()) EXPECT_DOUBLE_EQ(s->dem.youngs_modulus, 63e9) << s->label;
+}
+
+TEST_F(SmallRun, EveryGrainIsInsideTheContainer) {
+  for (const auto& s : file_.snapshots)
+    for (size_t i = 0; i < s.size(); ++i) {
+      const double r = s.radius[i], tol = 0.01 * 2 * r;  // contact overlap allowed
+      EXPECT_GE(s.container.lateral_clearance(s.position[i]), r - tol) << s.label << " grain " << s.id[i];
+      EXPECT_GE(s.position[i][2] - s.container.z_bottom, r - tol) << s.label << " grain " << s.id[i];
+      EXPECT_GE(s.container.z_top - s.position[i][2], r - tol) << s.label << " grain " << s.id[i];
+    }
+}
+
+TEST_F(SmallRun, LargestOverlapOfLoadedSnapshotsIsBelowOnePercentOfDiameter) {
+  for (const auto* s : loaded()) {
+    const gk::OverlapStats o = gk::overlap_stats(*s);
+    EXPECT_LT(o.max_pair, 0.01) << s->label;
+    EXPECT_LT(o.max_plate, 0.01) << s->label;
+    EXPECT_GT(o.contacts, s->size()) << s->label;  // a loaded packing is connected: > 2 contacts per grain
+  }
+}
+
+// The plate pressure from the grain positions alone: Hertz force of every grain pressing into the
+// top plate (grain-wall: R* = r, 1/E* = 2 (1 - nu^2) / E) over the cross-section.
+double hertz_plate_pressure(const gk::Snapshot& s) {
+  const double nu = s.dem.poisson_ratio, e_star = s.dem.youngs_modulus / (2 * (1 - nu * nu));
+  double force = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double delta = s.radius[i] - (s.container.z_top - s.position[i][2]);
+    if (delta > 0) force += 4.0 / 3.0 * e_star * std::sqrt(s.radius[i]) * std::pow(delta, 1.5);
+  }
+  return force / s.container.cross_section();
+}
+
+TEST_F(SmallRun, PlatePressureIsAtTheTargetWithinFivePercent) {
+  ASSERT_TRUE(facts_.contains("snapshots"));
+  for (const auto& f : facts_["snapshots"]) {
+    if (f["label"] == "settled") continue;
+    const double target = f["target_pressure"];
+    EXPECT_NEAR(f["pressure"].get<double>(), target, 0.05 * target) << f["label"];
+    // Independently of LIGGGHTS' servo reading, from the written positions.
+    EXPECT_NEAR(hertz_plate_pressure(snap(f["label"])), target, 0.05 * target) << f["label"];
+  }
+}
+
+// Random packing (0.57-0.66) away from the walls. The container fraction of this 9 x 9 x 6
+// diameter bed is lower (0.53-0.55 measured): the layers along the walls and plates are looser.
+TEST_F(SmallRun, PackingFractionIsInTheRandomPackingRange) {
+  for (const auto* s : loaded()) {
+    const double d = 2 * s->radius[0];
+    const double phi_in = gk::interior_packing_fraction(*s, d);
+    EXPECT_GE(phi_in, 0.57) << s->label;
+    EXPECT_LE(phi_in, 0.66) << s->label;
+    const double phi = gk::container_packing_fraction(*s);
+    EXPECT_GT(phi, 0.50) << s->label;
+    EXPECT_LT(phi, phi_in) << s->label;  // the wall layers are looser, never denser
+  }
+}
+
+TEST_F(SmallRun, VibrationChangesThePacking) {
+  const gk::Snapshot& before = snap("compressed");
+  const gk::Snapshot& after = snap("vibrated_0.40s");
+  ASSERT_EQ(before.size(), after.size());
+  double mean_disp = 0;
+  for (size_t i = 0; i < before.size(); ++i) {
+    ASSERT_EQ(before.id[i], after.id[i]);
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += std::pow(after.position[i][k] - before.position[i][k], 2);
+    mean_disp += std::sqrt(d2) / (2 * before.radius[i]);
+  }
+  mean_disp /= before.size();
+  EXPECT_GT(mean_disp, 0.05);  // grains moved by more than 5 % of a diameter on average
+  // and the bed got denser
+  EXPECT_GT(gk::container_packing_fraction(after), gk::container_packing_fraction(before));
+}
+
+TEST_F(SmallRun, RerunOnTheSameRanksGivesIdenticalPositions) {
+  const std::string again = sibling("_again.h5");
+  ASSERT_EQ(packer_run("configs/packer/small.toml", again, 2), 0) << slurp(again + ".log");
+  const gk::PackingFile f = gk::read_packing(again);
+  ASSERT_EQ(f.snapshots.size(), file_.snapshots.size());
+  for (size_t k = 0; k < f.snapshots.size(); ++k) {
+    EXPECT_EQ(f.snapshots[k].position, file_.snapshots[k].position) << f.snapshots[k].label;
+    EXPECT_EQ(f.snapshots[k].radius, file_.snapshots[k].radius) << f.snapshots[k].label;
+  }
+}
+
+TEST(PackerRunCli, BadConfigFailsWithExitTwoBeforeLiggghtsStarts) {
+  const fs::path dir = fs::temp_directory_path() / "gk_packer_run_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = slurp("configs/packer/small.toml");
+  text.replace(text.find("radius = 0.00115"), 16, "radius = -0.001");
+  const std::string mat = "materials = \"../materials.toml\"";
+  text.replace(text.find(mat), mat.size(), "materials = \"" + fs::absolute("configs/materials.toml").string() + "\"");
+  const fs::path cfg = dir / "bad.toml";
+  { std::ofstream(cfg) << text; }
+  const std::string out = (dir / "bad.h5").string();
+  EXPECT_EQ(packer_run(cfg.string(), out, 1), 2);
+  EXPECT_NE(slurp(out + ".log").find("grains.radius"), std::string::npos) << slurp(out + ".log");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir / "bad.liggghts"));  // LIGGGHTS never started
+}
+
+}  // namespace

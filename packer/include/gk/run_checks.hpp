@@ -14,4 +14,9 @@ struct OverlapStats {
 // Cell-list search, O(N).
 OverlapStats overlap_stats(const Snapshot& s);
 
+// Packing fraction away from the walls: solid volume of the grains whose centres lie at least
+// `margin` from the lateral wall and both plates, over that interior volume. The container
+// fraction of a small bed is lowered by the looser layers along every wall; this one is not.
+double interior_packing_fraction(const Snapshot& s, double margin);
+
 }  // namespace gk

@@ -50,7 +50,7 @@ struct RunConfig {
   double target_pressure = 1e6;
   std::vector<double> sweep;      // extra target loads, a snapshot each (from the settled state)
   double pressure_tolerance = 0.01;
-  double compress_ke_ratio = 1e-4;
+  double compress_ke_ratio = 1e-3;  // stiff contacts keep ~1e-4..1e-3 of elastic-wave noise (restitution ~0.9)
   double plate_vel_max = 0.05;
   double servo_kp = 5;
   double compress_max_time = 0.5;

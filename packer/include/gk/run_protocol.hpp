@@ -20,6 +20,7 @@ struct SnapshotFacts {
   double mean_overlap = 0;
   double max_plate_overlap = 0;
   double packing_fraction = 0;  // container between the plates
+  double interior_packing_fraction = 0;  // one diameter away from every wall
   double ke_ratio = 0;
   double youngs_modulus = 0;    // used for this snapshot's final state
   double wall_seconds = 0;      // compression of this snapshot
