@@ -11,6 +11,7 @@ add_test(NAME packer_run_small
                  $<TARGET_FILE:packer> run configs/packer/small.toml --out ${GK_SMALL_RUN}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(packer_run_small PROPERTIES FIXTURES_SETUP packer_small TIMEOUT 900)
+# One ENVIRONMENT entry only: a ;-list here is split into separate PROPERTIES arguments. The
+# tests find the shared run at $GK_BIN/packer_test_runs/small.h5 and set the OpenMPI variables.
 gtest_discover_tests(packer_run_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR};GK_SMALL_RUN=${GK_SMALL_RUN};${GK_MPI_ENV}"
-                                FIXTURES_REQUIRED packer_small TIMEOUT 900)
+                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" FIXTURES_REQUIRED packer_small TIMEOUT 900)

@@ -30,7 +30,9 @@ std::string slurp(const std::string& path) {
 
 // Runs `packer run` and returns its exit code; output goes to LOG.
 int packer_run(const std::string& config, const std::string& out, int ranks) {
-  const std::string cmd = (ranks > 1 ? "mpirun --oversubscribe -np " + std::to_string(ranks) + " " : std::string()) +
+  // OpenMPI refuses root without these (everything runs as root on the project's machines).
+  const std::string cmd = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
+                          (ranks > 1 ? "mpirun --oversubscribe -np " + std::to_string(ranks) + " " : std::string()) +
                           bin() + "/packer/packer run " + config + " --out " + out + " > " + out + ".log 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -40,8 +42,8 @@ class SmallRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // ctest runs the DEM once (fixture packer_run_small) and passes its output; alone, run it here.
-    const char* shared = std::getenv("GK_SMALL_RUN");
-    if (shared && fs::exists(shared)) {
+    const std::string shared = bin() + "/packer_test_runs/small.h5";
+    if (fs::exists(shared)) {
       out_ = shared;
       dir_ = fs::path(out_).parent_path();
       rc_ = 0;
@@ -191,16 +193,34 @@ TEST_F(SmallRun, RerunOnTheSameRanksGivesIdenticalPositions) {
   }
 }
 
-TEST(PackerRunCli, BadConfigFailsWithExitTwoBeforeLiggghtsStarts) {
-  const fs::path dir = fs::temp_directory_path() / "gk_packer_run_bad";
+// The small config with one edit, written to DIR/NAME.toml with an absolute materials path.
+fs::path edited_config(const fs::path& dir, const std::string& name, const std::string& from, const std::string& to) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string text = slurp("configs/packer/small.toml");
-  text.replace(text.find("radius = 0.00115"), 16, "radius = -0.001");
+  text.replace(text.find(from), from.size(), to);
   const std::string mat = "materials = \"../materials.toml\"";
   text.replace(text.find(mat), mat.size(), "materials = \"" + fs::absolute("configs/materials.toml").string() + "\"");
-  const fs::path cfg = dir / "bad.toml";
-  { std::ofstream(cfg) << text; }
+  const fs::path cfg = dir / (name + ".toml");
+  std::ofstream(cfg) << text;
+  return cfg;
+}
+
+TEST(PackerRunCli, LiggghtsErrorIsReportedWithItsMessageAndNoPackingIsWritten) {
+  const fs::path dir = fs::temp_directory_path() / "gk_packer_run_liggghts_error";
+  // Valid for the config reader, refused by LIGGGHTS on one rank.
+  const fs::path cfg = edited_config(dir, "grid", "seed = 7", "seed = 7\nprocessors_x = 3");
+  const std::string out = (dir / "grid.h5").string();
+  EXPECT_EQ(packer_run(cfg.string(), out, 1), 1);
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("error: LIGGGHTS: ERROR: Could not create 3d grid of processors"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir / "grid.xdmf"));
+}
+
+TEST(PackerRunCli, BadConfigFailsWithExitTwoBeforeLiggghtsStarts) {
+  const fs::path dir = fs::temp_directory_path() / "gk_packer_run_bad";
+  const fs::path cfg = edited_config(dir, "bad", "radius = 0.00115", "radius = -0.001");
   const std::string out = (dir / "bad.h5").string();
   EXPECT_EQ(packer_run(cfg.string(), out, 1), 2);
   EXPECT_NE(slurp(out + ".log").find("grains.radius"), std::string::npos) << slurp(out + ".log");
