@@ -16,6 +16,5 @@ target_include_directories(packer PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(packer PRIVATE gk_packer gk_packer_run fmt::fmt)
 
 if(GK_BUILD_TESTS)
-  enable_testing()  # the root enables testing only after this directory is added
   add_subdirectory(tests)
 endif()
