@@ -18,7 +18,7 @@ BIN := $(BUILD)
 PACKER := $(BIN)/packer/packer
 THERMAL := $(BIN)/thermal/thermal
 
-.PHONY: deps build test demo bench clean sanitize
+.PHONY: deps build test clean sanitize
 
 deps:
 	@missing=""; for p in $(DEBS); do \
@@ -44,3 +44,5 @@ test: build
 
 clean:
 	rm -rf $(BUILD) build-asan runs
+
+include pipeline/pipeline.mk
