@@ -24,6 +24,7 @@ using clk = std::chrono::steady_clock;
 double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
 
 struct Row {
+  double geometry = 0, conductance = 0, pattern = 0;
   double build = 0, analyse = 0, factor = 0, solve = 0, total = 0, keff = 0, balance = 0;
   long steps = 0;
   double peak_mb = 0;
@@ -126,6 +127,9 @@ Row direct(const gk::Snapshot& s, const std::string& solver) {
   auto r = p.solve({1e5}).front();
   row.total = since(t0);
   row.build = r.build_s;
+  row.geometry = r.geometry_s;
+  row.conductance = r.conductance_s;
+  row.pattern = r.pattern_s;
   row.analyse = r.timings.analyse_s;
   row.factor = r.timings.factorize_s;
   row.solve = r.timings.solve_s;
@@ -156,38 +160,100 @@ Row in_child(F f) {
   return r;
 }
 
+// Median wall time of the whole `thermal solve` command on a packing file.
+double cli_median_s(const std::string& thermal, const std::string& packing, int repeats) {
+  std::vector<double> t;
+  const std::string cmd = thermal + " solve " + packing + " --out /tmp/gk_bench_result.h5 --quiet > /dev/null";
+  for (int k = 0; k < repeats; ++k) {
+    auto t0 = clk::now();
+    if (std::system(cmd.c_str()) != 0) return NAN;
+    t.push_back(since(t0));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  while (pos <= s.size()) {
+    size_t comma = s.find(',', pos);
+    out.push_back(s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  struct Case { std::string name; gk::Snapshot s; double explicit_budget; };
-  std::vector<Case> cases;
-  cases.push_back({"D40 dump, 5000", d40(), 120});
-  cases.push_back({"tiled box, 1e5", tiled(5, 1, 1), 120});
-  if (!quick) cases.push_back({"tiled box, 1e6", tiled(5, 5, 2), 60});
-  fmt::print("thermal_bench: SiO2 in helium at 1e5 Pa, modified-bob, hertz radii as stored\n");
-  fmt::print("{:<18} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>10} {:>9} {:>8}\n", "packing", "solver",
-             "build/s", "analyse/s", "factor/s", "solve/s", "total/s", "peak/MB", "iters", "k_eff", "balance", "vs exp.");
-  for (auto& c : cases) {
-    Row rows[3];
-    const char* names[3] = {"cholmod", "amg", "explicit"};
-    rows[0] = in_child([&] { return direct(c.s, "cholmod"); });
-    rows[1] = in_child([&] { return direct(c.s, "amg"); });
-    rows[2] = in_child([&] {
-      auto cfg = gk::load_thermal_config("", {"material.name=SiO2"}, gk::default_database_dir());
-      gk::ThermalProblem p(c.s, cfg, "bench");
-      return explicit_stepping(p, c.explicit_budget);
-    });
-    for (int k = 0; k < 3; ++k) {
-      const Row& r = rows[k];
-      std::string ratio = k < 2 ? fmt::format("{:.0f}x", rows[2].total / r.total) : "1x";
-      if (rows[2].capped && k < 2) ratio = ">" + ratio;
-      std::string iters = k == 2 ? fmt::format("{}{}", r.steps, r.capped ? "+" : "") : std::to_string(r.iterations);
-      fmt::print("{:<18} {:>8} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.0f} {:>8} {:>10.6f} {:>9.1e} {:>8}\n",
-                 c.name, names[k], r.build, r.analyse, r.factor, r.solve, r.total, r.peak_mb, iters, r.keff,
-                 r.balance, ratio);
+  std::vector<std::string> sizes = {"5000", "1e5", "1e6"}, solvers = {"cholmod", "amg", "explicit"};
+  std::string thermal = "build/thermal/thermal";
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const std::string k = argv[a];
+    if (k == "--sizes") sizes = split(argv[a + 1]);
+    else if (k == "--solvers") solvers = split(argv[a + 1]);
+    else if (k == "--thermal") thermal = argv[a + 1];
+    else {
+      fmt::print(stderr, "usage: thermal_bench [--sizes 5000,1e5,1e6] [--solvers cholmod,amg,explicit] [--thermal BIN]\n");
+      return 2;
     }
   }
-  fmt::print("explicit: steps at the largest stable step (dt = C / max A_ii), '+' = stopped at the time budget\n");
+  fmt::print("thermal_bench: SiO2 in helium at 1e5 Pa, modified-bob; times in s, peak resident memory per case\n");
+  fmt::print("{:<16} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>10} {:>8} {:>8}\n", "packing",
+             "solver", "geometry", "conduct.", "pattern", "build", "analyse", "factor", "solve", "total", "peak/MB",
+             "iters", "k_eff", "balance", "speedup");
+  for (const auto& size : sizes) {
+    gk::Snapshot s;
+    std::string name;
+    double budget = 120;
+    if (size == "5000") {
+      s = d40();
+      name = "D40 dump 5000";
+    } else if (size == "1e5") {
+      s = tiled(5, 1, 1);
+      name = "tiled box 1e5";
+    } else if (size == "1e6") {
+      s = tiled(5, 5, 2);
+      name = "tiled box 1e6";
+      budget = 60;
+    } else {
+      fmt::print(stderr, "unknown size {} (5000, 1e5, 1e6)\n", size);
+      return 2;
+    }
+    std::vector<std::pair<std::string, Row>> rows;
+    for (const auto& solver : solvers) {
+      if (solver == "explicit")
+        rows.push_back({solver, in_child([&] {
+                          auto cfg = gk::load_thermal_config("", {"material.name=SiO2"}, gk::default_database_dir());
+                          gk::ThermalProblem p(s, cfg, "bench");
+                          return explicit_stepping(p, budget);
+                        })});
+      else
+        rows.push_back({solver, in_child([&] { return direct(s, solver); })});
+    }
+    const Row* exp = nullptr;
+    for (const auto& [n, r] : rows)
+      if (n == "explicit") exp = &r;
+    for (const auto& [solver, r] : rows) {
+      std::string ratio = "-";
+      if (exp && solver != "explicit") ratio = fmt::format("{}{:.0f}x", exp->capped ? ">" : "", exp->total / r.total);
+      std::string iters = solver == "explicit" ? fmt::format("{}{}", r.steps, r.capped ? "+" : "") : std::to_string(r.iterations);
+      fmt::print("{:<16} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.0f} {:>7} {:>10.6f} {:>8.1e} {:>8}\n",
+                 name, solver, r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total,
+                 r.peak_mb, iters, r.keff, r.balance, ratio);
+    }
+    if (size == "5000") {
+      gk::PackingFile f;
+      f.snapshots.push_back(s);
+      gk::write_packing("/tmp/gk_bench_d40.h5", f);
+      fmt::print("{:<16} whole `thermal solve` command (read, solve, write HDF5/XDMF/JSON), median of 9: {:.3f} s\n",
+                 name, cli_median_s(thermal, "/tmp/gk_bench_d40.h5", 9));
+    }
+  }
+  fmt::print("build = geometry + conductances + pattern + assembly; explicit: Euler steps at the largest stable\n"
+             "step dt = C / max A_ii to |H_in - H_out| / H_in < 1e-6 ('+': stopped at the time budget, balance shown);\n"
+             "speedup = explicit total / solver total\n");
   return 0;
 }

@@ -83,9 +83,11 @@ TEST(Network, ParallelColumnsGiveTheSameConductivity) {
   EXPECT_NEAR(b.heat_in / a.heat_in, 9.0, 1e-11);
   EXPECT_NEAR(b.k_eff_flux / series_keff(cfg, 6, kR, -kGap, 1e5), 1.0, 1e-12);
   // lateral contacts carry no heat in a perfect lattice
-  for (size_t u = 0; u < nine.units().size(); ++u)
-    if (!nine.units()[u].is_wall() && std::abs(nine.units()[u].normal[2]) < 0.5)
+  for (size_t u = 0; u < nine.units().size(); ++u) {
+    if (!nine.units()[u].is_wall() && std::abs(nine.units()[u].normal[2]) < 0.5) {
       EXPECT_NEAR(b.unit_heat_flow[u], 0.0, 1e-15);
+    }
+  }
 }
 
 TEST(Network, GradientDefinitionOnLongColumn) {
@@ -241,4 +243,46 @@ TEST(Network, HertzRescaledNeedsTheDemModulus) {
   auto c = gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "z").solve({1e5});
   EXPECT_NEAR(c[0].model.contact_radius_factor, 0.1, 1e-12);
   EXPECT_LT(c[0].k_eff_flux, a[0].k_eff_flux);
+}
+
+TEST(Geometry, CellGridFindsExactlyTheBruteForceUnits) {
+  // Poly-disperse random centres (radii 0.4-1.6 mm, some overlapping): every pair within the
+  // cutoff, found by brute force, must be a unit, in (i, j) order, and nothing else.
+  gk::Snapshot s;
+  s.container = gk::Container::box(0, 0.02, 0, 0.02, 0, 0.02);
+  uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return (state >> 11) * (1.0 / 9007199254740992.0);
+  };
+  // reject grains that would interpenetrate another by more than a radius (a finder error)
+  while (s.size() < 1500) {
+    const double r = 0.4e-3 + 1.2e-3 * uniform();
+    const gk::Vec3 p{r + (0.02 - 2 * r) * uniform(), r + (0.02 - 2 * r) * uniform(), r + (0.02 - 2 * r) * uniform()};
+    bool ok = true;
+    for (size_t j = 0; j < s.size() && ok; ++j) {
+      const double d = std::hypot(p[0] - s.position[j][0], p[1] - s.position[j][1], p[2] - s.position[j][2]);
+      ok = r + s.radius[j] - d < std::min(r, s.radius[j]);
+    }
+    if (!ok) continue;
+    s.position.push_back(p);
+    s.radius.push_back(r);
+    s.id.push_back(static_cast<int64_t>(s.size()));
+  }
+  for (double eps : {0.0, 0.5, 2.0}) {
+    std::vector<std::pair<int32_t, int32_t>> expected;
+    for (size_t i = 0; i < s.size(); ++i)
+      for (size_t j = i + 1; j < s.size(); ++j) {
+        const double d = std::hypot(s.position[i][0] - s.position[j][0], s.position[i][1] - s.position[j][1],
+                                    s.position[i][2] - s.position[j][2]);
+        const double overlap = s.radius[i] + s.radius[j] - d;
+        if (overlap > 0 || -overlap <= eps * gk::bob::effective_radius(s.radius[i], s.radius[j]))
+          expected.push_back({static_cast<int32_t>(i), static_cast<int32_t>(j)});
+      }
+    std::vector<std::pair<int32_t, int32_t>> found;
+    for (const auto& u : gk::find_contact_units(s, eps))
+      if (!u.is_wall()) found.push_back({u.i, u.j});
+    EXPECT_EQ(found, expected) << "eps " << eps;
+    EXPECT_GT(expected.size(), 100u);
+  }
 }

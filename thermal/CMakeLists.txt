@@ -10,9 +10,10 @@ add_library(gk_thermal
   src/solver_amg.cpp
   src/thermal_solve.cpp
   src/thermal_output.cpp)
-target_include_directories(gk_thermal PUBLIC include PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
-target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX
+find_package(OpenMP REQUIRED)
+target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(thermal src/thermal_main.cpp)

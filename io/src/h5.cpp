@@ -31,14 +31,8 @@ void write_impl(hid_t loc, const std::string& name, const std::vector<T>& v, siz
   }
   Handle space(checked(H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr),
                        "dataspace " + name), H5Sclose);
-  Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (v.size() >= 4096) {  // chunk + compress large datasets
-    std::vector<hsize_t> chunk = d;
-    chunk[0] = std::min<hsize_t>(d[0], 65536);
-    H5Pset_chunk(plist.id(), static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_deflate(plist.id(), 1);
-  }
-  Handle ds(checked(H5Dcreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, plist.id(),
+  // Contiguous and uncompressed: deflate cost more than the solve and saves little on floats.
+  Handle ds(checked(H5Dcreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT,
                                H5P_DEFAULT), "create dataset " + name), H5Dclose);
   if (!v.empty())
     check(H5Dwrite(ds.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unordered_set>
 
 #include "gk/atomic_file.hpp"
 #include "gk/error.hpp"
@@ -103,8 +102,13 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
   for (int32_t m : s.material)
     if (m < 0) throw InputError(file, field("material"), "negative material index");
 
-  std::unordered_set<int64_t> seen;
-  seen.reserve(n * 2);
+  {
+    std::vector<int64_t> ids = s.id;
+    std::sort(ids.begin(), ids.end());
+    auto dup = std::adjacent_find(ids.begin(), ids.end());
+    if (dup != ids.end())
+      throw InputError(file, field("id"), "duplicate grain id " + std::to_string(*dup));
+  }
   for (size_t i = 0; i < n; ++i) {
     const std::string grain = " (grain id " + std::to_string(s.id[i]) + ", row " +
                               std::to_string(i) + ")";
@@ -117,8 +121,6 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
       throw InputError(file, field("radius"),
                        "radius " + std::to_string(r) + " m is implausible" + grain,
                        "radii are in metres: convert mm or um");
-    if (!seen.insert(s.id[i]).second)
-      throw InputError(file, field("id"), "duplicate grain id " + std::to_string(s.id[i]));
     const Vec3& p = s.position[i];
     const double tol = kMaxWallPenetration * r;
     if (p[2] - c.z_bottom < r - tol || c.z_top - p[2] < r - tol ||
@@ -321,19 +323,31 @@ std::vector<std::string> snapshot_names(hid_t file, const std::string& path) {
 
 }  // namespace
 
+namespace {
+Provenance read_provenance_group(hid_t file) {
+  Provenance p;
+  if (!h5::exists(file, "provenance")) return p;
+  h5::Handle g = h5::open_group(file, "provenance");
+  p.generator = h5::get_string(g.id(), "generator").value_or("");
+  p.config_text = h5::get_string(g.id(), "config_text").value_or("");
+  p.seed = h5::get_int(g.id(), "seed").value_or(0);
+  p.tool_versions = h5::get_string(g.id(), "tool_versions").value_or("");
+  p.git_revision = h5::get_string(g.id(), "git_revision").value_or("");
+  p.created = h5::get_string(g.id(), "created").value_or("");
+  p.mpi_ranks = h5::get_int(g.id(), "mpi_ranks").value_or(1);
+  return p;
+}
+}  // namespace
+
+Provenance read_provenance(const std::string& path) {
+  h5::Handle file = open_packing(path);
+  return read_provenance_group(file.id());
+}
+
 PackingFile read_packing(const std::string& path) {
   h5::Handle file = open_packing(path);
   PackingFile f;
-  if (h5::exists(file.id(), "provenance")) {
-    h5::Handle p = h5::open_group(file.id(), "provenance");
-    f.provenance.generator = h5::get_string(p.id(), "generator").value_or("");
-    f.provenance.config_text = h5::get_string(p.id(), "config_text").value_or("");
-    f.provenance.seed = h5::get_int(p.id(), "seed").value_or(0);
-    f.provenance.tool_versions = h5::get_string(p.id(), "tool_versions").value_or("");
-    f.provenance.git_revision = h5::get_string(p.id(), "git_revision").value_or("");
-    f.provenance.created = h5::get_string(p.id(), "created").value_or("");
-    f.provenance.mpi_ranks = h5::get_int(p.id(), "mpi_ranks").value_or(1);
-  }
+  f.provenance = read_provenance_group(file.id());
   for (const auto& name : snapshot_names(file.id(), path))
     f.snapshots.push_back(read_one(file.id(), name, path));
   return f;

@@ -24,6 +24,7 @@ class ModifiedBobModel : public ConductanceModel {
     std::vector<double> g(units.size());
     double sum_alpha = 0, sum_chi = 0;
     size_t n_cyl = 0;
+#pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static)
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       const double r_cont =

@@ -46,30 +46,38 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
     }
   }
 
-  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair.
+  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair, filled
+  // column by column (counting sort), rows sorted and de-duplicated within each column.
   const size_t m = net.unknowns();
   net.active.assign(units.size(), 0);
-  std::vector<std::pair<int64_t, int64_t>> entries;  // (col, row), row >= col
-  entries.reserve(m + units.size());
-  for (size_t k = 0; k < m; ++k) entries.push_back({static_cast<int64_t>(k), static_cast<int64_t>(k)});
+  std::vector<int64_t> count(m + 1, 1);  // the diagonal
   for (size_t u = 0; u < units.size(); ++u) {
     if (!(g[u] > 0)) continue;
     const int64_t a = net.unknown_of_grain[units[u].i];
     if (a < 0) continue;
     net.active[u] = 1;
-    if (units[u].is_wall()) continue;
-    const int64_t b = net.unknown_of_grain[units[u].j];
-    entries.push_back({std::min(a, b), std::max(a, b)});
+    if (!units[u].is_wall())
+      ++count[std::min(a, net.unknown_of_grain[units[u].j])];
   }
-  std::sort(entries.begin(), entries.end());
-  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  std::vector<int64_t> start(m + 1, 0);
+  for (size_t k = 0; k < m; ++k) start[k + 1] = start[k] + count[k];
+  std::vector<int64_t> rows(start[m]);
+  std::vector<int64_t> fill(start.begin(), start.end() - 1);
+  for (size_t k = 0; k < m; ++k) rows[fill[k]++] = static_cast<int64_t>(k);
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!net.active[u] || units[u].is_wall()) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i], b = net.unknown_of_grain[units[u].j];
+    rows[fill[std::min(a, b)]++] = std::max(a, b);
+  }
   net.col_ptr.assign(m + 1, 0);
-  net.row_idx.resize(entries.size());
-  for (size_t e = 0; e < entries.size(); ++e) {
-    ++net.col_ptr[entries[e].first + 1];
-    net.row_idx[e] = entries[e].second;
+  net.row_idx.reserve(rows.size());
+  for (size_t k = 0; k < m; ++k) {
+    auto first = rows.begin() + start[k], last = rows.begin() + start[k + 1];
+    std::sort(first, last);
+    last = std::unique(first, last);
+    net.row_idx.insert(net.row_idx.end(), first, last);
+    net.col_ptr[k + 1] = static_cast<int64_t>(net.row_idx.size());
   }
-  for (size_t k = 0; k < m; ++k) net.col_ptr[k + 1] += net.col_ptr[k];
 
   auto slot = [&](int64_t col, int64_t row) {
     auto begin = net.row_idx.begin() + net.col_ptr[col], end = net.row_idx.begin() + net.col_ptr[col + 1];

@@ -64,15 +64,15 @@ int main(int argc, char** argv) {
     for (double p : cfg.sweep_pressures)
       if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
 
-    gk::PackingFile file = gk::read_packing(packing);
+    const gk::Provenance packing_prov = gk::read_provenance(packing);
     gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
     gk::ThermalProblem problem(snap, cfg, packing);
     const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
     auto results = problem.solve(ps);
 
-    gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", file.provenance.generator,
-                              file.provenance.git_revision, file.provenance.created,
-                              file.provenance.config_text, command_line(argc, argv)};
+    gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
+                              packing_prov.git_revision, packing_prov.created, packing_prov.config_text,
+                              command_line(argc, argv)};
     gk::write_thermal_result(out, problem, results, prov);
     const std::string json = gk::summary_json(problem, results);
     gk::write_text_atomic(json_path.empty() ? out.substr(0, out.find_last_of('.')) + ".json" : json_path, json + "\n");

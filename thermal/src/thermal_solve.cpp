@@ -35,10 +35,14 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
   if (snapshot_.container.hot_plate == "top") plates = {0.0, kPlateDifference};
   else plates = {kPlateDifference, 0.0};
   for (double p : pressures) {
+    SolveResult r;
     auto t0 = std::chrono::steady_clock::now();
     ModelStats stats;
     std::vector<double> g = model_->conductances(units_, p, stats);
+    r.conductance_s = seconds_since(t0);
+    bool analysed = false;
     if (!solver || !same_active_set(net, units_, g)) {
+      t0 = std::chrono::steady_clock::now();
       net = build_reduced_network(snapshot_.size(), units_, g);
       if (net.unknowns() == 0)
         throw InputError(packing_file_, "position",
@@ -47,37 +51,41 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
                          "check plate heights and model.gap_cutoff");
       solver = make_linear_solver(config_.solver, net.unknowns(),
                                   static_cast<size_t>(config_.auto_amg_above), config_.amg_tolerance);
+      r.pattern_s = seconds_since(t0);
       solver->analyse(net);
+      analysed = true;
     }
+    t0 = std::chrono::steady_clock::now();
     std::vector<double> values, rhs;
     assemble(net, units_, g, plates, values, rhs);
-    double build_s = seconds_since(t0) + (out.empty() ? geometry_s_ : 0.0);
+    r.assemble_s = seconds_since(t0);
     solver->factorize(values);
     std::vector<double> x = solver->solve(rhs);
 
+    t0 = std::chrono::steady_clock::now();
     std::vector<double> temperature(snapshot_.size(), std::numeric_limits<double>::quiet_NaN());
     for (size_t k = 0; k < x.size(); ++k) temperature[net.grain_of_unknown[k]] = x[k];
-    SolveResult r = post_process(g, temperature, p);
+    post_process(g, temperature, p, r);
     r.residual = relative_residual(net, values, x, rhs);
     r.excluded_grains = net.excluded_grains;
     r.excluded_clusters = net.excluded_clusters;
     r.model = stats;
     r.solver = solver->name();
     r.timings = solver->timings();
-    r.build_s = build_s;
-    // The cold plate is the zero: report temperatures above it.
-    (void)plates;
+    if (!analysed) r.timings.analyse_s = 0;  // the pattern of an earlier solve served
+    r.geometry_s = out.empty() ? geometry_s_ : 0.0;
+    r.post_s = seconds_since(t0);
+    r.build_s = r.geometry_s + r.conductance_s + r.pattern_s + r.assemble_s;
     out.push_back(std::move(r));
   }
   return out;
 }
 
-SolveResult ThermalProblem::post_process(const std::vector<double>& g, const std::vector<double>& temp,
-                                         double pressure) const {
+void ThermalProblem::post_process(const std::vector<double>& g, const std::vector<double>& temp,
+                                  double pressure, SolveResult& r) const {
   const Snapshot& s = snapshot_;
   const bool top_hot = s.container.hot_plate == "top";
   const double t_top = top_hot ? kPlateDifference : 0.0, t_bottom = top_hot ? 0.0 : kPlateDifference;
-  SolveResult r;
   r.pressure = pressure;
   r.delta_t = kPlateDifference;
   r.units = count_units(units_);
@@ -115,7 +123,6 @@ SolveResult ThermalProblem::post_process(const std::vector<double>& g, const std
   r.gradient = fitted_gradient(s, temp, r.included);
   // eq. 2-14: heat flows against the gradient; the magnitude is the conductivity.
   r.k_eff_gradient = (r.heat_in / area) / std::abs(r.gradient);
-  return r;
 }
 
 double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,

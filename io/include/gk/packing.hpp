@@ -72,6 +72,7 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
 // or by label; empty = last.
 PackingFile read_packing(const std::string& path);
 Snapshot read_snapshot(const std::string& path, const std::string& which = "");
+Provenance read_provenance(const std::string& path);
 // Atomic write of the HDF5 file plus an XDMF file next to it (same stem, .xdmf).
 void write_packing(const std::string& path, const PackingFile& f);
 

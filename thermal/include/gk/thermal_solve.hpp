@@ -26,7 +26,8 @@ struct SolveResult {
   ModelStats model;
   std::string solver;
   SolverTimings timings;
-  double build_s = 0;           // geometry + conductances + assembly
+  double build_s = 0;           // geometry (first solve) + conductances + pattern + assembly
+  double geometry_s = 0, conductance_s = 0, pattern_s = 0, assemble_s = 0, post_s = 0;  // s
   // per grain (rows of the snapshot)
   std::vector<double> temperature;   // K above the cold plate; NaN when excluded
   std::vector<double> heat_flow;     // H_flow = sum of outflows, W
@@ -47,8 +48,8 @@ class ThermalProblem {
   double geometry_s() const { return geometry_s_; }
 
  private:
-  SolveResult post_process(const std::vector<double>& g, const std::vector<double>& x,
-                           double pressure) const;
+  void post_process(const std::vector<double>& g, const std::vector<double>& temperature,
+                    double pressure, SolveResult& r) const;
   Snapshot snapshot_;
   ThermalConfig config_;
   std::string packing_file_;
