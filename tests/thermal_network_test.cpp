@@ -286,3 +286,19 @@ TEST(Geometry, CellGridFindsExactlyTheBruteForceUnits) {
     EXPECT_GT(expected.size(), 100u);
   }
 }
+
+TEST(Geometry, GapCutoffIsEpsilonTimesEffectiveRadius) {
+  // Two grains of 1 mm and 2 mm (r_ij = 4/3 mm): a gap of 0.5 r_ij is a unit, a hair more is not.
+  for (double factor : {0.999999, 1.000001}) {
+    gk::Snapshot s;
+    const double r1 = 1e-3, r2 = 2e-3, rij = gk::bob::effective_radius(r1, r2);
+    const double gap = 0.5 * rij * factor;
+    s.position = {{0.01, 0.01, 0.01}, {0.01 + r1 + r2 + gap, 0.01, 0.01}};
+    s.radius = {r1, r2};
+    s.id = {1, 2};
+    s.container = gk::Container::box(0, 0.03, 0, 0.03, 0, 0.03);
+    const auto units = gk::find_contact_units(s, 0.5);
+    EXPECT_EQ(gk::count_units(units).pair_gap, factor < 1 ? 1u : 0u);
+    EXPECT_EQ(gk::count_units(units).wall_gap + gk::count_units(units).wall_contact, 0u);  // plates 7-8 mm away
+  }
+}

@@ -218,8 +218,8 @@ void write_packing(const std::string& path, const PackingFile& f) {
     g.fields.push_back({"id", base + "/id", 1, "Int", 8});
     grids.push_back(g);
   }
+  out.commit();  // the data first: an XDMF never points at a missing file
   write_xdmf(xdmf_path_for(path), file_name_of(path), grids);
-  out.commit();
 }
 
 // ---- reading --------------------------------------------------------------------------

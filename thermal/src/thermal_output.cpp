@@ -133,8 +133,8 @@ void write_thermal_result(const std::string& path, const ThermalProblem& p,
                 {"included", base + "/included", 1, "UChar", 1}};
     grids.push_back(g);
   }
+  out.commit();  // the data first: an XDMF never points at a missing file
   write_xdmf(xdmf_path_for(path), file_name_of(path), grids);
-  out.commit();
 }
 
 std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>& results) {
