@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     std::string packing, config, out, snapshot, solver, json_path, database = gk::default_database_dir();
     std::vector<std::string> sets;
     std::vector<double> pressures;
-    bool units = false, quiet = false;
+    bool units = false, quiet = false, progress = false;
     solve->add_option("packing", packing, "packing HDF5 file")->required();
     solve->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
     solve->add_option("--out", out, "result HDF5 file (an XDMF and a JSON file go next to it)")->required();
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     solve->add_option("--json", json_path, "also write the one-line JSON summary here");
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
     solve->add_flag("--quiet", quiet, "print only the JSON summary");
+    solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
     CLI11_PARSE(app, argc, argv);
 
     if (same_file(packing, out))
@@ -68,7 +69,10 @@ int main(int argc, char** argv) {
     gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
     gk::ThermalProblem problem(snap, cfg, packing);
     const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
-    auto results = problem.solve(ps);
+    auto results = problem.solve(ps, progress || snap.size() > 100000
+                                         ? std::function<void(const std::string&)>(
+                                               [](const std::string& l) { fmt::print(stderr, "[thermal] {}\n", l); })
+                                         : nullptr);
 
     gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
                               packing_prov.git_revision, packing_prov.created, packing_prov.config_text,

@@ -1,5 +1,7 @@
 #include "gk/thermal_solve.hpp"
 
+#include <fmt/core.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -27,7 +29,13 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   geometry_s_ = seconds_since(t0);
 }
 
-std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressures) {
+std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressures,
+                                               const std::function<void(const std::string&)>& progress) {
+  auto report = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  report(fmt::format("geometry: {} units among {} grains in {:.2f} s", units_.size(), snapshot_.size(), geometry_s_));
+  const auto start = std::chrono::steady_clock::now();
   std::vector<SolveResult> out;
   ReducedNetwork net;
   std::unique_ptr<LinearSolver> solver;
@@ -52,8 +60,11 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
       solver = make_linear_solver(config_.solver, net.unknowns(),
                                   static_cast<size_t>(config_.auto_amg_above), config_.amg_tolerance);
       r.pattern_s = seconds_since(t0);
+      report(fmt::format("pattern: {} unknowns, {} excluded grains, {} nonzeros", net.unknowns(),
+                         net.excluded_grains, net.nonzeros()));
       solver->analyse(net);
       analysed = true;
+      report(fmt::format("{}: analysed in {:.2f} s", solver->name(), solver->timings().analyse_s));
     }
     t0 = std::chrono::steady_clock::now();
     std::vector<double> values, rhs;
@@ -76,6 +87,10 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     r.geometry_s = out.empty() ? geometry_s_ : 0.0;
     r.post_s = seconds_since(t0);
     r.build_s = r.geometry_s + r.conductance_s + r.pattern_s + r.assemble_s;
+    const double elapsed = seconds_since(start);
+    report(fmt::format("solve {}/{} (P = {:g} Pa): k_eff = {:.6g} W/mK, {:.2f} s; elapsed {:.1f} s, ETA {:.1f} s",
+                       out.size() + 1, pressures.size(), p, r.k_eff_flux, r.build_s + r.timings.factorize_s + r.timings.solve_s,
+                       elapsed, elapsed / (out.size() + 1) * (pressures.size() - out.size() - 1)));
     out.push_back(std::move(r));
   }
   return out;

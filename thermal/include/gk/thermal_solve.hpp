@@ -1,5 +1,6 @@
 #pragma once
 // The thermal stage as a library: geometry -> physics -> solve -> post-processing.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,7 +42,9 @@ class ThermalProblem {
  public:
   ThermalProblem(Snapshot snapshot, ThermalConfig config, std::string packing_file);
   // One solve per pressure; the pattern is analysed once and refactorised per pressure.
-  std::vector<SolveResult> solve(const std::vector<double>& pressures);
+  // `progress` (optional) hears one line per finished stage, for long runs.
+  std::vector<SolveResult> solve(const std::vector<double>& pressures,
+                                 const std::function<void(const std::string&)>& progress = {});
   const std::vector<ContactUnit>& units() const { return units_; }
   const Snapshot& snapshot() const { return snapshot_; }
   const ThermalConfig& config() const { return config_; }
