@@ -88,6 +88,19 @@ double LiggghtsSession::compute_scalar(const std::string& cid) {
   return *v;
 }
 
+int LiggghtsSession::nlocal() { return *static_cast<int*>(lammps_extract_global(lmp_, "nlocal")); }
+
+const int* LiggghtsSession::local_ids() { return static_cast<const int*>(lammps_extract_atom(lmp_, "id")); }
+
+double** LiggghtsSession::local_positions() { return static_cast<double**>(lammps_extract_atom(lmp_, "x")); }
+
+double* LiggghtsSession::fix_atom_vector(const std::string& fid) {
+  // style 1 = per-atom, type 1 = vector (this LAMMPS generation numbers vector 1)
+  auto* v = static_cast<double*>(lammps_extract_fix(lmp_, fid.c_str(), 1, 1, 0, 0));
+  if (!v && nlocal() > 0) throw std::runtime_error("LIGGGHTS fix '" + fid + "' has no per-atom vector");
+  return v;
+}
+
 double LiggghtsSession::fix_vector(const std::string& fid, int index) {
   auto* v = static_cast<double*>(lammps_extract_fix(lmp_, const_cast<char*>(fid.c_str()), 0, 1, index, 0));
   if (!v) throw std::runtime_error("LIGGGHTS fix '" + fid + "' has no vector element " + std::to_string(index));

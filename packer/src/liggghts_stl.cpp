@@ -7,11 +7,11 @@
 namespace gk {
 namespace {
 
-void facet(std::ofstream& out, double x0, double y0, double x1, double y1, double x2, double y2) {
+void facet(std::ofstream& out, double x0, double y0, double x1, double y1, double x2, double y2, double z = 0) {
   out << " facet normal 0 0 1\n  outer loop\n";
-  out << "   vertex " << x0 << " " << y0 << " 0\n";
-  out << "   vertex " << x1 << " " << y1 << " 0\n";
-  out << "   vertex " << x2 << " " << y2 << " 0\n";
+  out << "   vertex " << x0 << " " << y0 << " " << z << "\n";
+  out << "   vertex " << x1 << " " << y1 << " " << z << "\n";
+  out << "   vertex " << x2 << " " << y2 << " " << z << "\n";
   out << "  endloop\n endfacet\n";
 }
 
@@ -38,6 +38,26 @@ void write_plate_stl(const std::string& path, const Container& c, double margin)
   }
   out << "endsolid plate\n";
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
+}
+
+void write_single_triangle_plate_stl(const std::string& path, const Container& c, double z, double margin) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write plate mesh " + path);
+  out.precision(17);  // the plate plane must be the packing's to the last bit
+  const double cx = c.kind == Container::Kind::Cylinder ? c.center_x : 0.5 * (c.x_min + c.x_max);
+  const double cy = c.kind == Container::Kind::Cylinder ? c.center_y : 0.5 * (c.y_min + c.y_max);
+  const double r = plate_triangle_circumradius(c, margin);
+  out << "solid plate\n";
+  facet(out, cx, cy + r, cx - r * std::sqrt(3.0) / 2, cy - r / 2, cx + r * std::sqrt(3.0) / 2, cy - r / 2, z);
+  out << "endsolid plate\n";
+  if (!out) throw std::runtime_error("cannot write plate mesh " + path);
+}
+
+double plate_triangle_circumradius(const Container& c, double margin) {
+  const double inner = c.kind == Container::Kind::Cylinder
+                           ? c.radius
+                           : 0.5 * std::hypot(c.x_max - c.x_min, c.y_max - c.y_min);
+  return 2 * (inner + margin);  // an equilateral triangle's incircle has half its circumradius
 }
 
 }  // namespace gk

@@ -9,8 +9,10 @@
 
 #include "gk/cli_main.hpp"
 #include "gk/error.hpp"
+#include "gk/heat_reference.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/atomic_file.hpp"
 #include "gk/provenance.hpp"
 #include "gk/run_config.hpp"
 #include "gk/run_output.hpp"
@@ -67,6 +69,45 @@ int run_dem(const std::string& config_path, const std::string& out) {
   }
   MPI_Finalize();
   return 0;
+}
+
+struct HeatReferenceArgs {
+  std::string packing, snapshot = "-1", out, material, materials = "configs/materials.toml";
+  gk::HeatReferenceOptions options;
+};
+
+// `packer heat-reference`: LIGGGHTS' explicit heat conduction on a frozen snapshot. The
+// conductivity comes from --conductivity or from the material's k_s in the materials file.
+int heat_reference(HeatReferenceArgs a) {
+  const gk::Snapshot snap = gk::read_snapshot(a.packing, a.snapshot);
+  if (!(a.options.conductivity > 0)) {
+    const std::string name = a.material.empty() ? snap.dem.material : a.material;
+    if (name.empty() || name == "unknown")
+      throw gk::InputError(a.packing, "dem/material", "the snapshot names no material",
+                           "pass --conductivity K or --material NAME");
+    const gk::MaterialProps m = gk::read_material(a.materials, name, a.packing);
+    a.options.conductivity = m.thermal_conductivity;
+    a.options.density = m.density;
+  }
+  const gk::RunOutputPaths paths = gk::run_output_paths(a.out);
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) std::filesystem::create_directories(paths.work_dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const gk::HeatReference r = gk::run_heat_reference(snap, a.options, paths.work_dir, MPI_COMM_WORLD);
+  if (rank == 0) {
+    gk::write_text_atomic(paths.script, "# LIGGGHTS 3.8.0 commands issued by `packer heat-reference`; replay with\n"
+                                        "#   liggghts -in " + paths.script + "\n" + r.script);
+    gk::write_heat_reference(a.out, r, a.packing, snap.label, a.options);
+    fmt::print("H_in {:.12e} W  H_out {:.12e} W  balance {:.3e}  {} steps  {:.2f} s ({:.2f} s in LIGGGHTS, {} rank(s))  "
+               "c_p {:.4g} J/(kg K){}\nwrote {}, {}\n",
+               r.heat_in, r.heat_out, r.balance, r.steps, r.wall_seconds, r.engine_seconds, r.ranks, r.heat_capacity,
+               r.converged ? "" : "  NOT CONVERGED (raise --max-steps)", a.out, paths.script);
+  }
+  MPI_Finalize();
+  return r.converged ? 0 : 3;
 }
 
 }  // namespace
@@ -130,8 +171,23 @@ int main(int argc, char** argv) {
     run->add_option("--out", run_out, "output packing (.h5); X.in, X.run.json and X.liggghts/ are written beside it")
         ->required();
 
+    // --- heat-reference
+    auto* heat = app.add_subcommand("heat-reference",
+                                    "LIGGGHTS fix heat/gran/conduction on a frozen snapshot, stepped to a steady heat balance");
+    HeatReferenceArgs ha;
+    heat->add_option("packing", ha.packing, "packing file (.h5)")->required()->check(CLI::ExistingFile);
+    heat->add_option("--snapshot", ha.snapshot, "snapshot index (-1 = last) or label");
+    heat->add_option("--out", ha.out, "reference output (.h5); X.in and X.liggghts/ are written beside it")->required();
+    heat->add_option("--conductivity", ha.options.conductivity, "k of grains and plates, W/mK (default: k_s of the material)")
+        ->check(CLI::PositiveNumber);
+    heat->add_option("--material", ha.material, "material table for k_s and density (default: the snapshot's)");
+    heat->add_option("--materials", ha.materials, "materials file")->check(CLI::ExistingFile);
+    heat->add_option("--tolerance", ha.options.balance_tolerance, "stop at |H_in - H_out| / H_in below this");
+    heat->add_option("--max-steps", ha.options.max_steps, "give up after this many steps");
+
     CLI11_PARSE(app, argc, argv);
     if (*run) return run_dem(run_config, run_out);
+    if (*heat) return heat_reference(ha);
     const std::string cmd = command_line(argc, argv);
     const gk::DemInfo dem{material, youngs, poisson};
 

@@ -95,6 +95,8 @@ void require_range(const std::string& file, const std::string& field, double v, 
     throw InputError(file, field, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
 }
 
+}  // namespace
+
 MaterialProps read_material(const std::string& materials_path, const std::string& name, const std::string& config_file) {
   toml::table t;
   try {
@@ -117,13 +119,17 @@ MaterialProps read_material(const std::string& materials_path, const std::string
   m.density = get("density");
   m.restitution = get("restitution");
   m.friction = get("friction");
+  m.thermal_conductivity = get("k_s");
   require_positive(materials_path, name + ".youngs_modulus", m.youngs_modulus);
   require_positive(materials_path, name + ".density", m.density);
   require_range(materials_path, name + ".poisson_ratio", m.poisson_ratio, 0.0, 0.5);
   require_range(materials_path, name + ".restitution", m.restitution, 0.05, 1.0);
   require_range(materials_path, name + ".friction", m.friction, 0.0, 10.0);
+  require_positive(materials_path, name + ".k_s", m.thermal_conductivity);
   return m;
 }
+
+namespace {
 
 Stage parse_stage(const std::string& file, const std::string& s) {
   for (Stage st : {Stage::Insert, Stage::Settle, Stage::Compress, Stage::Vibrate})

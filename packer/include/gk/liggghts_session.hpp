@@ -32,6 +32,11 @@ class LiggghtsSession {
   // Positions and radii ordered by atom id (ids must be 1..N); valid on every rank.
   void gather(std::vector<int64_t>& id, std::vector<Vec3>& pos, std::vector<double>& radius);
   double compute_scalar(const std::string& id);
+  // This rank's atoms (valid until the next command): count, ids, positions, a per-atom fix vector.
+  int nlocal();
+  const int* local_ids();
+  double** local_positions();
+  double* fix_atom_vector(const std::string& id);
   double fix_vector(const std::string& id, int index);  // 0-based
 
  private:

@@ -1,5 +1,7 @@
 #pragma once
 // Geometric checks of a DEM snapshot, done outside LIGGGHTS from positions and radii alone.
+#include <functional>
+
 #include "gk/packing.hpp"
 
 namespace gk {
@@ -10,6 +12,10 @@ struct OverlapStats {
   double max_plate = 0;   // largest grain-plate overlap / diameter
   size_t contacts = 0;
 };
+
+// Calls visit(i, j, centre distance) once for every pair of rows i < j whose spheres overlap
+// (cell-list search, O(N)).
+void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_t, size_t, double)>& visit);
 
 // Cell-list search, O(N).
 OverlapStats overlap_stats(const Snapshot& s);

@@ -12,7 +12,11 @@ namespace gk {
 struct MaterialProps {
   std::string name;
   double youngs_modulus = 0, poisson_ratio = 0, density = 0, restitution = 0, friction = 0;
+  double thermal_conductivity = 0;  // k_s, W/mK (heat reference)
 };
+
+// One table of a materials file (configs/materials.toml); config_file names the referring file.
+MaterialProps read_material(const std::string& materials_path, const std::string& name, const std::string& config_file);
 
 enum class Stage { Insert = 0, Settle = 1, Compress = 2, Vibrate = 3 };
 const char* stage_name(Stage s);
