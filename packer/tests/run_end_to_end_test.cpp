@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gk/h5.hpp"
+#include "gk/heat_reference.hpp"
 #include "gk/packing.hpp"
 #include "gk/run_checks.hpp"
 
@@ -229,3 +231,35 @@ TEST(PackerRunCli, BadConfigFailsWithExitTwoBeforeLiggghtsStarts) {
 }
 
 }  // namespace
+
+// The paper's route against ours on the compressed snapshot: LIGGGHTS fix heat/gran/conduction
+// stepped to a 1e-6 heat balance (packer heat-reference) and thermal's direct solve of the same
+// network (liggghts-contact model) must give the same plate heat flows and grain temperatures.
+TEST_F(SmallRun, LiggghtsHeatReferenceMatchesThermalLiggghtsContact) {
+  const std::string ref = (dir_ / "heat_reference_compressed.h5").string();
+  const std::string ours = (dir_ / "thermal_liggghts_contact_compressed.h5").string();
+  const std::string heat = bin() + "/packer/packer heat-reference " + out_ + " --snapshot compressed --out " + ref +
+                           " > " + ref + ".log 2>&1";
+  ASSERT_EQ(std::system(heat.c_str()), 0) << slurp(ref + ".log");
+  const std::string solve = bin() + "/thermal/thermal solve " + out_ +
+                            " --set packing.snapshot=compressed --set model.name=liggghts-contact --set material.name=glass"
+                            " --out " + ours + " > " + ours + ".log 2>&1";
+  ASSERT_EQ(std::system(solve.c_str()), 0) << slurp(ours + ".log");
+
+  gk::h5::Handle f = gk::h5::open_read(ours);
+  gk::h5::Handle grains = gk::h5::open_group(f.id(), "grains");
+  gk::h5::Handle s0 = gk::h5::open_group(f.id(), "solves/000");
+  const auto id = gk::h5::read_int64(grains.id(), "id");
+  const auto temperature = gk::h5::read_doubles(s0.id(), "temperature");
+  const double heat_in = gk::h5::get_double(s0.id(), "heat_in").value();
+  const double heat_out = gk::h5::get_double(s0.id(), "heat_out").value();
+
+  const gk::HeatReference r = gk::read_heat_reference(ref);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.balance, 1e-6);
+  const gk::HeatComparison c = gk::compare_heat(r, id, temperature, heat_in, heat_out);
+  EXPECT_LE(c.heat_in_error, 1e-5) << "H_in " << r.heat_in << " vs " << heat_in;
+  EXPECT_LE(c.heat_out_error, 1e-5) << "H_out " << r.heat_out << " vs " << heat_out;
+  EXPECT_LE(c.max_temperature_error, 1e-3) << "worst grain id " << c.worst_id;
+  EXPECT_GE(c.compared, 350u);  // nearly all 400 grains conduct (rattlers are excluded by thermal)
+}
