@@ -29,6 +29,15 @@ gk::PackingFile two_snapshots() {
   f.provenance = gk::make_provenance("test", "config = 1", 42);
   f.snapshots.push_back(gk::make_lattice(s));
   f.snapshots.back().dem = {"glass", 5e6, 0.24};
+  auto& dem = f.snapshots.back().dem;  // optional DEM facts (packer run)
+  dem.soft_youngs_modulus = 5e6;
+  dem.stiff_youngs_modulus = 63e9;
+  dem.real_youngs_modulus = 63e9;
+  dem.plate_force = 12.5;
+  dem.plate_pressure = 1.01e6;
+  dem.target_pressure = 1e6;
+  dem.max_overlap = 4.6e-3;
+  dem.mean_overlap = 1.2e-3;
   s.gap = 1e-5;
   f.snapshots.push_back(gk::make_lattice(s));
   f.snapshots.back().label = "second";
@@ -59,6 +68,18 @@ TEST(PackingFormat, RoundTripKeepsEverything) {
   }
   EXPECT_EQ(g.snapshots[0].dem.material, "glass");
   EXPECT_DOUBLE_EQ(g.snapshots[0].dem.youngs_modulus, 5e6);
+  const auto& d = g.snapshots[0].dem;
+  EXPECT_EQ(d.soft_youngs_modulus, 5e6);
+  EXPECT_EQ(d.stiff_youngs_modulus, 63e9);
+  EXPECT_EQ(d.real_youngs_modulus, 63e9);
+  EXPECT_EQ(d.plate_force, 12.5);
+  EXPECT_EQ(d.plate_pressure, 1.01e6);
+  EXPECT_EQ(d.target_pressure, 1e6);
+  EXPECT_EQ(d.max_overlap, 4.6e-3);
+  EXPECT_EQ(d.mean_overlap, 1.2e-3);
+  // Snapshots without them (imports, lattices, files written before) read them as 0.
+  EXPECT_EQ(g.snapshots[1].dem.plate_pressure, 0);
+  EXPECT_EQ(g.snapshots[1].dem.max_overlap, 0);
   EXPECT_EQ(gk::read_snapshot(path, "second").label, "second");
   EXPECT_EQ(gk::read_snapshot(path, "0").label, f.snapshots[0].label);
   EXPECT_EQ(gk::read_snapshot(path).label, "second");

@@ -1,6 +1,7 @@
 #include "gk/packing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <unordered_set>
@@ -140,6 +141,20 @@ double container_packing_fraction(const Snapshot& s) {
 
 namespace {
 
+// The optional dem/ attributes by name: one list serves writing (const) and reading.
+template <class Dem>
+auto optional_dem_facts(Dem& d) {
+  using Ptr = decltype(&d.plate_force);
+  return std::array<std::pair<const char*, Ptr>, 8>{{{"soft_youngs_modulus", &d.soft_youngs_modulus},
+                                                     {"stiff_youngs_modulus", &d.stiff_youngs_modulus},
+                                                     {"real_youngs_modulus", &d.real_youngs_modulus},
+                                                     {"plate_force", &d.plate_force},
+                                                     {"plate_pressure", &d.plate_pressure},
+                                                     {"target_pressure", &d.target_pressure},
+                                                     {"max_overlap", &d.max_overlap},
+                                                     {"mean_overlap", &d.mean_overlap}}};
+}
+
 void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   const std::string name = snapshot_group_name(index);
   h5::Handle g = h5::create_group(file, "snapshots/" + name);
@@ -179,6 +194,8 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   h5::set_attr(d.id(), "material", s.dem.material);
   h5::set_attr(d.id(), "youngs_modulus", s.dem.youngs_modulus);
   h5::set_attr(d.id(), "poisson_ratio", s.dem.poisson_ratio);
+  for (const auto& [name, value] : optional_dem_facts(s.dem))
+    if (*value != 0) h5::set_attr(d.id(), name, *value);
 }
 
 void write_provenance(hid_t file, const Provenance& p) {
@@ -287,6 +304,7 @@ Snapshot read_one(hid_t file, const std::string& name, const std::string& path) 
     s.dem.material = h5::get_string(d.id(), "material").value_or("unknown");
     s.dem.youngs_modulus = h5::get_double(d.id(), "youngs_modulus").value_or(0.0);
     s.dem.poisson_ratio = h5::get_double(d.id(), "poisson_ratio").value_or(0.0);
+    for (const auto& [name, value] : optional_dem_facts(s.dem)) *value = h5::get_double(d.id(), name).value_or(0.0);
   }
   validate(s, path, where);
   return s;

@@ -30,10 +30,16 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// One row per snapshot; the DEM columns are shown when the file records them (packer run).
 void print_summary(const std::string& path, const gk::PackingFile& f) {
   fmt::print("{}: {} snapshot(s), generator '{}'\n", path, f.snapshots.size(), f.provenance.generator);
-  fmt::print("  {:>3}  {:<24} {:>8} {:>10} {:>10} {:>8}  container\n", "#", "label", "grains",
-             "r_mean/mm", "height/mm", "phi");
+  bool dem_facts = false;
+  for (const auto& s : f.snapshots) dem_facts = dem_facts || s.dem.soft_youngs_modulus > 0;
+  fmt::print("  {:>3}  {:<24} {:>8} {:>10} {:>10} {:>8}  {:<22}", "#", "label", "grains", "r_mean/mm", "height/mm", "phi",
+             "container");
+  if (dem_facts) fmt::print(" {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9}", "P/Pa", "target/Pa", "F/N", "max ov/d",
+                            "mean ov/d", "E/Pa", "E_soft/Pa");
+  fmt::print("\n");
   for (size_t i = 0; i < f.snapshots.size(); ++i) {
     const auto& s = f.snapshots[i];
     double rm = 0;
@@ -43,8 +49,13 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
                         ? fmt::format("cylinder R={:.4g} mm", s.container.radius * 1e3)
                         : fmt::format("box {:.4g}x{:.4g} mm", (s.container.x_max - s.container.x_min) * 1e3,
                                       (s.container.y_max - s.container.y_min) * 1e3);
-    fmt::print("  {:>3}  {:<24} {:>8} {:>10.4f} {:>10.4f} {:>8.4f}  {}\n", i, s.label, s.size(),
-               rm * 1e3, s.container.height() * 1e3, gk::container_packing_fraction(s), c);
+    fmt::print("  {:>3}  {:<24} {:>8} {:>10.4f} {:>10.4f} {:>8.4f}  {:<22}", i, s.label, s.size(), rm * 1e3,
+               s.container.height() * 1e3, gk::container_packing_fraction(s), c);
+    const auto& d = s.dem;
+    if (dem_facts)
+      fmt::print(" {:>10.4g} {:>10.4g} {:>9.4g} {:>9.2e} {:>9.2e} {:>9.3g} {:>9.3g}", d.plate_pressure, d.target_pressure,
+                 d.plate_force, d.max_overlap, d.mean_overlap, d.youngs_modulus, d.soft_youngs_modulus);
+    fmt::print("\n");
   }
 }
 

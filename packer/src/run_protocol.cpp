@@ -244,6 +244,15 @@ class Protocol {
     f.ke_ratio = ke_ratio;
     f.youngs_modulus = s.dem.youngs_modulus;
     f.wall_seconds = wall;
+    // The same facts travel with the snapshot in the HDF5 file (dem/ attributes).
+    s.dem.soft_youngs_modulus = c_.soft_modulus;
+    s.dem.stiff_youngs_modulus = c_.stiff_modulus;
+    s.dem.real_youngs_modulus = c_.material.youngs_modulus;
+    s.dem.plate_pressure = pressure;
+    s.dem.plate_force = pressure * container_.cross_section();
+    s.dem.target_pressure = target;
+    s.dem.max_overlap = o.max_pair;
+    s.dem.mean_overlap = o.mean_pair;
     r_.facts.push_back(f);
     r_.packing.snapshots.push_back(std::move(s));
   }

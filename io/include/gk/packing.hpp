@@ -36,6 +36,15 @@ struct DemInfo {
   std::string material = "unknown";
   double youngs_modulus = 0;  // Pa, as used in the DEM (may be softened); 0 = unknown
   double poisson_ratio = 0;
+  // Optional facts of the DEM state (packer run); 0 = not recorded (imports, lattices, old files).
+  double soft_youngs_modulus = 0;   // Pa, fill / settle / vibration
+  double stiff_youngs_modulus = 0;  // Pa, final compression
+  double real_youngs_modulus = 0;   // Pa, the material's
+  double plate_force = 0;           // N, top plate on the grains at the end
+  double plate_pressure = 0;        // Pa, plate_force / cross-section
+  double target_pressure = 0;       // Pa
+  double max_overlap = 0;           // largest grain-grain overlap / diameter of the smaller grain
+  double mean_overlap = 0;          // mean over contacting pairs, / diameter
 };
 
 struct Snapshot {
