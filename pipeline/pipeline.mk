@@ -17,3 +17,4 @@ demo: build
 bench: build
 	$(BIN)/bench/thermal_bench
 	$(BIN)/bench/structure/structure_bench
+	$(BIN)/bench/packer/liggghts_heat_bench

@@ -1,6 +1,9 @@
 #include <cholmod.h>
 
+#include <dlfcn.h>
+
 #include <chrono>
+#include <optional>
 #include <cstring>
 #include <stdexcept>
 
@@ -13,6 +16,32 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// Small factorisations have small supernodes: OpenBLAS threads then cost more than they give
+// (and spin against each other on a busy machine). Found by name, as the BLAS behind
+// libblas.so.3 need not be OpenBLAS.
+class BlasThreads {
+ public:
+  explicit BlasThreads(int wanted) {
+    using Get = int (*)();
+    set_ = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    auto get = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    if (set_ && get) {
+      previous_ = get();
+      set_(wanted);
+    }
+  }
+  ~BlasThreads() {
+    if (set_ && previous_ > 0) set_(previous_);
+  }
+
+ private:
+  using Set = void (*)(int);
+  Set set_ = nullptr;
+  int previous_ = 0;
+};
+
+constexpr size_t kSingleThreadBelow = 50000;  // unknowns
 
 class CholmodSolver : public LinearSolver {
  public:
@@ -51,6 +80,8 @@ class CholmodSolver : public LinearSolver {
   void factorize(const std::vector<double>& values) override {
     auto t0 = std::chrono::steady_clock::now();
     std::memcpy(matrix_->x, values.data(), values.size() * sizeof(double));
+    std::optional<BlasThreads> single;
+    if (matrix_->nrow < kSingleThreadBelow) single.emplace(1);
     cholmod_l_factorize(matrix_, factor_, &c_);
     if (c_.status == CHOLMOD_NOT_POSDEF)
       throw std::runtime_error("CHOLMOD: matrix not positive definite (column " +
