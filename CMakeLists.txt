@@ -32,6 +32,7 @@ add_subdirectory(thermal)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/structure/CMakeLists.txt)
   add_subdirectory(structure)
 endif()
+add_subdirectory(pipeline)
 
 if(GK_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,0 +1,32 @@
+# Pipeline helpers (gkpipe) and the pipeline's tests: unit tests and the k_eff snapshot regression.
+add_library(gk_pipeline src/zehner_schlunder.cpp src/pipeline_tables.cpp)
+target_include_directories(gk_pipeline PUBLIC include)
+target_link_libraries(gk_pipeline PUBLIC gk_io nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+
+add_executable(gkpipe src/gkpipe_main.cpp)
+target_include_directories(gkpipe PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(gkpipe PRIVATE gk_pipeline gk_io fmt::fmt)
+
+if(GK_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(pipeline_unit_test tests/pipeline_unit_test.cpp)
+  target_link_libraries(pipeline_unit_test PRIVATE gk_pipeline gk_io GTest::gtest_main)
+  add_dependencies(pipeline_unit_test gkpipe packer)
+  gtest_discover_tests(pipeline_unit_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+  # Stored packings (data/regression/*.h5) recomputed through the stage CLIs: 1e-9 relative.
+  add_test(NAME pipeline_regression
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/regress.sh check ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/pipeline_regression
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_regression PROPERTIES TIMEOUT 600)
+  # The packer's own test fixture regenerates small.toml by DEM on 2 ranks; its k_eff, phi_V and
+  # S6 must stay within the stated DEM tolerance of the stored packer output's expectations.
+  add_test(NAME pipeline_regression_dem
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/regress.sh dem ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/pipeline_regression_dem ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_regression_dem PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED packer_small)
+endif()

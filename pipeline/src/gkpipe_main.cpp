@@ -1,0 +1,174 @@
+// gkpipe: small helpers of the Makefile pipeline. The stages talk only through their files; this
+// tool derives packings (scaled radii for the artificial media of Fig. 11), collects the stage
+// JSON summaries into tables, compares regression snapshots and evaluates Zehner-Schluender.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gk/atomic_file.hpp"
+#include "gk/cli_main.hpp"
+#include "gk/error.hpp"
+#include "gk/packing.hpp"
+#include "gk/pipeline_tables.hpp"
+#include "gk/provenance.hpp"
+#include "gk/zehner_schlunder.hpp"
+
+namespace {
+
+std::string join_args(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+// Radii of one snapshot multiplied by `factor` (centres and container kept): Fig. 11.
+int scale_radii(const std::string& in, const std::string& snapshot, double factor, double phi,
+                const std::string& out, const std::string& cmdline) {
+  gk::Snapshot s = gk::read_snapshot(in, snapshot);
+  const double phi0 = gk::container_packing_fraction(s);
+  if (phi > 0) factor = std::cbrt(phi / phi0);
+  if (!(factor > 0) || !std::isfinite(factor))
+    throw gk::InputError("", "--factor", fmt::format("must be a positive number (got {})", factor),
+                         "give --factor F or --phi P with P > 0");
+  const std::string label = s.label;
+  for (double& r : s.radius) r *= factor;
+  s.label = fmt::format("{}_radii_x{:.6g}", label, factor);
+  gk::PackingFile f;
+  f.provenance = gk::make_provenance(
+      "gkpipe scale-radii",
+      fmt::format("{}\nsource = {} snapshot {} ({}), radius factor {:.12g}", cmdline, in,
+                  snapshot.empty() ? "-1" : snapshot, label, factor));
+  f.snapshots.push_back(s);
+  try {
+    gk::validate(s, out, "/snapshots/000");
+  } catch (const gk::InputError& e) {
+    throw gk::InputError(out, "--factor",
+                         fmt::format("radius factor {:.6g} gives an invalid packing: {}", factor, e.what()),
+                         "use a factor closer to 1");
+  }
+  gk::write_packing(out, f);
+  const double phi1 = gk::container_packing_fraction(s);
+  nlohmann::json j{{"source", in}, {"source_label", label}, {"factor", factor},
+                   {"phi_container_source", phi0}, {"phi_container", phi1}, {"grains", s.size()},
+                   {"output", out}};
+  gk::write_text_atomic(out.substr(0, out.find_last_of('.')) + ".json", j.dump() + "\n");
+  fmt::print("{} -> {}: radii x {:.6g}, container packing fraction {:.4f} -> {:.4f}\n", in, out, factor,
+             phi0, phi1);
+  fmt::print("{}\n", j.dump());
+  return 0;
+}
+
+// Label, time and vibration duration of one snapshot, for the tables.
+int snapinfo(const std::string& in, const std::string& snapshot, const std::string& out) {
+  const gk::Snapshot s = gk::read_snapshot(in, snapshot);
+  double vib = 0;
+  const std::string pre = "vibrated_";
+  if (s.label.rfind(pre, 0) == 0) vib = std::stod(s.label.substr(pre.size()));
+  nlohmann::json j{{"packing", in},
+                   {"snapshot", snapshot.empty() ? "-1" : snapshot},
+                   {"label", s.label},
+                   {"sim_time", s.sim_time},
+                   {"vibration_s", vib},
+                   {"grains", s.size()},
+                   {"phi_container", gk::container_packing_fraction(s)},
+                   {"dem_youngs_modulus", s.dem.youngs_modulus},
+                   {"material", s.dem.material}};
+  if (out.empty())
+    fmt::print("{}\n", j.dump());
+  else
+    gk::write_text_atomic(out, j.dump() + "\n");
+  return 0;
+}
+
+int zs(double k_s, double k_g, const std::vector<double>& phis, double shape) {
+  fmt::print("# Zehner-Schluender (1970), k_s = {} W/mK, k_g = {} W/mK, C = {}\n# phi\tk_eff_W/mK\n", k_s, k_g,
+             shape);
+  for (double p : phis) fmt::print("{:.6g}\t{:.8g}\n", p, gk::zehner_schlunder(k_s, k_g, p, shape));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return gk::guarded_main([&]() -> int {
+    CLI::App app{"gkpipe: helpers of the granular-keff Makefile pipeline"};
+    app.require_subcommand(1);
+    const std::string cmdline = join_args(argc, argv);
+
+    std::string in, snapshot, out;
+    double factor = 0, phi = 0;
+    auto* sr = app.add_subcommand("scale-radii", "multiply every radius of a snapshot (artificial media, Fig. 11)");
+    sr->add_option("packing", in, "input packing HDF5")->required()->check(CLI::ExistingFile);
+    sr->add_option("--snapshot", snapshot, "snapshot index or label (default: last)");
+    auto* of = sr->add_option("--factor", factor, "radius factor");
+    auto* op = sr->add_option("--phi", phi, "target container packing fraction instead of --factor");
+    of->excludes(op);
+    sr->add_option("--out", out, "output packing HDF5 (a JSON summary goes next to it)")->required();
+
+    std::string si_in, si_snap, si_out;
+    auto* si = app.add_subcommand("snapinfo", "label, time, vibration duration of a snapshot as JSON");
+    si->add_option("packing", si_in)->required()->check(CLI::ExistingFile);
+    si->add_option("--snapshot", si_snap, "snapshot index or label (default: last)");
+    si->add_option("--out", si_out, "JSON file (default: stdout)");
+
+    std::vector<std::string> rows;
+    std::string tab_out;
+    auto* tb = app.add_subcommand("table", "one TSV row per (case, snapshot, gas pressure) from stage JSON summaries");
+    tb->add_option("--row", rows,
+                   "CASE=DIR: DIR holds snapshot.json, structure.json, thermal.json, tensor.json (repeat)")
+        ->required();
+    tb->add_option("--out", tab_out, "TSV file")->required();
+
+    std::vector<std::string> reg_cases;
+    std::string reg_out;
+    auto* rm = app.add_subcommand("regress-merge", "collect regression values of cases into one JSON file");
+    rm->add_option("--case", reg_cases, "NAME=DIR: DIR holds structure.json and thermal.json (repeat)")->required();
+    rm->add_option("--out", reg_out, "JSON file")->required();
+
+    std::string expected, actual;
+    double rtol = 1e-9, balance_max = 1e-9;
+    std::vector<std::string> case_rtol;
+    auto* rc = app.add_subcommand("regress-compare", "compare regression values; exit 1 on any difference");
+    rc->add_option("expected", expected)->required()->check(CLI::ExistingFile);
+    rc->add_option("actual", actual)->required()->check(CLI::ExistingFile);
+    rc->add_option("--rtol", rtol, "relative tolerance of every value")->capture_default_str();
+    rc->add_option("--case-rtol", case_rtol, "NAME=RTOL: looser tolerance for one case (repeat)");
+    std::vector<std::string> only;
+    rc->add_option("--only", only, "compare only these cases (repeat)");
+    rc->add_option("--balance-max", balance_max, "heat balance must stay below this (round-off)")
+        ->capture_default_str();
+
+    double ks = 0, kg = 0, shape = 1.25;
+    std::vector<double> phis;
+    auto* z = app.add_subcommand("zs", "Zehner-Schluender k_eff for a list of packing fractions");
+    z->add_option("--ks", ks, "solid conductivity, W/mK")->required();
+    z->add_option("--kg", kg, "gas conductivity, W/mK")->required();
+    z->add_option("--phi", phis, "packing fractions, comma separated")->required()->delimiter(',');
+    z->add_option("--shape", shape, "shape factor C (1.25 spheres)")->capture_default_str();
+
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    if (sr->parsed()) {
+      if (of->count() == 0 && op->count() == 0)
+        throw gk::InputError("", "scale-radii", "needs --factor or --phi", "give one of them");
+      return scale_radii(in, snapshot, factor, phi, out, cmdline);
+    }
+    if (si->parsed()) return snapinfo(si_in, si_snap, si_out);
+    if (tb->parsed()) return gk::write_table(rows, tab_out, cmdline);
+    if (rm->parsed()) return gk::regress_merge(reg_cases, reg_out);
+    if (rc->parsed()) return gk::regress_compare(expected, actual, rtol, case_rtol, balance_max, only);
+    if (z->parsed()) return zs(ks, kg, phis, shape);
+    return 2;
+  });
+}

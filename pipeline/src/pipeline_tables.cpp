@@ -1,0 +1,244 @@
+#include "gk/pipeline_tables.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gk/atomic_file.hpp"
+#include "gk/error.hpp"
+
+namespace gk {
+namespace fs = std::filesystem;
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open", "run the step that writes it first");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The stages print a one-line JSON summary; a file may hold it as its last non-empty line.
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+std::pair<std::string, std::string> split_assignment(const std::string& s, const std::string& option) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == s.size())
+    throw InputError("", option, fmt::format("'{}' is not NAME=VALUE", s), "write e.g. D30=runs/paper/D30/s1");
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
+const std::vector<std::string>& table_columns() {
+  static const std::vector<std::string> c{
+      "case", "label", "vibration_s", "grains", "phi_container", "mean_phi_V", "mean_S6",
+      "ordered_fraction", "mean_coordination", "radius_factor", "pressure_Pa", "alpha_mean",
+      "chi_mean", "k_eff_flux", "k_eff_gradient", "heat_balance", "pair_contacts",
+      "excluded_grains", "kzz_volume_mean", "kzz_volume_mean_interior", "mean_theta_z",
+      "pearson_S6_kzz", "pearson_S6_theta_z", "pearson_phiV_kzz"};
+  return c;
+}
+
+namespace {
+
+std::string num(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return "nan";
+  const auto& v = j[key];
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return fmt::format("{:.12g}", v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return "nan";
+}
+
+nlohmann::json optional_json(const fs::path& p) {
+  return fs::exists(p) ? read_json_file(p.string()) : nlohmann::json::object();
+}
+
+double as_double(const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); }
+
+}  // namespace
+
+std::vector<std::vector<std::string>> table_rows(const std::string& case_name, const std::string& dir) {
+  const fs::path d(dir);
+  const nlohmann::json th = read_json_file((d / "thermal.json").string());
+  const nlohmann::json sn = optional_json(d / "snapshot.json");
+  const nlohmann::json st = optional_json(d / "structure.json");
+  const nlohmann::json te = optional_json(d / "tensor.json");
+  const nlohmann::json sc = optional_json(d / "scaled.json");
+  if (!th.contains("solves") || !th["solves"].is_array() || th["solves"].empty())
+    throw InputError((d / "thermal.json").string(), "solves", "no solves in the thermal summary");
+  std::vector<std::vector<std::string>> rows;
+  for (size_t k = 0; k < th["solves"].size(); ++k) {
+    const auto& s = th["solves"][k];
+    nlohmann::json t = nlohmann::json::object();
+    if (te.contains("solves") && k < te["solves"].size()) {
+      t = te["solves"][k];
+      const double pt = as_double(t["gas_pressure"]), ps = as_double(s["pressure"]);
+      if (!(std::abs(pt - ps) <= 1e-9 * std::abs(ps)))
+        throw InputError((d / "tensor.json").string(), fmt::format("solves[{}].gas_pressure", k),
+                         fmt::format("{} Pa does not match thermal.json ({} Pa)", pt, ps),
+                         "re-run structure correlate on this thermal result");
+    }
+    std::string label = num(sn, "label");
+    if (label == "nan") label = num(sc, "source_label");
+    rows.push_back({case_name, label, num(sn, "vibration_s"),
+                    num(th, "grains"), sc.contains("phi_container") ? num(sc, "phi_container") : num(sn, "phi_container"),
+                    num(st, "mean_phi_V"), num(st, "mean_S6"), num(st, "ordered_fraction"),
+                    num(st, "mean_coordination"), sc.contains("factor") ? num(sc, "factor") : "1",
+                    num(s, "pressure"), num(s, "alpha_mean"), num(s, "chi_mean"), num(s, "k_eff_flux"),
+                    num(s, "k_eff_gradient"), num(s, "heat_balance"), num(s, "pair_contacts"),
+                    num(s, "excluded_grains"), num(t, "kzz_volume_mean"), num(t, "kzz_volume_mean_interior"),
+                    num(t, "mean_theta_z"), num(t, "pearson_S6_kzz"), num(t, "pearson_S6_theta_z"),
+                    num(t, "pearson_phiV_kzz")});
+  }
+  return rows;
+}
+
+int write_table(const std::vector<std::string>& rows, const std::string& out, const std::string& cmdline) {
+  std::ostringstream o;
+  o << "# " << cmdline << "\n";
+  const auto& cols = table_columns();
+  for (size_t i = 0; i < cols.size(); ++i) o << (i ? "\t" : "") << cols[i];
+  o << "\n";
+  size_t n = 0;
+  for (const std::string& r : rows) {
+    const auto [name, dir] = split_assignment(r, "--row");
+    for (const auto& row : table_rows(name, dir)) {
+      for (size_t i = 0; i < row.size(); ++i) o << (i ? "\t" : "") << row[i];
+      o << "\n";
+      ++n;
+    }
+  }
+  write_text_atomic(out, o.str());
+  fmt::print("{}: {} rows from {} cases\n", out, n, rows.size());
+  return 0;
+}
+
+nlohmann::json regression_case(const std::string& dir) {
+  const fs::path d(dir);
+  const nlohmann::json th = read_json_file((d / "thermal.json").string());
+  const nlohmann::json st = read_json_file((d / "structure.json").string());
+  nlohmann::json c;
+  c["grains"] = th.at("grains");
+  c["mean_phi_V"] = st.at("mean_phi_V");
+  c["mean_S6"] = st.at("mean_S6");
+  c["solves"] = nlohmann::json::array();
+  for (const auto& s : th.at("solves"))
+    c["solves"].push_back({{"pressure", s.at("pressure")},
+                           {"k_eff_flux", s.at("k_eff_flux")},
+                           {"k_eff_gradient", s.at("k_eff_gradient")},
+                           {"heat_balance", s.at("heat_balance")}});
+  return c;
+}
+
+int regress_merge(const std::vector<std::string>& cases, const std::string& out) {
+  nlohmann::json j;
+  j["format"] = "granular-keff/regression";
+  j["note"] = "values recomputed by pipeline/tests/regress.sh; refresh with `make regress-update`";
+  j["cases"] = nlohmann::json::object();
+  for (const std::string& c : cases) {
+    const auto [name, dir] = split_assignment(c, "--case");
+    j["cases"][name] = regression_case(dir);
+  }
+  write_text_atomic(out, j.dump(2) + "\n");
+  fmt::print("{}: {} cases\n", out, cases.size());
+  return 0;
+}
+
+RegressionReport compare_regression(const nlohmann::json& expected, const nlohmann::json& actual, double rtol,
+                                    const std::vector<std::pair<std::string, double>>& case_rtol,
+                                    double balance_max) {
+  RegressionReport r;
+  auto fail = [&](const std::string& s) { r.failures.push_back(s); r.lines.push_back("FAIL " + s); };
+  const auto& ec = expected.at("cases");
+  const auto& ac = actual.at("cases");
+  for (auto it = ac.begin(); it != ac.end(); ++it)
+    if (!ec.contains(it.key())) fail(fmt::format("{}: case not in the expectations (run make regress-update)", it.key()));
+  for (auto it = ec.begin(); it != ec.end(); ++it) {
+    const std::string name = it.key();
+    if (!ac.contains(name)) {
+      fail(name + ": case missing from the recomputed values");
+      continue;
+    }
+    double tol = rtol;
+    for (const auto& [n, t] : case_rtol)
+      if (n == name) tol = t;
+    const auto& e = it.value();
+    const auto& a = ac[name];
+    auto value = [&](const std::string& what, const nlohmann::json& ev, const nlohmann::json& av) {
+      ++r.checked;
+      if (ev.is_null() || av.is_null()) {
+        if (ev.is_null() != av.is_null()) fail(fmt::format("{}: {}: expected {} got {}", name, what, ev.dump(), av.dump()));
+        else r.lines.push_back(fmt::format("ok   {}: {}: null", name, what));
+        return;
+      }
+      const double x = ev.get<double>(), y = av.get<double>();
+      const double rel = x == y ? 0.0 : std::abs(y - x) / std::max(std::abs(x), std::abs(y));
+      const std::string line = fmt::format("{}: {}: expected {:.15g} got {:.15g} (rel {:.2e}, tol {:.1e})", name,
+                                           what, x, y, rel, tol);
+      if (!(rel <= tol)) fail(line);
+      else r.lines.push_back("ok   " + line);
+    };
+    value("grains", e.at("grains"), a.at("grains"));
+    value("mean_phi_V", e.at("mean_phi_V"), a.at("mean_phi_V"));
+    value("mean_S6", e.at("mean_S6"), a.at("mean_S6"));
+    const auto& es = e.at("solves");
+    const auto& as = a.at("solves");
+    if (es.size() != as.size()) {
+      fail(fmt::format("{}: {} solves expected, {} recomputed", name, es.size(), as.size()));
+      continue;
+    }
+    for (size_t k = 0; k < es.size(); ++k) {
+      const std::string p = fmt::format("P={:g}", es[k].at("pressure").get<double>());
+      value(p + " pressure", es[k].at("pressure"), as[k].at("pressure"));
+      value(p + " k_eff_flux", es[k].at("k_eff_flux"), as[k].at("k_eff_flux"));
+      value(p + " k_eff_gradient", es[k].at("k_eff_gradient"), as[k].at("k_eff_gradient"));
+      ++r.checked;
+      const double hb = as[k].at("heat_balance").get<double>();
+      const std::string line = fmt::format("{}: {} heat_balance {:.3e} (must be <= {:.1e})", name, p, hb, balance_max);
+      if (!(hb <= balance_max)) fail(line);
+      else r.lines.push_back("ok   " + line);
+    }
+  }
+  return r;
+}
+
+int regress_compare(const std::string& expected, const std::string& actual, double rtol,
+                    const std::vector<std::string>& case_rtol, double balance_max,
+                    const std::vector<std::string>& only) {
+  std::vector<std::pair<std::string, double>> ct;
+  for (const auto& c : case_rtol) {
+    const auto [n, v] = split_assignment(c, "--case-rtol");
+    try {
+      ct.emplace_back(n, std::stod(v));
+    } catch (const std::exception&) {
+      throw InputError("", "--case-rtol", fmt::format("'{}' is not a number", v));
+    }
+  }
+  nlohmann::json e = read_json_file(expected);
+  const nlohmann::json a = read_json_file(actual);
+  if (!only.empty()) {  // compare a subset of the expectations
+    nlohmann::json sub = nlohmann::json::object();
+    for (const auto& n : only) {
+      if (!e.contains("cases") || !e["cases"].contains(n))
+        throw InputError(expected, "cases." + n, "no such case", "run make regress-update");
+      sub[n] = e["cases"][n];
+    }
+    e["cases"] = sub;
+  }
+  RegressionReport r;
+  try {
+    r = compare_regression(e, a, rtol, ct, balance_max);
+  } catch (const nlohmann::json::exception& ex) {
+    throw InputError(expected, "cases", std::string("malformed regression file: ") + ex.what(),
+                     "regenerate it with make regress-update");
+  }
+  for (const auto& l : r.lines) fmt::print("{}\n", l);
+  fmt::print("{} values checked, {} failed (rtol {:.1e})\n", r.checked, r.failures.size(), rtol);
+  return r.failures.empty() ? 0 : 1;
+}
+
+}  // namespace gk
