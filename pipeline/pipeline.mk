@@ -1,18 +1,209 @@
-# Workflow targets over the stage CLIs (included by the top-level Makefile).
+# Workflow targets over the stage CLIs (included by the top-level Makefile). See pipeline/README.md.
+#
+# Every public target first runs `build`, then a recursive make over real files: each output
+# depends on the binaries, configs and inputs that make it, so an interrupted run resumes and an
+# unchanged step is not redone. The stages write atomically (a file under its final name is
+# complete); every HDF5 output carries its provenance, and every derived table/figure gets a
+# FILE.prov (command, git revision, time, sha256 of the inputs).
 RUNS ?= runs
 STRUCTURE := $(BIN)/structure/structure
+GKPIPE := $(BIN)/pipeline/gkpipe
 MPIRUN_ENV := OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+PACKER_NP ?= 1
+PACK = $(MPIRUN_ENV) $(if $(filter 1,$(PACKER_NP)),,mpirun --oversubscribe -np $(PACKER_NP)) $(PACKER) run
+GNUPLOT ?= gnuplot
+PROV := scripts/provenance.sh
+DB := configs/materials.toml configs/gases.toml
+STAGES := $(PACKER) $(THERMAL) $(STRUCTURE) $(GKPIPE)
+# Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
+MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
-.PHONY: demo bench
+.PHONY: demo bench paper figures report regress-update demo-files paper-files figures-files report-files
 
-# Small end-to-end case: pack (LIGGGHTS), structure, thermal at five helium pressures.
+# ---------------------------------------------------------------------------------------------
+# Rules shared by all studies.
+# PACK_RULE(out.h5, config): DEM packing; log next to it.
+define PACK_RULE
+$(1): $(2) configs/materials.toml $(PACKER)
+	@mkdir -p $$(@D)
+	@echo "packer run $(2) -> $(1)"
+	@$$(PACK) $(2) --out $(1) > $(1:.h5=.log) 2>&1 || { tail -n 20 $(1:.h5=.log); exit 1; }
+endef
+# SNAP_RULES(dir, packing, snapshot or empty for last, thermal config, extra thermal args,
+#            map solve index): structure, thermal sweep, grain tensor, maps of one snapshot.
+define SNAP_RULES
+$(1)/snapshot.json: $(2) $(GKPIPE)
+	@mkdir -p $(1)
+	$(GKPIPE) snapinfo $(2) $(if $(3),--snapshot $(3)) --out $$@
+$(1)/structure.json: $(2) $(STRUCTURE)
+	@mkdir -p $(1)
+	$(STRUCTURE) analyse $(2) $(if $(3),--snapshot $(3)) --out $(1)/structure.h5 --json $$@ > $(1)/structure.log
+$(1)/thermal.json: $(2) $(4) $(DB) $(THERMAL)
+	@mkdir -p $(1)
+	$(THERMAL) solve $(2) $(if $(3),--snapshot $(3)) --config $(4) $(5) --out $(1)/thermal.h5 --json $$@ --quiet > $(1)/thermal.log
+$(1)/tensor.json: $(1)/structure.json $(1)/thermal.json $(STRUCTURE)
+	$(STRUCTURE) correlate $(1)/structure.h5 $(1)/thermal.h5 --out $(1)/tensor.h5 --json $$@ > $(1)/tensor.log
+$(1)/map.csv: $(1)/structure.json $(1)/thermal.json $(STRUCTURE)
+	$(STRUCTURE) map $(1)/structure.h5 --result $(1)/thermal.h5 --solve $(6) $(MAP_FIELDS) --out $(1)/map.h5 --csv $$@ > $(1)/map.log
+endef
+SNAP_OUTPUTS = $(addprefix $(1)/,snapshot.json structure.json thermal.json tensor.json map.csv)
+# TABLE_RULE(out.tsv, CASE=DIR rows, prerequisites)
+define TABLE_RULE
+$(1): $(3) $(GKPIPE) $(PROV)
+	@mkdir -p $$(@D)
+	$(GKPIPE) table $(addprefix --row ,$(2)) --out $$@
+	@$(PROV) $$@ $(3)
+endef
+
+# ---------------------------------------------------------------------------------------------
+# make demo: configs/packer/small.toml (400 glass grains), structure, thermal at five helium
+# pressures on glass (configs/pipeline/demo_thermal.toml: the DEM material), correlations,
+# one figure and a printed table.
+DEMO := $(RUNS)/demo
+DEMO_THERMAL := configs/pipeline/demo_thermal.toml
+$(eval $(call PACK_RULE,$(DEMO)/packing.h5,configs/packer/small.toml))
+$(eval $(call SNAP_RULES,$(DEMO),$(DEMO)/packing.h5,,$(DEMO_THERMAL),,4))
+$(eval $(call TABLE_RULE,$(DEMO)/table.tsv,demo=$(DEMO),$(call SNAP_OUTPUTS,$(DEMO))))
+$(DEMO)/keff_pressure.png: $(DEMO)/table.tsv scripts/demo_keff.gp scripts/plot.sh
+	scripts/plot.sh scripts/demo_keff.gp $@ $(DEMO)/table.tsv
+demo-files: $(DEMO)/table.tsv $(DEMO)/keff_pressure.png
+
 demo: build
-	@mkdir -p $(RUNS)/demo
-	$(MPIRUN_ENV) $(PACKER) run configs/packer/small.toml --out $(RUNS)/demo/packing.h5
-	$(STRUCTURE) analyse $(RUNS)/demo/packing.h5 --out $(RUNS)/demo/structure.h5
-	$(THERMAL) solve $(RUNS)/demo/packing.h5 --config configs/thermal/helium_sweep.toml \
-	  --out $(RUNS)/demo/thermal.h5
-	$(STRUCTURE) correlate $(RUNS)/demo/structure.h5 $(RUNS)/demo/thermal.h5 --out $(RUNS)/demo/tensor.h5
+	@$(MAKE) --no-print-directory demo-files
+	@echo; echo "demo: $(DEMO)/packing.h5 (last snapshot), glass in helium; figure $(DEMO)/keff_pressure.png"
+	@scripts/print_table.sh $(DEMO)/table.tsv pressure_Pa alpha_mean chi_mean k_eff_flux k_eff_gradient \
+	  kzz_volume_mean pearson_S6_kzz pearson_S6_theta_z pearson_phiV_kzz
+
+# ---------------------------------------------------------------------------------------------
+# Snapshot regression (make test runs the check through ctest).
+regress-update: build
+	pipeline/tests/regress.sh update $(BIN) $(BIN)/pipeline_regression_update
+
+# ---------------------------------------------------------------------------------------------
+# make paper: the studies of the paper. PAPER_SCALE=full (default: Table 2, 5000 grains, hours)
+# or small (500 grains per geometry, the same chain in minutes).
+PAPER_SCALE ?= full
+ifeq ($(PAPER_SCALE),small)
+PAPER := $(RUNS)/paper-small
+PAPER_PACK_DIR := configs/pipeline/small
+else ifeq ($(PAPER_SCALE),full)
+PAPER := $(RUNS)/paper
+PAPER_PACK_DIR := configs/packer
+else
+$(error PAPER_SCALE must be full or small (got '$(PAPER_SCALE)'))
+endif
+GEOMS := D30_H75 D40_H60 D50_H25
+# Packing snapshots: 0 settled (soft, no plate), 1 compressed (no vibration), 2..5 vibrated.
+SNAPS := 1 2 3 4 5
+PAPER_THERMAL := configs/pipeline/paper_thermal.toml
+MAP_SOLVE_PAPER := 4
+$(foreach g,$(GEOMS),$(eval $(call PACK_RULE,$(PAPER)/$(g)/packing.h5,$(PAPER_PACK_DIR)/$(g).toml)))
+$(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(eval $(call SNAP_RULES,$(PAPER)/$(g)/s$(s),$(PAPER)/$(g)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
+PAPER_SNAP_DIRS := $(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(PAPER)/$(g)/s$(s)))
+PAPER_SNAP_OUT := $(foreach d,$(PAPER_SNAP_DIRS),$(call SNAP_OUTPUTS,$(d)))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(g)=$(PAPER)/$(g)/s$(s))),$(PAPER_SNAP_OUT)))
+
+# alpha(P) of Fig. 7a: a tiny SC lattice of 2.3 mm SiO2 grains (contacts and gaps) in helium,
+# 1 Pa ... 1e5 Pa; alpha_mean is the mean over its units.
+ALPHA := $(PAPER)/alpha
+$(ALPHA)/lattice.h5: $(PACKER)
+	@mkdir -p $(@D)
+	$(PACKER) lattice --kind sc --radius 0.00115 --n 4,4,4 --gap 5e-5 --plate-gap -1e-6 --material SiO2 \
+	  --youngs-modulus 72e9 --poisson 0.17 --out $@ > $(ALPHA)/lattice.log
+$(ALPHA)/thermal.json: $(ALPHA)/lattice.h5 $(PAPER_THERMAL) $(DB) $(THERMAL)
+	$(THERMAL) solve $< --config $(PAPER_THERMAL) --pressures 1,2,5,10,20,50,100,200,500,1000,2000,5000,10000,20000,50000,100000 \
+	  --out $(ALPHA)/thermal.h5 --json $@ --quiet > $(ALPHA)/thermal.log
+$(eval $(call TABLE_RULE,$(PAPER)/tables/alpha.tsv,alpha=$(ALPHA),$(ALPHA)/thermal.json))
+
+# Artificial media (Fig. 11): centres of the least (s1) and most (s5) vibrated snapshots, all
+# radii scaled, Smoluchowski off, fixed k_g = k_s/alpha for alpha = 1000 and 10.
+ART_FACTORS := 0.90 0.93 0.96 0.98 0.99 1.00 1.01 1.02 1.04 1.07 1.10
+ART_ALPHAS := 1000 10
+ART_STATES := disorder:1 order:5
+SIO2_KS := $(shell awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$$1=="k_s"{print $$3}' configs/materials.toml)
+ART := $(PAPER)/artificial
+# ART_RULES(geom, state, snapshot, factor): the scaled packing; ART_SOLVE(dir, alpha): its solve.
+define ART_RULES
+$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)/packing.h5 $(GKPIPE)
+	@mkdir -p $$(@D)
+	$(GKPIPE) scale-radii $$< --snapshot $(3) --factor $(4) --out $$(@D)/scaled.h5 > $$(@D)/scaled.log
+endef
+define ART_SOLVE
+$(1)/a$(2)/thermal.json: $(1)/scaled.json $(PAPER_THERMAL) $(DB) $(THERMAL)
+	@mkdir -p $$(@D)
+	cp $$< $$(@D)/scaled.json
+	$(THERMAL) solve $(1)/scaled.h5 --config $(PAPER_THERMAL) --pressures 100000 \
+	  --set model.smoluchowski=false --set gas.conductivity=$(shell awk 'BEGIN{printf "%.10g", $(SIO2_KS)/$(2)}') \
+	  --set model.contact_radius=overlap --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
+endef
+ART_ROWS := $(foreach g,$(GEOMS),$(foreach st,$(ART_STATES),$(foreach f,$(ART_FACTORS),$(foreach a,$(ART_ALPHAS),\
+  $(g)_$(word 1,$(subst :, ,$(st)))_a$(a)=$(ART)/$(g)_$(word 1,$(subst :, ,$(st)))/f$(f)/a$(a)))))
+ART_OUT := $(foreach r,$(ART_ROWS),$(word 2,$(subst =, ,$(r)))/thermal.json)
+$(foreach g,$(GEOMS),$(foreach st,$(ART_STATES),$(foreach f,$(ART_FACTORS),\
+  $(eval $(call ART_RULES,$(g),$(word 1,$(subst :, ,$(st))),$(word 2,$(subst :, ,$(st))),$(f)))\
+  $(foreach a,$(ART_ALPHAS),$(eval $(call ART_SOLVE,$(ART)/$(g)_$(word 1,$(subst :, ,$(st)))/f$(f),$(a)))))))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/artificial.tsv,$(ART_ROWS),$(ART_OUT)))
+
+# Validation (Fig. 4): glass and 304 steel beads in air under a load sweep; Li4SiO4 in helium
+# over pressure. Every loaded snapshot is solved (snapshot 0 is the soft settled state).
+VAL := $(PAPER)/validation
+VAL_CFG := configs/pipeline/validation
+$(foreach v,glass_air steel_air li4sio4_helium,$(eval $(call PACK_RULE,$(VAL)/$(v)/packing.h5,$(VAL_CFG)/$(v).toml)))
+# VAL_SNAP(name, snapshot, thermal config)
+define VAL_SNAP
+$(VAL)/$(1)/s$(2)/thermal.json: $(VAL)/$(1)/packing.h5 $(3) $(DB) $(THERMAL)
+	@mkdir -p $$(@D)
+	$(GKPIPE) snapinfo $$< --snapshot $(2) --out $$(@D)/snapshot.json
+	$(STRUCTURE) analyse $$< --snapshot $(2) --out $$(@D)/structure.h5 --json $$(@D)/structure.json > $$(@D)/structure.log
+	$(THERMAL) solve $$< --snapshot $(2) --config $(3) --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
+endef
+# snapshots of the load sweep configs: 1 compressed (1 MPa), 2.. loaded_<P>Pa (sweep order)
+VAL_LOAD_SNAPS := 1 2 3 4
+$(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(eval $(call VAL_SNAP,$(v),$(s),$(VAL_CFG)/thermal_$(v).toml))))
+$(eval $(call VAL_SNAP,li4sio4_helium,1,$(VAL_CFG)/thermal_li4sio4_helium.toml))
+VAL_ROWS := $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(v)=$(VAL)/$(v)/s$(s))) li4sio4_helium=$(VAL)/li4sio4_helium/s1
+$(eval $(call TABLE_RULE,$(PAPER)/tables/validation.tsv,$(VAL_ROWS),$(foreach r,$(VAL_ROWS),$(word 2,$(subst =, ,$(r)))/thermal.json)))
+
+PAPER_TABLES := $(addprefix $(PAPER)/tables/,vibration.tsv alpha.tsv artificial.tsv validation.tsv)
+paper-files: $(PAPER_TABLES)
+paper: build
+	@start=$$(date +%s); $(MAKE) --no-print-directory paper-files PAPER_SCALE=$(PAPER_SCALE) && \
+	  echo "paper ($(PAPER_SCALE)): tables in $(PAPER)/tables ($$(( $$(date +%s) - start )) s this invocation)"
+
+# ---------------------------------------------------------------------------------------------
+# make figures: gnuplot PNGs from the tables and maps.
+FIG := $(PAPER)/figures
+D40_MAPS := $(foreach s,$(SNAPS),$(PAPER)/D40_H60/s$(s)/map.csv)
+LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(g)/s5/map.csv)
+FIGURES := $(addprefix $(FIG)/,fig3e_chi_alpha.png fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
+  fig7_keff_phi_s6.png fig6_fig8_maps_D40.png fig9_scatter.png fig11_artificial.png fig4_validation.png)
+$(FIG)/fig3e_chi_alpha.png: $(PAPER)/tables/vibration.tsv
+$(FIG)/fig7a_alpha_pressure.png: $(PAPER)/tables/alpha.tsv
+$(FIG)/fig5_phi_s6_vibration.png: $(PAPER)/tables/vibration.tsv
+$(FIG)/fig7_keff_phi_s6.png: $(PAPER)/tables/vibration.tsv
+$(FIG)/fig6_fig8_maps_D40.png: $(D40_MAPS)
+$(FIG)/fig9_scatter.png: $(LAST_MAPS) $(PAPER)/tables/vibration.tsv
+$(FIG)/fig11_artificial.png: $(PAPER)/tables/artificial.tsv
+$(FIG)/fig4_validation.png: $(PAPER)/tables/validation.tsv data/validation/measured.tsv $(PAPER)/tables/zehner_schlunder.tsv
+$(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE) scripts/zs_table.sh $(DB)
+	scripts/zs_table.sh $(GKPIPE) $(PAPER)/tables/validation.tsv $@
+	@$(PROV) $@ $(PAPER)/tables/validation.tsv
+$(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
+	scripts/plot.sh scripts/$*.gp $@ $(PAPER)
+figures-files: $(FIGURES)
+figures: build
+	@$(MAKE) --no-print-directory figures-files PAPER_SCALE=$(PAPER_SCALE)
+
+# make report: runs/report/REPORT.md (or runs/report-small) with tables, figures and one line
+# per claim of sections 4.2-4.3 and the conclusion.
+REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/report)
+$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) data/validation/measured.tsv scripts/report.sh
+	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE)
+	@$(PROV) $@ $(PAPER_TABLES)
+report-files: $(REPORT_DIR)/REPORT.md
+report: build
+	@$(MAKE) --no-print-directory report-files PAPER_SCALE=$(PAPER_SCALE)
+	@echo "report: $(REPORT_DIR)/REPORT.md"
 
 bench: build
 	$(BIN)/bench/thermal_bench

@@ -80,7 +80,20 @@ int snapinfo(const std::string& in, const std::string& snapshot, const std::stri
                    {"grains", s.size()},
                    {"phi_container", gk::container_packing_fraction(s)},
                    {"dem_youngs_modulus", s.dem.youngs_modulus},
-                   {"material", s.dem.material}};
+                   {"material", s.dem.material},
+                   {"load_Pa", nullptr},
+                   {"plate_pressure_Pa", nullptr}};
+  // The packer's X.run.json (beside X.h5) records the target load and the plate pressure.
+  const std::string run_json = in.substr(0, in.find_last_of('.')) + ".run.json";
+  if (std::ifstream(run_json)) {
+    const nlohmann::json r = gk::read_json_file(run_json);
+    if (r.contains("snapshots"))
+      for (const auto& e : r["snapshots"])
+        if (e.value("label", "") == s.label) {
+          j["load_Pa"] = e.value("target_pressure", 0.0);
+          j["plate_pressure_Pa"] = e.value("pressure", 0.0);
+        }
+  }
   if (out.empty())
     fmt::print("{}\n", j.dump());
   else

@@ -34,7 +34,7 @@ std::pair<std::string, std::string> split_assignment(const std::string& s, const
 
 const std::vector<std::string>& table_columns() {
   static const std::vector<std::string> c{
-      "case", "label", "vibration_s", "grains", "phi_container", "mean_phi_V", "mean_S6",
+      "case", "label", "vibration_s", "load_Pa", "grains", "phi_container", "mean_phi_V", "mean_S6",
       "ordered_fraction", "mean_coordination", "radius_factor", "pressure_Pa", "alpha_mean",
       "chi_mean", "k_eff_flux", "k_eff_gradient", "heat_balance", "pair_contacts",
       "excluded_grains", "kzz_volume_mean", "kzz_volume_mean_interior", "mean_theta_z",
@@ -84,7 +84,7 @@ std::vector<std::vector<std::string>> table_rows(const std::string& case_name, c
     }
     std::string label = num(sn, "label");
     if (label == "nan") label = num(sc, "source_label");
-    rows.push_back({case_name, label, num(sn, "vibration_s"),
+    rows.push_back({case_name, label, num(sn, "vibration_s"), num(sn, "load_Pa"),
                     num(th, "grains"), sc.contains("phi_container") ? num(sc, "phi_container") : num(sn, "phi_container"),
                     num(st, "mean_phi_V"), num(st, "mean_S6"), num(st, "ordered_fraction"),
                     num(st, "mean_coordination"), sc.contains("factor") ? num(sc, "factor") : "1",
