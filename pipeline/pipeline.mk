@@ -22,9 +22,11 @@ MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_fl
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
-# PACK_RULE(out.h5, config): DEM packing; log next to it.
+# PACK_RULE(out.h5, config): DEM packing; log next to it. The packer binary is an order-only
+# prerequisite: every commit relinks all binaries (the git revision is compiled into gk_io), and
+# a commit must not redo hours of DEM. After changing packer code, delete the packing (or make -B).
 define PACK_RULE
-$(1): $(2) configs/materials.toml $(PACKER)
+$(1): $(2) configs/materials.toml | $(PACKER)
 	@mkdir -p $$(@D)
 	@echo "packer run $(2) -> $(1)"
 	@$$(PACK) $(2) --out $(1) > $(1:.h5=.log) 2>&1 || { tail -n 20 $(1:.h5=.log); exit 1; }

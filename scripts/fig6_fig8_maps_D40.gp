@@ -1,0 +1,20 @@
+# Figs. 6 and 8: radial-height maps of S6, k_zz/k_s, theta_z and H_flow of D40 (all snapshots,
+# left to right), from `structure map` CSVs (solve at 1e5 Pa, alpha ~ 10).
+load scriptdir.'/common.gp'
+set terminal pngcairo size 1800,1400 font ",10" noenhanced
+set output out
+set datafile separator ","
+set multiplot layout 4,5
+unset key; set size ratio -1
+set palette rgbformulae 33,13,10
+fields = "S6_mean k_zz_mean theta_z_mean H_flow_mean"
+names = "S6 k_zz/k_s theta_z H_flow/W"
+do for [i = 1:4] {
+  do for [s = 1:5] {
+    m = data.'/D40_H60/s'.s.'/map.csv'
+    set title sprintf("%s, snapshot %d", word(names, i), s)
+    fld = word(fields, i)
+    plot m using ((column('x_lo') + column('x_hi')) / 2 * 1000):((column('z_lo') + column('z_hi')) / 2 * 1000):(fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) with image
+  }
+}
+unset multiplot

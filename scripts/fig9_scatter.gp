@@ -1,0 +1,23 @@
+# Figs. 9 and 10: (S6, k_zz), (S6, theta_z), (phi_V, k_zz) of the map cells of the last
+# snapshot of each geometry (1e5 Pa); Pearson r over interior grains from structure correlate.
+load scriptdir.'/common.gp'
+set terminal pngcairo size 1500,1300 font ",10" noenhanced
+set output out
+set multiplot layout 3,3
+unset key
+t = data.'/tables/vibration.tsv'
+do for [g in geoms] {
+  set datafile separator "\t"
+  stats t using (sel(g, 1e5) && strcol('label') ne 'compressed' ? column('pearson_S6_kzz') : NaN) name "A" nooutput
+  stats t using (sel(g, 1e5) ? column('pearson_S6_theta_z') : NaN) name "B" nooutput
+  stats t using (sel(g, 1e5) ? column('pearson_phiV_kzz') : NaN) name "C" nooutput
+  set datafile separator ","
+  m = data.'/'.g.'/s5/map.csv'
+  set xlabel "S6 (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (S6, k_zz), grain r (last snapshot) = %.3f", g, A_max)
+  plot m using (column('S6_mean')):(column('k_zz_mean')) w p pt 7
+  set ylabel "theta_z / rad"; set title sprintf("%s: (S6, theta_z), r = %.3f", g, B_max)
+  plot m using (column('S6_mean')):(column('theta_z_mean')) w p pt 7
+  set xlabel "phi_V (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (phi_V, k_zz), r = %.3f", g, C_max)
+  plot m using (column('phi_V_mean')):(column('k_zz_mean')) w p pt 7
+}
+unset multiplot
