@@ -1,0 +1,198 @@
+#!/usr/bin/env bash
+# report.sh PAPER_DIR REPORT_DIR SCALE: writes REPORT_DIR/REPORT.md from the study tables: the
+# tables, the figures, and one line per claim of the paper's sections 4.2-4.3, the conclusion
+# and the issue's list, saying whether our numbers reproduce it. Every number is computed here
+# from runs/.../tables/*.tsv; nothing is typed in.
+set -euo pipefail
+paper=${1:?paper dir}; outdir=${2:?report dir}; scale=${3:?scale}
+t=$paper/tables
+for f in vibration alpha artificial validation zehner_schlunder; do
+  [ -f "$t/$f.tsv" ] || { echo "report.sh: $t/$f.tsv missing (make paper PAPER_SCALE=$scale)" >&2; exit 2; }
+done
+mkdir -p "$outdir"
+tmp="$outdir/REPORT.md.tmp.$$"
+trap 'rm -f "$tmp"' EXIT
+rel=$(realpath --relative-to="$outdir" "$paper")
+
+# awk prelude: read a pipeline TSV into arrays by column name.
+read_tsv='
+function load(file, pre,   line, n, i, f, row) {
+  row = 0
+  while ((getline line < file) > 0) {
+    if (line ~ /^#/) continue
+    n = split(line, f, "\t")
+    if (!hdr[pre]) { for (i = 1; i <= n; i++) col[pre, f[i]] = i; hdr[pre] = 1; continue }
+    row++
+    for (i = 1; i <= n; i++) cell[pre, row, i] = f[i]
+  }
+  nrows[pre] = row
+}
+function v(pre, r, name) { if (!((pre, name) in col)) { print "report.sh: no column " name > "/dev/stderr"; exit 2 } return cell[pre, r, col[pre, name]] }
+function pct(a, b) { return (b - a) / a * 100 }
+function yn(c) { return c ? "**yes**" : "**no**" }
+function pearson(n, x, y,   i, mx, my, sxx, syy, sxy) {
+  if (n < 3) return "nan"
+  for (i = 1; i <= n; i++) { mx += x[i]; my += y[i] }
+  mx /= n; my /= n
+  for (i = 1; i <= n; i++) { sxx += (x[i]-mx)^2; syy += (y[i]-my)^2; sxy += (x[i]-mx)*(y[i]-my) }
+  return (sxx > 0 && syy > 0) ? sxy / sqrt(sxx * syy) : "nan"
+}
+'
+
+{
+echo "# granular-keff: reproduction report ($scale scale)"
+echo
+echo "Generated $(date -u +%Y-%m-%dT%H:%M:%SZ) by \`make report PAPER_SCALE=$scale\` at git $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' (dirty tree)')."
+echo "Inputs: \`$t/*.tsv\` (each with a \`.prov\` file: command, revision, sha256 of inputs); every"
+echo "HDF5 output under \`$paper\` carries the stage provenance (config text, git revision, tool versions)."
+if [ "$scale" = small ]; then
+  echo
+  echo "> **Scale: small.** 500 SiO2 grains per geometry (containers scaled by 0.464, same aspect"
+  echo "> ratios and protocol), not the paper's 5000. Trends in small beds are dominated by wall"
+  echo "> layers; a \"no\" below may be a size effect. Run \`make report\` (full) for the real test."
+fi
+echo
+awk -F'\t' "$read_tsv"'
+BEGIN {
+  load(ARGV[1], "V"); load(ARGV[2], "A"); load(ARGV[3], "R"); load(ARGV[4], "L"); ARGV[1] = ""; ARGV[2] = ""; ARGV[3] = ""; ARGV[4] = ""
+  ng = split("D30_H75 D40_H60 D50_H25", G, " ")
+  np = split("10 100 1000 10000 100000", P, " ")
+
+  print "## Tables\n"
+  print "### Packings and k_eff (SiO2 in helium; k_eff by eq. 2-14, W/mK)\n"
+  print "| case | snapshot | vibration / s | mean φ_V | mean S6 | k_eff 10 Pa | 10² Pa | 10³ Pa | 10⁴ Pa | 10⁵ Pa | α at 10 / 10⁵ Pa | r(S6,k_zz) 10⁵ Pa | r(S6,θ_z) 10⁵ Pa | r(φ_V,k_zz) 10⁵ Pa | ⟨k_zz⟩_V / k_eff(2-14) 10⁵ Pa |"
+  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  for (r = 1; r <= nrows["V"]; r++) {
+    c = v("V", r, "case"); lab = v("V", r, "label"); p = v("V", r, "pressure_Pa") + 0
+    key = c SUBSEP lab
+    if (!(key in seen)) { seen[key] = ++nk[c]; order[c, nk[c]] = lab }
+    k = seen[key]
+    keff[c, k, p] = v("V", r, "k_eff_gradient"); kflux[c, k, p] = v("V", r, "k_eff_flux")
+    alpha[c, k, p] = v("V", r, "alpha_mean")
+    phi[c, k] = v("V", r, "mean_phi_V"); s6[c, k] = v("V", r, "mean_S6"); vib[c, k] = v("V", r, "vibration_s")
+    th[c, k, p] = v("V", r, "mean_theta_z"); kzz[c, k, p] = v("V", r, "kzz_volume_mean")
+    rsk[c, k, p] = v("V", r, "pearson_S6_kzz"); rst[c, k, p] = v("V", r, "pearson_S6_theta_z"); rpk[c, k, p] = v("V", r, "pearson_phiV_kzz")
+  }
+  for (g = 1; g <= ng; g++) for (k = 1; k <= nk[G[g]]; k++) {
+    c = G[g]
+    printf "| %s | %s | %g | %.4f | %.3f |", c, order[c, k], vib[c, k], phi[c, k], s6[c, k]
+    for (i = 1; i <= np; i++) printf " %.4g |", keff[c, k, P[i]]
+    printf " %.0f / %.1f | %.3f | %.3f | %.3f | %.3f |\n", alpha[c, k, 10], alpha[c, k, 100000], rsk[c, k, 100000], rst[c, k, 100000], rpk[c, k, 100000], kzz[c, k, 100000] / keff[c, k, 100000]
+  }
+
+  print "\n## Claims\n"
+  # alpha(P)
+  for (r = 1; r <= nrows["A"]; r++) { ap[v("A", r, "pressure_Pa") + 0] = v("A", r, "alpha_mean") + 0 }
+  ok = (ap[1] > 3e3 && ap[1] < 3e4 && ap[100000] > 5 && ap[100000] < 20)
+  printf "- **α(P) from about 10⁴ at 1 Pa to about 10 at 10⁵ Pa (Fig. 7a):** %s — α = %.3g at 1 Pa, %.3g at 10 Pa, %.3g at 10⁵ Pa (2.3 mm SiO2, SC lattice unit mean; criterion 3·10³–3·10⁴ and 5–20).\n", yn(ok), ap[1], ap[10], ap[100000]
+  # phi_V and S6 rise with vibration
+  line = ""; okp = 1; oks = 1
+  for (g = 1; g <= ng; g++) {
+    c = G[g]; n = nk[c]; mp = 1; ms = 1
+    for (k = 2; k <= n; k++) { if (phi[c, k] < phi[c, k-1]) mp = 0; if (s6[c, k] < s6[c, k-1]) ms = 0 }
+    okp = okp && phi[c, n] > phi[c, 1]; oks = oks && s6[c, n] > s6[c, 1]
+    line = line sprintf("%s φ_V %.4f→%.4f (%+.2f %%, monotonic %s), S6 %.3f→%.3f (%+.1f %%, monotonic %s); ", c, phi[c, 1], phi[c, n], pct(phi[c, 1], phi[c, n]), mp ? "yes" : "no", s6[c, 1], s6[c, n], pct(s6[c, 1], s6[c, n]), ms ? "yes" : "no")
+  }
+  printf "- **Mean φ_V rises with vibration (Fig. 5):** %s. **Mean S6 rises with vibration:** %s — %s(first → last snapshot; the paper: monotonic).\n", yn(okp), yn(oks), line
+  # k_eff rises with vibration at every pressure
+  allok = 1; line = ""
+  for (g = 1; g <= ng; g++) {
+    c = G[g]; n = nk[c]; line = line c ":"
+    for (i = 1; i <= np; i++) { d = pct(keff[c, 1, P[i]], keff[c, n, P[i]]); if (d <= 0) allok = 0; line = line sprintf(" %g Pa %+.1f %%", P[i], d) }
+    line = line "; "
+  }
+  printf "- **k_eff rises with vibration at every pressure (sec. 4.2):** %s — k_eff (2-14), last vs first snapshot: %s\n", yn(allok), line
+  # Pearson signs and D50 vs D30
+  for (q = 1; q <= 2; q++) {
+    pp = (q == 1) ? 100 : 100000
+    sk = 1; stz = 1; line = ""
+    for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsk[c, n, pp] > 0)) sk = 0; if (!(rst[c, n, pp] < 0)) stz = 0
+      line = line sprintf("%s r(S6,k_zz) = %.3f, r(S6,θ_z) = %.3f, r(φ_V,k_zz) = %.3f; ", c, rsk[c, n, pp], rst[c, n, pp], rpk[c, n, pp]) }
+    c1 = G[1]; c3 = G[3]
+    stronger = (rsk[c3, nk[c3], pp] > rsk[c1, nk[c1], pp]) && (rst[c3, nk[c3], pp] < rst[c1, nk[c1], pp])
+    highest = 1
+    for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rpk[c, n, pp] > rsk[c, n, pp] && rpk[c, n, pp] > -rst[c, n, pp])) highest = 0 }
+    printf "- **Pearson(S6, k_zz) > 0 and Pearson(S6, θ_z) < 0 at %g Pa (α ≈ %.0f; Fig. %s):** %s / %s; **stronger for D50 than D30:** %s; **(φ_V, k_zz) the highest:** %s — last snapshot, interior grains: %s\n", pp, alpha[G[2], nk[G[2]], pp], (q == 1 ? "9, α = 100" : "10"), yn(sk), yn(stz), yn(stronger), yn(highest), line
+  }
+  # lower alpha strengthens the grain-scale correlations (Fig. 10)
+  en = 1; line = ""
+  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsk[c, n, 100000] > rsk[c, n, 10])) en = 0
+    line = line sprintf("%s r(S6,k_zz) %.3f at 10 Pa → %.3f at 10⁵ Pa; ", c, rsk[c, n, 10], rsk[c, n, 100000]) }
+  printf "- **Lower α enhances the (S6, k_zz) correlation (Fig. 10):** %s — %s\n", yn(en), line
+  # ordering lowers anisotropy: mean theta_z falls with vibration
+  ok = 1; line = ""
+  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(th[c, n, 100000] < th[c, 1, 100000])) ok = 0
+    line = line sprintf("%s %.4f→%.4f rad; ", c, th[c, 1, 100000], th[c, n, 100000]) }
+  printf "- **Ordering decreases the anisotropy θ_z (sec. 4.3, conclusion):** %s — mean θ_z over grains at 10⁵ Pa, first → last snapshot: %s\n", yn(ok), line
+  # Fig 7: k_eff vs phi_V collective at large alpha; vs S6 converging at small alpha
+  for (q = 1; q <= 2; q++) {
+    pp = (q == 1) ? 10 : 100000; m = 0
+    for (g = 1; g <= ng; g++) for (k = 1; k <= nk[G[g]]; k++) { m++; xs[m] = phi[G[g], k]; xq[m] = s6[G[g], k]; yk[m] = keff[G[g], k, pp] }
+    rp[q] = pearson(m, xs, yk); rq[q] = pearson(m, xq, yk)
+  }
+  printf "- **Prominence shifts from packing fraction (large α) to order (small α) (Fig. 7b–e):** %s — pooled over all %d samples, r(k_eff, φ_V) = %.3f at 10 Pa and %.3f at 10⁵ Pa; r(k_eff, S6) = %.3f at 10 Pa and %.3f at 10⁵ Pa (the claim needs r(φ_V) to lose and r(S6) to gain weight as α falls).\n", yn(rp[1] - rq[1] > rp[2] - rq[2]), m, rp[1], rp[2], rq[1], rq[2]
+  # consistency <k_zz>_V vs k_eff
+  line = ""
+  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; line = line sprintf("%s %.3f; ", c, kzz[c, n, 100000] / keff[c, n, 100000]) }
+  printf "- **⟨k_zz⟩_V is close to k_eff (model-notes consistency):** ratio ⟨k_zz⟩_V / k_eff(2-14) at 10⁵ Pa, last snapshot: %s\n", line
+  print "- **H_flow follows the global S6 but not the local structure (Fig. 8, conclusion):** not evaluated quantitatively — the maps are in the figure; `structure correlate` reports no (S6, H_flow) coefficient."
+
+  # artificial media
+  for (r = 1; r <= nrows["R"]; r++) { c = v("R", r, "case"); na[c]++; ax[c, na[c]] = v("R", r, "phi_container") + 0; ay[c, na[c]] = v("R", r, "k_eff_gradient") + 0 }
+  sshape = 1; flat = 1; line = ""
+  for (g = 1; g <= ng; g++) for (st = 1; st <= 2; st++) {
+    s = (st == 1) ? "disorder" : "order"
+    for (q = 1; q <= 2; q++) {
+      a = (q == 1) ? 1000 : 10; c = G[g] "_" s "_a" a; n = na[c]
+      if (n < 4) continue
+      # steepest d ln k / d phi inside vs at both ends
+      best = 0; bi = 0
+      for (i = 1; i < n; i++) { sl[i] = (log(ay[c, i+1]) - log(ay[c, i])) / (ax[c, i+1] - ax[c, i]); if (sl[i] > best) { best = sl[i]; bi = i } }
+      ends = (sl[1] > sl[n-1]) ? sl[1] : sl[n-1]
+      isS = (bi > 1 && bi < n - 1 && best > 2 * ends)
+      ratio[q] = ay[c, n] / ay[c, 1]
+      if (q == 1) sshape = sshape && isS
+      line = line sprintf("%s: k(φ=%.3f)/k(φ=%.3f) = %.3g, steepest step at φ = %.3f (%s); ", c, ax[c, n], ax[c, 1], ratio[q], (ax[c, bi] + ax[c, bi+1]) / 2, isS ? "S" : "not S")
+    }
+    if (ratio[2] >= ratio[1]) flat = 0
+  }
+  printf "- **S-shaped k_eff(φ) of the artificial media at α = 1000 (Fig. 11):** %s; **flattened at α = 10:** %s — %s(S: the steepest step of ln k_eff lies inside the φ range and is > 2× the slope at the ends).\n", yn(sshape), yn(flat), line
+  # ordered vs disordered at high phi, alpha = 1000
+  hi = 1; line = ""
+  for (g = 1; g <= ng; g++) { co = G[g] "_order_a1000"; cd = G[g] "_disorder_a1000"; if (!(ay[co, na[co]] > ay[cd, na[cd]])) hi = 0
+    line = line sprintf("%s %.4g vs %.4g; ", G[g], ay[co, na[co]], ay[cd, na[cd]]) }
+  printf "- **At α = 1000 the ordered structure has the higher k_eff at the largest φ (Fig. 11):** %s — k_eff ordered vs disordered at the largest radius factor: %s\n", yn(hi), line
+
+  # validation
+  for (r = 1; r <= nrows["L"]; r++) { c = v("L", r, "case"); nl[c]++; lx[c, nl[c]] = v("L", r, "load_Pa") + 0; lp[c, nl[c]] = v("L", r, "pressure_Pa") + 0; ly[c, nl[c]] = v("L", r, "k_eff_flux") + 0; lphi[c, nl[c]] = v("L", r, "mean_phi_V") + 0 }
+  for (q = 1; q <= 2; q++) {
+    c = (q == 1) ? "glass_air" : "steel_air"; lo = 1e9; hi = 0; kl = 0; kh = 0; xl = 1e99; xh = 0
+    for (i = 1; i <= nl[c]; i++) { if (ly[c, i] < lo) lo = ly[c, i]; if (ly[c, i] > hi) hi = ly[c, i]; if (lx[c, i] < xl) { xl = lx[c, i]; kl = ly[c, i] } if (lx[c, i] > xh) { xh = lx[c, i]; kh = ly[c, i] } }
+    rng[c] = pct(kl, kh); vlo[c] = lo; vhi[c] = hi
+  }
+  printf "- **Glass is insensitive to load, steel rises with load (sec. 3, Fig. 4):** %s / %s — k_eff (2-13) from the smallest to the largest load: glass %+.1f %%, steel %+.1f %%.\n", yn(rng["glass_air"] < rng["steel_air"] && rng["glass_air"] < 15), yn(rng["steel_air"] > 0), rng["glass_air"], rng["steel_air"]
+  while ((getline line < ARGV[5]) > 0) { if (line ~ /^#/ || line ~ /^case/) continue; split(line, f, "\t"); if (!(f[1] in blo) || f[4] < blo[f[1]]) blo[f[1]] = f[4]; if (!(f[1] in bhi) || f[5] > bhi[f[1]]) bhi[f[1]] = f[5] }
+  ARGV[5] = ""
+  printf "- **Glass and steel in the measured range:** glass %s, steel %s — ours glass %.3f–%.3f, steel %.3f–%.3f W/mK against the bands %.2f–%.2f and %.2f–%.2f of data/validation/measured.tsv, **which are unverified** (see that file): no verified measured data, so this claim is not tested.\n", yn(vlo["glass_air"] >= blo["glass_air"] && vhi["glass_air"] <= bhi["glass_air"]), yn(vlo["steel_air"] >= blo["steel_air"] && vhi["steel_air"] <= bhi["steel_air"]), vlo["glass_air"], vhi["glass_air"], vlo["steel_air"], vhi["steel_air"], blo["glass_air"], bhi["glass_air"], blo["steel_air"], bhi["steel_air"]
+  c = "li4sio4_helium"; line = ""; mono = 1
+  for (i = 1; i <= nl[c]; i++) { line = line sprintf("%g Pa %.3f; ", lp[c, i], ly[c, i]); if (i > 1 && ly[c, i] < ly[c, i-1]) mono = 0 }
+  printf "- **Li4SiO4 in helium matches the measurements including the pressure dependence (sec. 3):** pressure dependence %s (k_eff rises with pressure: %s); level against the unverified band %.2f–%.2f W/mK: not tested.\n", yn(mono), line, blo[c], bhi[c]
+}' "$t/vibration.tsv" "$t/alpha.tsv" "$t/artificial.tsv" "$t/validation.tsv" data/validation/measured.tsv
+echo
+echo "### Zehner–Schlünder (second reference)"
+echo
+echo "| case | φ | k_eff ZS / (W/mK) |"
+echo "|---|---|---|"
+awk -F'\t' '!/^#/ && $1 != "case" && ($4 == 0.60 || $4 == 0.64) {printf "| %s | %s | %.4f |\n", $1, $4, $5}' "$t/zehner_schlunder.tsv"
+echo
+echo "## Figures"
+echo
+for f in "$paper"/figures/*.png; do
+  n=$(basename "$f" .png)
+  echo "![$n]($rel/figures/$n.png)"
+  echo
+done
+} > "$tmp"
+mv "$tmp" "$outdir/REPORT.md"
+trap - EXIT
+echo "wrote $outdir/REPORT.md"
