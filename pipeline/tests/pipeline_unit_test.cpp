@@ -67,6 +67,16 @@ TEST(Regression, ToleranceIsRelative) {
   EXPECT_TRUE(gk::compare_regression(e, one_case(0.52, 1e-14), 1e-9, {{"a", 0.05}}, 1e-9).failures.empty());
 }
 
+TEST(Regression, DemS6AbsoluteTolerance) {
+  const auto e = one_case(0.5, 1e-14);
+  auto a = one_case(0.5, 1e-14);
+  a["cases"]["a"]["mean_S6"] = 4.9;  // 3.5 expected: 40 % off, 1.4 absolute
+  EXPECT_EQ(gk::compare_regression(e, a, 0.1, {}, 1e-9).failures.size(), 1u);
+  EXPECT_TRUE(gk::compare_regression(e, a, 0.1, {}, 1e-9, 1.5).failures.empty());
+  a["cases"]["a"]["mean_S6"] = 5.1;
+  EXPECT_EQ(gk::compare_regression(e, a, 0.1, {}, 1e-9, 1.5).failures.size(), 1u);
+}
+
 TEST(Regression, HeatBalanceNullsAndCases) {
   const auto e = one_case(0.5, 1e-14);
   EXPECT_EQ(gk::compare_regression(e, one_case(0.5, 1e-6), 1e-9, {}, 1e-9).failures.size(), 1u);
