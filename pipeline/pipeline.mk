@@ -159,8 +159,8 @@ $(VAL)/$(1)/s$(2)/thermal.json: $(VAL)/$(1)/packing.h5 $(3) $(DB) $(THERMAL)
 	$(STRUCTURE) analyse $$< --snapshot $(2) --out $$(@D)/structure.h5 --json $$(@D)/structure.json > $$(@D)/structure.log
 	$(THERMAL) solve $$< --snapshot $(2) --config $(3) --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
 endef
-# snapshots of the load sweep configs: 1 compressed (1 MPa), 2.. loaded_<P>Pa (sweep order)
-VAL_LOAD_SNAPS := 1 2 3 4
+# snapshots of the load sweep configs: 1 compressed (1 MPa), 2, 3 loaded_<P>Pa (sweep order)
+VAL_LOAD_SNAPS := 1 2 3
 $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(eval $(call VAL_SNAP,$(v),$(s),$(VAL_CFG)/thermal_$(v).toml))))
 $(eval $(call VAL_SNAP,li4sio4_helium,1,$(VAL_CFG)/thermal_li4sio4_helium.toml))
 VAL_ROWS := $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(v)=$(VAL)/$(v)/s$(s))) li4sio4_helium=$(VAL)/li4sio4_helium/s1

@@ -7,6 +7,6 @@ set xlabel "packing fraction (container)"; set ylabel "k_eff eq. 2-14 / k_s"
 set logscale y
 do for [a in "1000 10"] {
   set title "artificial media, alpha = ".a
-  plot for [g in geoms] for [st in "disorder order"] f using (strcol('case') eq g.'_'.st.'_a'.a ? column('phi_container') : NaN):(column('k_eff_gradient') / ks) w lp pt (st eq 'order' ? 7 : 6) t g.' '.st
+  plot for [g in geoms] for [st in "disorder order"] f using (strcol('case') eq g.'_'.st.'_a'.a ? column('phi_container') : NaN):(column('k_eff_gradient') / ks) smooth unique w lp pt (st eq 'order' ? 7 : 6) t g.' '.st
 }
 unset multiplot

@@ -6,15 +6,24 @@ set output out
 set datafile separator ","
 set multiplot layout 4,5
 unset key; set size ratio -1
+set xlabel "radial distance (or x) / mm"; set ylabel "z / mm"
 set palette rgbformulae 33,13,10
 fields = "S6_mean k_zz_mean theta_z_mean H_flow_mean"
 names = "S6 k_zz/k_s theta_z H_flow/W"
+set xrange [0:*]
 do for [i = 1:4] {
+  fld = word(fields, i)
+  # one colour scale per row, so the evolution across snapshots is visible
+  lo = 1e30; hi = -1e30
+  do for [s = 1:5] {
+    stats data.'/D40_H60/s'.s.'/map.csv' using (fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) name "M" nooutput
+    lo = (M_min < lo) ? M_min : lo; hi = (M_max > hi) ? M_max : hi
+  }
+  set cbrange [lo:hi]
   do for [s = 1:5] {
     m = data.'/D40_H60/s'.s.'/map.csv'
     set title sprintf("%s, snapshot %d", word(names, i), s)
-    fld = word(fields, i)
-    plot m using ((column('x_lo') + column('x_hi')) / 2 * 1000):((column('z_lo') + column('z_hi')) / 2 * 1000):(fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) with image
+    plot m using (($1 + $2) / 2 * 1000):((column('z_lo') + column('z_hi')) / 2 * 1000):(($1 - $2) / 2 * 1000):((column('z_hi') - column('z_lo')) / 2 * 1000):(fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) with boxxyerror fs solid 1.0 noborder fc palette
   }
 }
 unset multiplot

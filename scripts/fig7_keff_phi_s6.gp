@@ -7,8 +7,8 @@ do for [p in "10 100000"] {
   pp = real(p)
   set ylabel "k_eff eq. 2-14 / (W/mK)"
   set xlabel "mean phi_V"; set title sprintf("k_eff vs phi_V, helium %g Pa", pp)
-  plot for [g in geoms] f using (sel(g, pp) ? column('mean_phi_V') : NaN):(column('k_eff_gradient')) w lp pt 7 t g
+  plot for [g in geoms] f using (sel(g, pp) ? column('mean_phi_V') : NaN):(column('k_eff_gradient')) smooth unique w lp pt 7 t g
   set xlabel "mean S6"; set title sprintf("k_eff vs S6, helium %g Pa", pp)
-  plot for [g in geoms] f using (sel(g, pp) ? column('mean_S6') : NaN):(column('k_eff_gradient')) w lp pt 7 t g
+  plot for [g in geoms] f using (sel(g, pp) ? column('mean_S6') : NaN):(column('k_eff_gradient')) smooth unique w lp pt 7 t g
 }
 unset multiplot

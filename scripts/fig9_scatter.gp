@@ -8,16 +8,19 @@ unset key
 t = data.'/tables/vibration.tsv'
 do for [g in geoms] {
   set datafile separator "\t"
-  stats t using (sel(g, 1e5) && strcol('label') ne 'compressed' ? column('pearson_S6_kzz') : NaN) name "A" nooutput
-  stats t using (sel(g, 1e5) ? column('pearson_S6_theta_z') : NaN) name "B" nooutput
-  stats t using (sel(g, 1e5) ? column('pearson_phiV_kzz') : NaN) name "C" nooutput
+  # the coefficients of the last (longest vibrated) snapshot, over interior grains
+  stats t using (sel(g, 1e5) ? column('vibration_s') : NaN) name "T" nooutput
+  last(col) = (sel(g, 1e5) && column('vibration_s') == T_max) ? column(col) : NaN
+  stats t using (last('pearson_S6_kzz')) name "A" nooutput
+  stats t using (last('pearson_S6_theta_z')) name "B" nooutput
+  stats t using (last('pearson_phiV_kzz')) name "C" nooutput
   set datafile separator ","
   m = data.'/'.g.'/s5/map.csv'
-  set xlabel "S6 (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (S6, k_zz), grain r (last snapshot) = %.3f", g, A_max)
+  set xlabel "S6 (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (S6, k_zz), grain r (last snapshot) = %.3f", g, A_mean)
   plot m using (column('S6_mean')):(column('k_zz_mean')) w p pt 7
-  set ylabel "theta_z / rad"; set title sprintf("%s: (S6, theta_z), r = %.3f", g, B_max)
+  set ylabel "theta_z / rad"; set title sprintf("%s: (S6, theta_z), r = %.3f", g, B_mean)
   plot m using (column('S6_mean')):(column('theta_z_mean')) w p pt 7
-  set xlabel "phi_V (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (phi_V, k_zz), r = %.3f", g, C_max)
+  set xlabel "phi_V (cell mean)"; set ylabel "k_zz / (W/mK)"; set title sprintf("%s: (phi_V, k_zz), r = %.3f", g, C_mean)
   plot m using (column('phi_V_mean')):(column('k_zz_mean')) w p pt 7
 }
 unset multiplot
