@@ -86,14 +86,14 @@ BEGIN {
   ok = (ap[1] > 3e3 && ap[1] < 3e4 && ap[100000] > 5 && ap[100000] < 20)
   printf "- **α(P) from about 10⁴ at 1 Pa to about 10 at 10⁵ Pa (Fig. 7a):** %s — α = %.3g at 1 Pa, %.3g at 10 Pa, %.3g at 10⁵ Pa (2.3 mm SiO2, SC lattice unit mean; criterion 3·10³–3·10⁴ and 5–20).\n", yn(ok), ap[1], ap[10], ap[100000]
   # phi_V and S6 rise with vibration
-  line = ""; okp = 1; oks = 1
+  line = ""; okp = 1; oks = 1; nmp = 0; nms = 0
   for (g = 1; g <= ng; g++) {
     c = G[g]; n = nk[c]; mp = 1; ms = 1
     for (k = 2; k <= n; k++) { if (phi[c, k] < phi[c, k-1]) mp = 0; if (s6[c, k] < s6[c, k-1]) ms = 0 }
-    okp = okp && phi[c, n] > phi[c, 1]; oks = oks && s6[c, n] > s6[c, 1]
+    okp = okp && phi[c, n] > phi[c, 1]; oks = oks && s6[c, n] > s6[c, 1]; nmp += mp; nms += ms
     line = line sprintf("%s φ_V %.4f→%.4f (%+.2f %%, monotonic %s), S6 %.3f→%.3f (%+.1f %%, monotonic %s); ", c, phi[c, 1], phi[c, n], pct(phi[c, 1], phi[c, n]), mp ? "yes" : "no", s6[c, 1], s6[c, n], pct(s6[c, 1], s6[c, n]), ms ? "yes" : "no")
   }
-  printf "- **Mean φ_V rises with vibration (Fig. 5):** %s. **Mean S6 rises with vibration:** %s — %s(first → last snapshot; the paper: monotonic).\n", yn(okp), yn(oks), line
+  printf "- **Mean φ_V rises with vibration (Fig. 5):** first → last %s, monotonic in %d of %d geometries. **Mean S6 rises with vibration:** first → last %s, monotonic in %d of %d (the paper: monotonic in all) — %s\n", yn(okp), nmp, ng, yn(oks), nms, ng, line
   # k_eff rises with vibration at every pressure
   allok = 1; line = ""
   for (g = 1; g <= ng; g++) {
