@@ -1,10 +1,11 @@
 # Workflow targets over the stage CLIs (included by the top-level Makefile). See pipeline/README.md.
 #
 # Every public target first runs `build`, then a recursive make over real files: each output
-# depends on the binaries, configs and inputs that make it, so an interrupted run resumes and an
-# unchanged step is not redone. The stages write atomically (a file under its final name is
-# complete); every HDF5 output carries its provenance, and every derived table/figure gets a
-# FILE.prov (command, git revision, time, sha256 of the inputs).
+# depends on the configs and inputs that make it and on the *sources* of the stage that makes it
+# (a stamp per stage, below), so an interrupted run resumes and an unchanged step is not redone.
+# The stages write atomically (a file under its final name is complete); every HDF5 output
+# carries its provenance, and every derived table/figure gets a FILE.prov (command, git revision,
+# time, sha256 of the inputs).
 RUNS ?= runs
 STRUCTURE := $(BIN)/structure/structure
 GKPIPE := $(BIN)/pipeline/gkpipe
@@ -14,7 +15,23 @@ PACK = $(MPIRUN_ENV) $(if $(filter 1,$(PACKER_NP)),,mpirun --oversubscribe -np $
 GNUPLOT ?= gnuplot
 PROV := scripts/provenance.sh
 DB := configs/materials.toml configs/gases.toml
-STAGES := $(PACKER) $(THERMAL) $(STRUCTURE) $(GKPIPE)
+# Stage stamps: the binaries are relinked at every commit (the git revision is compiled into
+# gk_io), so outputs depend on a hash of each stage's sources instead, rewritten only when it
+# changes. A stamp made for the first time gets an old date, so existing outputs are adopted.
+STAMPS := $(BIN)/pipeline_stamps
+STAMP_SRC_packer := io packer/src packer/include
+STAMP_SRC_thermal := io thermal/src thermal/include
+STAMP_SRC_structure := io structure/src structure/include
+STAMP_SRC_gkpipe := io pipeline/src pipeline/include
+PACKER_SRC := $(STAMPS)/packer.sha
+THERMAL_SRC := $(STAMPS)/thermal.sha
+STRUCTURE_SRC := $(STAMPS)/structure.sha
+GKPIPE_SRC := $(STAMPS)/gkpipe.sha
+.PHONY: FORCE
+$(STAMPS)/%.sha: FORCE
+	@mkdir -p $(@D); h=$$(find $(STAMP_SRC_$*) -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) 2>/dev/null | LC_ALL=C sort | xargs cat | sha256sum | cut -c1-64); \
+	if [ ! -f $@ ]; then echo "$$h" > $@ && touch -d @0 $@; \
+	elif [ "$$(cat $@)" != "$$h" ]; then echo "$$h" > $@.tmp && mv $@.tmp $@; fi
 # Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
@@ -22,11 +39,9 @@ MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_fl
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
-# PACK_RULE(out.h5, config): DEM packing; log next to it. The packer binary is an order-only
-# prerequisite: every commit relinks all binaries (the git revision is compiled into gk_io), and
-# a commit must not redo hours of DEM. After changing packer code, delete the packing (or make -B).
+# PACK_RULE(out.h5, config): DEM packing; log next to it.
 define PACK_RULE
-$(1): $(2) configs/materials.toml | $(PACKER)
+$(1): $(2) configs/materials.toml $(PACKER_SRC) | $(PACKER)
 	@mkdir -p $$(@D)
 	@echo "packer run $(2) -> $(1)"
 	@$$(PACK) $(2) --out $(1) > $(1:.h5=.log) 2>&1 || { tail -n 20 $(1:.h5=.log); exit 1; }
@@ -34,24 +49,24 @@ endef
 # SNAP_RULES(dir, packing, snapshot or empty for last, thermal config, extra thermal args,
 #            map solve index): structure, thermal sweep, grain tensor, maps of one snapshot.
 define SNAP_RULES
-$(1)/snapshot.json: $(2) $(GKPIPE)
+$(1)/snapshot.json: $(2) $(GKPIPE_SRC) | $(GKPIPE)
 	@mkdir -p $(1)
 	$(GKPIPE) snapinfo $(2) $(if $(3),--snapshot $(3)) --out $$@
-$(1)/structure.json: $(2) $(STRUCTURE)
+$(1)/structure.json: $(2) $(STRUCTURE_SRC) | $(STRUCTURE)
 	@mkdir -p $(1)
 	$(STRUCTURE) analyse $(2) $(if $(3),--snapshot $(3)) --out $(1)/structure.h5 --json $$@ > $(1)/structure.log
-$(1)/thermal.json: $(2) $(4) $(DB) $(THERMAL)
+$(1)/thermal.json: $(2) $(4) $(DB) $(THERMAL_SRC) | $(THERMAL)
 	@mkdir -p $(1)
 	$(THERMAL) solve $(2) $(if $(3),--snapshot $(3)) --config $(4) $(5) --out $(1)/thermal.h5 --json $$@ --quiet > $(1)/thermal.log
-$(1)/tensor.json: $(1)/structure.json $(1)/thermal.json $(STRUCTURE)
+$(1)/tensor.json: $(1)/structure.json $(1)/thermal.json $(STRUCTURE_SRC) | $(STRUCTURE)
 	$(STRUCTURE) correlate $(1)/structure.h5 $(1)/thermal.h5 --out $(1)/tensor.h5 --json $$@ > $(1)/tensor.log
-$(1)/map.csv: $(1)/structure.json $(1)/thermal.json $(STRUCTURE)
+$(1)/map.csv: $(1)/structure.json $(1)/thermal.json $(STRUCTURE_SRC) | $(STRUCTURE)
 	$(STRUCTURE) map $(1)/structure.h5 --result $(1)/thermal.h5 --solve $(6) $(MAP_FIELDS) --out $(1)/map.h5 --csv $$@ > $(1)/map.log
 endef
 SNAP_OUTPUTS = $(addprefix $(1)/,snapshot.json structure.json thermal.json tensor.json map.csv)
 # TABLE_RULE(out.tsv, CASE=DIR rows, prerequisites)
 define TABLE_RULE
-$(1): $(3) $(GKPIPE) $(PROV)
+$(1): $(3) $(GKPIPE_SRC) $(PROV) | $(GKPIPE)
 	@mkdir -p $$(@D)
 	$(GKPIPE) table $(addprefix --row ,$(2)) --out $$@
 	@$(PROV) $$@ $(3)
@@ -108,11 +123,11 @@ $(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach g,$(GEOMS),$(fo
 # alpha(P) of Fig. 7a: a tiny SC lattice of 2.3 mm SiO2 grains (contacts and gaps) in helium,
 # 1 Pa ... 1e5 Pa; alpha_mean is the mean over its units.
 ALPHA := $(PAPER)/alpha
-$(ALPHA)/lattice.h5: $(PACKER)
+$(ALPHA)/lattice.h5: $(PACKER_SRC) | $(PACKER)
 	@mkdir -p $(@D)
 	$(PACKER) lattice --kind sc --radius 0.00115 --n 4,4,4 --gap 5e-5 --plate-gap -1e-6 --material SiO2 \
 	  --youngs-modulus 72e9 --poisson 0.17 --out $@ > $(ALPHA)/lattice.log
-$(ALPHA)/thermal.json: $(ALPHA)/lattice.h5 $(PAPER_THERMAL) $(DB) $(THERMAL)
+$(ALPHA)/thermal.json: $(ALPHA)/lattice.h5 $(PAPER_THERMAL) $(DB) $(THERMAL_SRC) | $(THERMAL)
 	$(THERMAL) solve $< --config $(PAPER_THERMAL) --pressures 1,2,5,10,20,50,100,200,500,1000,2000,5000,10000,20000,50000,100000 \
 	  --out $(ALPHA)/thermal.h5 --json $@ --quiet > $(ALPHA)/thermal.log
 $(eval $(call TABLE_RULE,$(PAPER)/tables/alpha.tsv,alpha=$(ALPHA),$(ALPHA)/thermal.json))
@@ -126,12 +141,12 @@ SIO2_KS := $(shell awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$$1=="k_s"{print $$3
 ART := $(PAPER)/artificial
 # ART_RULES(geom, state, snapshot, factor): the scaled packing; ART_SOLVE(dir, alpha): its solve.
 define ART_RULES
-$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)/packing.h5 $(GKPIPE)
+$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)/packing.h5 $(GKPIPE_SRC) | $(GKPIPE)
 	@mkdir -p $$(@D)
 	$(GKPIPE) scale-radii $$< --snapshot $(3) --factor $(4) --out $$(@D)/scaled.h5 > $$(@D)/scaled.log
 endef
 define ART_SOLVE
-$(1)/a$(2)/thermal.json: $(1)/scaled.json $(PAPER_THERMAL) $(DB) $(THERMAL)
+$(1)/a$(2)/thermal.json: $(1)/scaled.json $(PAPER_THERMAL) $(DB) $(THERMAL_SRC) | $(THERMAL)
 	@mkdir -p $$(@D)
 	cp $$< $$(@D)/scaled.json
 	$(THERMAL) solve $(1)/scaled.h5 --config $(PAPER_THERMAL) --pressures 100000 \
@@ -153,7 +168,7 @@ VAL_CFG := configs/pipeline/validation
 $(foreach v,glass_air steel_air li4sio4_helium,$(eval $(call PACK_RULE,$(VAL)/$(v)/packing.h5,$(VAL_CFG)/$(v).toml)))
 # VAL_SNAP(name, snapshot, thermal config)
 define VAL_SNAP
-$(VAL)/$(1)/s$(2)/thermal.json: $(VAL)/$(1)/packing.h5 $(3) $(DB) $(THERMAL)
+$(VAL)/$(1)/s$(2)/thermal.json: $(VAL)/$(1)/packing.h5 $(3) $(DB) $(THERMAL_SRC) $(STRUCTURE_SRC) $(GKPIPE_SRC) | $(THERMAL) $(STRUCTURE) $(GKPIPE)
 	@mkdir -p $$(@D)
 	$(GKPIPE) snapinfo $$< --snapshot $(2) --out $$(@D)/snapshot.json
 	$(STRUCTURE) analyse $$< --snapshot $(2) --out $$(@D)/structure.h5 --json $$(@D)/structure.json > $$(@D)/structure.log
@@ -187,7 +202,7 @@ $(FIG)/fig6_fig8_maps_D40.png: $(D40_MAPS)
 $(FIG)/fig9_scatter.png: $(LAST_MAPS) $(PAPER)/tables/vibration.tsv
 $(FIG)/fig11_artificial.png: $(PAPER)/tables/artificial.tsv
 $(FIG)/fig4_validation.png: $(PAPER)/tables/validation.tsv data/validation/measured.tsv $(PAPER)/tables/zehner_schlunder.tsv
-$(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE) scripts/zs_table.sh $(DB)
+$(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SRC) scripts/zs_table.sh $(DB) | $(GKPIPE)
 	scripts/zs_table.sh $(GKPIPE) $(PAPER)/tables/validation.tsv $@
 	@$(PROV) $@ $(PAPER)/tables/validation.tsv
 $(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
