@@ -166,20 +166,14 @@ $(eval $(call TABLE_RULE,$(PAPER)/tables/artificial.tsv,$(ART_ROWS),$(ART_OUT)))
 VAL := $(PAPER)/validation
 VAL_CFG := configs/pipeline/validation
 $(foreach v,glass_air steel_air li4sio4_helium,$(eval $(call PACK_RULE,$(VAL)/$(v)/packing.h5,$(VAL_CFG)/$(v).toml)))
-# VAL_SNAP(name, snapshot, thermal config)
-define VAL_SNAP
-$(VAL)/$(1)/s$(2)/thermal.json: $(VAL)/$(1)/packing.h5 $(3) $(DB) $(THERMAL_SRC) $(STRUCTURE_SRC) $(GKPIPE_SRC) | $(THERMAL) $(STRUCTURE) $(GKPIPE)
-	@mkdir -p $$(@D)
-	$(GKPIPE) snapinfo $$< --snapshot $(2) --out $$(@D)/snapshot.json
-	$(STRUCTURE) analyse $$< --snapshot $(2) --out $$(@D)/structure.h5 --json $$(@D)/structure.json > $$(@D)/structure.log
-	$(THERMAL) solve $$< --snapshot $(2) --config $(3) --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
-endef
-# snapshots of the load sweep configs: 1 compressed (1 MPa), 2, 3 loaded_<P>Pa (sweep order)
+# snapshots of the load sweep configs (packer order): 1, 2 loaded_<P>Pa of the sweep, 3 compressed
+# (the 1 MPa target); snapshot 0 is the soft settled state. Structure and thermal per snapshot.
 VAL_LOAD_SNAPS := 1 2 3
-$(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(eval $(call VAL_SNAP,$(v),$(s),$(VAL_CFG)/thermal_$(v).toml))))
-$(eval $(call VAL_SNAP,li4sio4_helium,1,$(VAL_CFG)/thermal_li4sio4_helium.toml))
+$(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),\
+  $(eval $(call SNAP_RULES,$(VAL)/$(v)/s$(s),$(VAL)/$(v)/packing.h5,$(s),$(VAL_CFG)/thermal_$(v).toml,,0))))
+$(eval $(call SNAP_RULES,$(VAL)/li4sio4_helium/s1,$(VAL)/li4sio4_helium/packing.h5,1,$(VAL_CFG)/thermal_li4sio4_helium.toml,,0))
 VAL_ROWS := $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(v)=$(VAL)/$(v)/s$(s))) li4sio4_helium=$(VAL)/li4sio4_helium/s1
-$(eval $(call TABLE_RULE,$(PAPER)/tables/validation.tsv,$(VAL_ROWS),$(foreach r,$(VAL_ROWS),$(word 2,$(subst =, ,$(r)))/thermal.json)))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/validation.tsv,$(VAL_ROWS),$(foreach r,$(VAL_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json structure.json thermal.json))))
 
 PAPER_TABLES := $(addprefix $(PAPER)/tables/,vibration.tsv alpha.tsv artificial.tsv validation.tsv)
 paper-files: $(PAPER_TABLES)
