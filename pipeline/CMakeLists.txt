@@ -29,4 +29,9 @@ if(GK_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/pipeline_regression_dem ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_regression_dem PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED packer_small)
+  # The report's verdicts on synthetic tables with known answers (and flipped numbers).
+  add_test(NAME pipeline_report
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_test.sh ${CMAKE_BINARY_DIR}/pipeline_report_test
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_report PROPERTIES TIMEOUT 120)
 endif()

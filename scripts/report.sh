@@ -187,6 +187,7 @@ awk -F'\t' '!/^#/ && $1 != "case" && ($4 == 0.60 || $4 == 0.64) {printf "| %s | 
 echo
 echo "## Figures"
 echo
+shopt -s nullglob
 for f in "$paper"/figures/*.png; do
   n=$(basename "$f" .png)
   echo "![$n]($rel/figures/$n.png)"
