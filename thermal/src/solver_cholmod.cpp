@@ -1,6 +1,7 @@
 #include <cholmod.h>
 
 #include <dlfcn.h>
+#include <omp.h>
 
 #include <chrono>
 #include <optional>
@@ -17,26 +18,31 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Small factorisations have small supernodes: OpenBLAS threads then cost more than they give
-// (and spin against each other on a busy machine). Found by name, as the BLAS behind
-// libblas.so.3 need not be OpenBLAS.
-class BlasThreads {
+// Small factorisations have small supernodes: threads then cost more than they give. Debian's
+// CHOLMOD opens an OpenMP team of a fixed 4 threads per supernode (thousands of futex
+// round trips on 2 cores), and OpenBLAS threads spin against each other on a busy machine.
+// While this guard lives, OpenMP regions run on the calling thread and OpenBLAS uses one
+// thread (found by name: the BLAS behind libblas.so.3 need not be OpenBLAS).
+class SingleThreaded {
  public:
-  explicit BlasThreads(int wanted) {
+  SingleThreaded() : omp_levels_(omp_get_max_active_levels()) {
+    omp_set_max_active_levels(0);
     using Get = int (*)();
     set_ = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
     auto get = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
     if (set_ && get) {
       previous_ = get();
-      set_(wanted);
+      set_(1);
     }
   }
-  ~BlasThreads() {
+  ~SingleThreaded() {
+    omp_set_max_active_levels(omp_levels_);
     if (set_ && previous_ > 0) set_(previous_);
   }
 
  private:
   using Set = void (*)(int);
+  int omp_levels_;
   Set set_ = nullptr;
   int previous_ = 0;
 };
@@ -80,8 +86,8 @@ class CholmodSolver : public LinearSolver {
   void factorize(const std::vector<double>& values) override {
     auto t0 = std::chrono::steady_clock::now();
     std::memcpy(matrix_->x, values.data(), values.size() * sizeof(double));
-    std::optional<BlasThreads> single;
-    if (matrix_->nrow < kSingleThreadBelow) single.emplace(1);
+    std::optional<SingleThreaded> single;
+    if (matrix_->nrow < kSingleThreadBelow) single.emplace();
     cholmod_l_factorize(matrix_, factor_, &c_);
     if (c_.status == CHOLMOD_NOT_POSDEF)
       throw std::runtime_error("CHOLMOD: matrix not positive definite (column " +
