@@ -18,11 +18,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// MPI (and hypre) are started once, on first use, and finalised at exit.
+// MPI (and hypre) are started once, on first use, and finalised at exit. A process not
+// started by mpirun is an isolated singleton here: telling Open MPI so (no daemon, self
+// transport only) cuts MPI_Init from ~0.7 s to ~0.14 s on this machine kind. Settings the
+// user made win (setenv does not overwrite).
 void ensure_mpi() {
   int up = 0;
   MPI_Initialized(&up);
   if (up) return;
+  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMIX_RANK")) {
+    setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+    setenv("OMPI_MCA_btl", "self", 0);
+    setenv("OMPI_MCA_pml", "ob1", 0);
+  }
   MPI_Init(nullptr, nullptr);
   HYPRE_Init();
   std::atexit([] {

@@ -39,7 +39,7 @@ struct ThermalConfig {
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
   std::string solver = "auto";                   // cholmod | amg | auto
   double amg_tolerance = 1e-12;                  // relative residual
-  long auto_amg_above = 300000;                  // grains: auto picks amg above this
+  long auto_amg_above = 50000;                   // unknowns: auto picks amg above this
   std::vector<double> sweep_pressures;           // empty = single solve at `pressure`
   bool write_units = false;
   std::string snapshot = "-1";
