@@ -136,7 +136,7 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   std::vector<std::optional<InputError>> error(blocks);  // exceptions must not leave a thread
 #pragma omp parallel for num_threads(blocks) schedule(static, 1)
   for (int b = 0; b < blocks; ++b) {
-    part[b].reserve(n / blocks * 4);
+    part[b].reserve(n / blocks * 6);  // dense packings: ~5 pair units per grain (j > i)
     try {
       for (size_t i = n * b / blocks; i < n * (b + 1) / blocks; ++i)
         pair_units_of(s, grid, i, gap_cutoff, part[b]);
