@@ -20,12 +20,6 @@
 
 namespace {
 
-std::string command_line(int argc, char** argv) {
-  std::ostringstream s;
-  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
-  return s.str();
-}
-
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
@@ -199,7 +193,7 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     if (*run) return run_dem(run_config, run_out);
     if (*heat) return heat_reference(ha);
-    const std::string cmd = command_line(argc, argv);
+    const std::string cmd = gk::command_line(argc, argv);
     const gk::DemInfo dem{material, youngs, poisson};
 
     if (*lat) {

@@ -23,12 +23,6 @@
 
 namespace {
 
-std::string join_args(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  return s;
-}
-
 // Radii of one snapshot multiplied by `factor` (centres and container kept): Fig. 11.
 int scale_radii(const std::string& in, const std::string& snapshot, double factor, double phi,
                 const std::string& out, const std::string& cmdline) {
@@ -114,7 +108,7 @@ int main(int argc, char** argv) {
   return gk::guarded_main([&]() -> int {
     CLI::App app{"gkpipe: helpers of the granular-keff Makefile pipeline"};
     app.require_subcommand(1);
-    const std::string cmdline = join_args(argc, argv);
+    const std::string cmdline = gk::command_line(argc, argv);
 
     std::string in, snapshot, out;
     double factor = 0, phi = 0;

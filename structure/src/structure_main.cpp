@@ -20,12 +20,6 @@
 
 namespace {
 
-std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  return s;
-}
-
 // The one-line JSON summary goes to stdout (last line) and, if asked, to a file.
 void emit_json(const std::string& line, const std::string& json_path) {
   std::cout << line << "\n";
@@ -189,7 +183,7 @@ int main(int argc, char** argv) {
   return gk::guarded_main([&] {
     CLI::App app{"structure: radical Voronoi cells, bond order S6/q6, maps and grain-tensor correlations"};
     app.require_subcommand(1);
-    const std::string cmdline = command_line(argc, argv);
+    const std::string cmdline = gk::command_line(argc, argv);
 
     AnalyseArgs an;
     auto* sa = app.add_subcommand("analyse", "phi_V, S6, q6, contacts per grain and global means");

@@ -15,12 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string command_line(int argc, char** argv) {
-  std::ostringstream s;
-  for (int i = 0; i < argc; ++i) s << (i ? " " : "") << argv[i];
-  return s.str();
-}
-
 bool same_file(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -76,7 +70,7 @@ int main(int argc, char** argv) {
 
     gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
                               packing_prov.git_revision, packing_prov.created, packing_prov.config_text,
-                              command_line(argc, argv)};
+                              gk::command_line(argc, argv)};
     gk::write_thermal_result(out, problem, results, prov);
     const std::string json = gk::summary_json(problem, results);
     gk::write_text_atomic(json_path.empty() ? out.substr(0, out.find_last_of('.')) + ".json" : json_path, json + "\n");

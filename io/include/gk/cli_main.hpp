@@ -3,10 +3,18 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <string>
 
 #include "gk/error.hpp"
 
 namespace gk {
+
+// The command line as typed, for provenance.
+inline std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
 
 inline int guarded_main(const std::function<int()>& body) {
   try {
