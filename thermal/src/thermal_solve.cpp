@@ -15,6 +15,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 constexpr double kPlateDifference = 1.0;  // K, Delta T_gap of the paper
+
+// The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
+PlateTemperatures plate_temperatures(const Container& c) {
+  return c.hot_plate == "top" ? PlateTemperatures{0.0, kPlateDifference}
+                              : PlateTemperatures{kPlateDifference, 0.0};
+}
 }  // namespace
 
 ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::string packing_file)
@@ -39,9 +45,7 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
   std::vector<SolveResult> out;
   ReducedNetwork net;
   std::unique_ptr<LinearSolver> solver;
-  PlateTemperatures plates;
-  if (snapshot_.container.hot_plate == "top") plates = {0.0, kPlateDifference};
-  else plates = {kPlateDifference, 0.0};
+  const PlateTemperatures plates = plate_temperatures(snapshot_.container);
   for (double p : pressures) {
     SolveResult r;
     auto t0 = std::chrono::steady_clock::now();
@@ -100,7 +104,7 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
                                   double pressure, SolveResult& r) const {
   const Snapshot& s = snapshot_;
   const bool top_hot = s.container.hot_plate == "top";
-  const double t_top = top_hot ? kPlateDifference : 0.0, t_bottom = top_hot ? 0.0 : kPlateDifference;
+  const PlateTemperatures plates = plate_temperatures(s.container);
   r.pressure = pressure;
   r.delta_t = kPlateDifference;
   r.units = count_units(units_);
@@ -115,7 +119,7 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
   for (size_t u = 0; u < units_.size(); ++u) {
     const ContactUnit& c = units_[u];
     if (!r.included[c.i] || !(g[u] > 0)) continue;
-    const double t_j = c.j == kBottomPlate ? t_bottom : c.j == kTopPlate ? t_top : temp[c.j];
+    const double t_j = c.j == kBottomPlate ? plates.bottom : c.j == kTopPlate ? plates.top : temp[c.j];
     const double h = g[u] * (temp[c.i] - t_j);  // heat leaving i through this unit
     r.unit_heat_flow[u] = h;
     // grain i: contact point at r_i along the normal
@@ -126,7 +130,8 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
       if (hot_plate) into_hot_side -= h;
       else out_cold_side += h;
     } else {
-      for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += -c.r_j * c.normal[k] * (-h);
+      // grain j: contact point at -r_j n, heat leaving j is -h
+      for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += c.r_j * c.normal[k] * h;
       r.heat_flow[c.j] += std::max(-h, 0.0);
     }
   }
