@@ -35,9 +35,12 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j$(JOBS)
 
+# AddressSanitizer + UBSan (any UB report fails the test). Leak checking is off: Open MPI,
+# hwloc and LIGGGHTS leave allocations at exit in dlopen'd components LSan cannot attribute.
 sanitize:
 	$(MAKE) build BUILD=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS="-DGK_SANITIZE=ON -DGK_BUILD_BENCH=OFF"
-	cd build-asan && ctest --output-on-failure -j$(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j$(JOBS)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
