@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "gk/error.hpp"
+
 namespace gk::h5 {
 namespace {
 
@@ -89,6 +91,19 @@ Handle open_read(const std::string& path) {
     throw std::runtime_error("not an HDF5 file (or missing)");
   return Handle(checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "cannot open"),
                 H5Fclose);
+}
+
+Handle open_input(const std::string& path, const std::string& format, const std::string& what,
+                  const std::string& fix) {
+  Handle file;
+  try {
+    file = open_read(path);
+  } catch (const std::exception& e) {
+    throw InputError(path, "", "cannot open " + what + ": " + e.what(), fix);
+  }
+  if (get_string(file.id(), "format").value_or("") != format)
+    throw InputError(path, "/format", "not a " + what + " (format attribute is not '" + format + "')", fix);
+  return file;
 }
 
 Handle create_group(hid_t loc, const std::string& name) {

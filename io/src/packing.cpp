@@ -313,17 +313,8 @@ Snapshot read_one(hid_t file, const std::string& name, const std::string& path) 
 }
 
 h5::Handle open_packing(const std::string& path) {
-  h5::Handle file;
-  try {
-    file = h5::open_read(path);
-  } catch (const std::exception& e) {
-    throw InputError(path, "", std::string("cannot open packing: ") + e.what(),
-                     "give an HDF5 file written by 'packer' (see docs/packing-format.md)");
-  }
-  auto fmt = h5::get_string(file.id(), "format");
-  if (!fmt || *fmt != kFormat)
-    throw InputError(path, "/format", "not a granular-keff packing file",
-                     "convert with 'packer import'");
+  h5::Handle file = h5::open_input(path, kFormat, "granular-keff packing file",
+                                    "write it with 'packer' or convert with 'packer import'");
   auto ver = h5::get_int(file.id(), "format_version");
   if (!ver || *ver > kFormatVersion)
     throw InputError(path, "/format_version", "unsupported format version");

@@ -36,12 +36,9 @@ void require_rows(const V& v, size_t n, const std::string& file, const std::stri
 }  // namespace
 
 ThermalResult read_thermal_result(const std::string& path) {
-  h5::Handle file = h5::open_read(path);
+  h5::Handle file = h5::open_input(path, kThermalResultFormat, "thermal result",
+                                    "give the RESULT.h5 written by `thermal`");
   const hid_t f = file.id();
-  if (h5::get_string(f, "format").value_or("") != kThermalResultFormat)
-    throw InputError(path, "format", "not a thermal result (format attribute is not '" +
-                                         std::string(kThermalResultFormat) + "')",
-                     "give the RESULT.h5 written by `thermal`");
   ThermalResult r;
   r.path = path;
   r.id = h5::read_int64(f, "grains/id");

@@ -118,17 +118,14 @@ void write_structure(const std::string& path, const Snapshot& s, const Structure
     grid.fields.push_back({name, std::string("/grains/") + name, 1, "Int", 4});
   for (const char* name : {"cell_flags", "near_wall", "interior"})
     grid.fields.push_back({name, std::string("/grains/") + name, 1, "UChar", 1});
+  out.commit();  // the data first: an XDMF never points at a missing file
   write_xdmf(xdmf_path_for(path), file_name_of(path), {grid});
-  out.commit();
 }
 
 StructureFile read_structure(const std::string& path) {
-  h5::Handle file = h5::open_read(path);
+  h5::Handle file = h5::open_input(path, kStructureFormat, "structure file",
+                                    "give the output of `structure analyse`");
   const hid_t f = file.id();
-  if (h5::get_string(f, "format").value_or("") != kStructureFormat)
-    throw InputError(path, "format", "not a structure file (format attribute is not '" +
-                                         std::string(kStructureFormat) + "')",
-                     "give the output of `structure analyse`");
   StructureFile sf;
   sf.path = path;
   sf.source_packing = require_string(f, path, "source_packing");

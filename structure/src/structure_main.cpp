@@ -169,8 +169,8 @@ int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
       grids.push_back(xg);
     }
   }
+  out.commit();  // the data first: an XDMF never points at a missing file
   gk::write_xdmf(gk::xdmf_path_for(a.out), gk::file_name_of(a.out), grids);
-  out.commit();
   emit_json(summary.dump(), a.json);
   return 0;
 }

@@ -29,6 +29,11 @@ class Handle {
 // Files. open_read throws std::runtime_error when the file is missing or not HDF5.
 Handle create_file(const std::string& path);
 Handle open_read(const std::string& path);
+// Opens one of the project's files for reading and checks its root `format` attribute; a
+// missing, foreign or mislabelled file becomes a gk::InputError naming the path and `fix`.
+// `what` names the kind of file in the message (e.g. "structure file").
+Handle open_input(const std::string& path, const std::string& format, const std::string& what,
+                  const std::string& fix);
 
 Handle create_group(hid_t loc, const std::string& name);
 Handle open_group(hid_t loc, const std::string& name);
