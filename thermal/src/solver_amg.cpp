@@ -8,15 +8,12 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "elapsed.hpp"
 #include "gk/linear_solver.hpp"
 
 namespace gk {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // MPI (and hypre) are started once, on first use, and finalised at exit. A process not
 // started by mpirun is an isolated singleton here: telling Open MPI so (no daemon, self

@@ -8,15 +8,12 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "elapsed.hpp"
 #include "gk/linear_solver.hpp"
 
 namespace gk {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Small factorisations have small supernodes: threads then cost more than they give. Debian's
 // CHOLMOD opens an OpenMP team of a fixed 4 threads per supernode (thousands of futex

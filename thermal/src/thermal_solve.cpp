@@ -1,3 +1,4 @@
+#include "elapsed.hpp"
 #include "gk/thermal_solve.hpp"
 
 #include <fmt/core.h>
@@ -11,9 +12,6 @@
 namespace gk {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 constexpr double kPlateDifference = 1.0;  // K, Delta T_gap of the paper
 
 // The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
