@@ -231,6 +231,58 @@ TEST(Network, CholmodAmgAndPcgAgree) {
   }
 }
 
+// The DIC-preconditioned CG on a symmetric positive definite matrix that is not an M-matrix
+// (off-diagonals of both signs, rows not dominant), where dropped fill can spoil pivots: it must
+// still reach the requested true residual and agree with CHOLMOD.
+TEST(Network, PcgSolvesAnSpdMatrixThatIsNotAnMMatrix) {
+  // A = B^T B + 0.01 I with B a random sparse 200 x 200 matrix: SPD, indefinite-looking pattern.
+  const int n = 200;
+  std::vector<std::vector<double>> a(n, std::vector<double>(n, 0.0));
+  uint64_t seed = 12345;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  std::vector<std::vector<std::pair<int, double>>> b_rows(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) b_rows[i].push_back({static_cast<int>(uniform() * n), 2 * uniform() - 1});
+  for (int i = 0; i < n; ++i) b_rows[i].push_back({i, 1.0});
+  for (const auto& row : b_rows)
+    for (const auto& [p, u] : row)
+      for (const auto& [q, v] : row) a[p][q] += u * v;
+  for (int i = 0; i < n; ++i) a[i][i] += 0.01;
+  gk::ReducedNetwork net;
+  net.col_ptr.push_back(0);
+  std::vector<double> values, rhs(n);
+  size_t positive_off_diagonals = 0;
+  for (int c = 0; c < n; ++c) {
+    for (int r = c; r < n; ++r)
+      if (a[r][c] != 0) {
+        net.row_idx.push_back(r);
+        values.push_back(a[r][c]);
+        if (r != c && a[r][c] > 0) ++positive_off_diagonals;
+      }
+    net.col_ptr.push_back(static_cast<int64_t>(net.row_idx.size()));
+    net.grain_of_unknown.push_back(c);
+    rhs[c] = uniform() - 0.5;
+  }
+  ASSERT_GT(positive_off_diagonals, 50u);
+  auto pcg = gk::make_pcg_solver(1e-12), direct = gk::make_cholmod_solver();
+  pcg->analyse(net);
+  pcg->factorize(values);
+  direct->analyse(net);
+  direct->factorize(values);
+  const std::vector<double> x = pcg->solve(rhs), x_direct = direct->solve(rhs);
+  EXPECT_GT(pcg->timings().iterations, 10);
+  EXPECT_LE(gk::relative_residual(net, values, x, rhs), 1e-12);
+  double err = 0, norm = 0;
+  for (int i = 0; i < n; ++i) {
+    err = std::max(err, std::abs(x[i] - x_direct[i]));
+    norm = std::max(norm, std::abs(x_direct[i]));
+  }
+  EXPECT_LT(err / norm, 1e-8);
+}
+
 TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {
   auto s = sc_column(2, 1e-3, -4e-5, 1);  // overlaps 40 um between grains, 20 um at plates
   const auto cfg = config({"model.name=liggghts-contact", "material.name=glass"});

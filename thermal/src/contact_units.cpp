@@ -96,6 +96,9 @@ void pair_units_of(const Snapshot& s, const CellGrid& grid, size_t i, double gap
     const double dx = p_j[0] - p_i[0], dy = p_j[1] - p_i[1], dz = p_j[2] - p_i[2];
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double r_j = s.radius[j];
+    // r_ij <= (r_i + r_j) / 2 bounds the reach: most candidates leave before the sqrt and division.
+    const double bound = (r_i + r_j) * (1 + 0.5 * gap_cutoff);
+    if (d2 > bound * bound) return;
     const double r_ij = bob::effective_radius(r_i, r_j);
     const double dist = std::sqrt(d2);
     const double overlap = r_i + r_j - dist;
@@ -148,9 +151,9 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
     if (e) throw *e;
   size_t total = 0;
   for (const auto& p : part) total += p.size();
-  std::vector<ContactUnit> units;
+  std::vector<ContactUnit> units = std::move(part[0]);
   units.reserve(total + n / 4);
-  for (auto& p : part) units.insert(units.end(), p.begin(), p.end());
+  for (int b = 1; b < blocks; ++b) units.insert(units.end(), part[b].begin(), part[b].end());
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {
       ContactUnit u = wall_unit(s, static_cast<int32_t>(i), plate);

@@ -8,14 +8,22 @@ namespace gk {
 
 namespace {
 
+// Union by size keeps the trees shallow (plain linking made `find` a fifth of the pattern time).
 struct DisjointSets {
-  std::vector<int32_t> parent;
-  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::vector<int32_t> parent, size;
+  explicit DisjointSets(size_t n) : parent(n), size(n, 1) { std::iota(parent.begin(), parent.end(), 0); }
   int32_t find(int32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   }
-  void unite(int32_t a, int32_t b) { parent[find(a)] = find(b); }
+  void unite(int32_t a, int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+  }
 };
 
 }  // namespace
