@@ -2,3 +2,4 @@
 # memory. Not a test: run `build/bench/structure/structure_bench` (or `make bench`).
 add_executable(structure_bench structure_bench.cpp)
 target_link_libraries(structure_bench PRIVATE gk_structure gk_packer fmt::fmt)
+target_include_directories(structure_bench PRIVATE ${CLI11_INCLUDE_DIR})

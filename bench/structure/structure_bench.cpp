@@ -1,5 +1,6 @@
 // Times radical cells (phi_V) and 12-neighbour S6 on jittered FCC packings; each size runs in
 // a child process so its peak resident memory is its own.
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -63,11 +64,10 @@ int run_case(size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"phi_V (radical cells) + S6 on jittered FCC packings: time and peak memory per size"};
   std::vector<size_t> sizes{100000, 1000000};
-  if (argc > 1) {
-    sizes.clear();
-    for (int i = 1; i < argc; ++i) sizes.push_back(std::strtoull(argv[i], nullptr, 10));
-  }
+  app.add_option("sizes", sizes, "grain counts (default 100000 1000000)")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
   std::printf("%10s %12s %12s %12s %12s %10s %8s %12s %8s\n", "grains", "cells/s", "neighbours/s",
               "nb+S6/s", "total/s",
               "<phi_V>", "<S6>", "peak/MiB", "N^p");
