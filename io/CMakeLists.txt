@@ -1,7 +1,7 @@
 add_library(gk_io
-  src/atomic_file.cpp src/h5.cpp src/packing.cpp src/provenance.cpp src/xdmf.cpp
+  src/atomic_file.cpp src/h5.cpp src/materials.cpp src/packing.cpp src/provenance.cpp src/xdmf.cpp
   ${GK_REVISION_CPP})
 add_dependencies(gk_io gk_revision_stamp)
 set_source_files_properties(${GK_REVISION_CPP} PROPERTIES GENERATED TRUE)
 target_include_directories(gk_io PUBLIC include)
-target_link_libraries(gk_io PUBLIC gk::hdf5)
+target_link_libraries(gk_io PUBLIC gk::hdf5 PRIVATE tomlplusplus::tomlplusplus)

@@ -1,4 +1,4 @@
-// Packing format: round trip, validation, lattices and the importers.
+// Packing format: round trip, validation, lattices, the importers and the materials database.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -10,6 +10,7 @@
 #include "gk/h5.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/materials.hpp"
 #include "gk/packing.hpp"
 #include "gk/provenance.hpp"
 #include "gk/xdmf.hpp"
@@ -201,4 +202,57 @@ TEST(Import, BadTablesAreNamed) {
   const auto d = tmp("bad.dump");
   std::ofstream(d) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z\n1 0 0 0\n";
   EXPECT_THROW(gk::read_liggghts_dump(d), gk::InputError);
+}
+
+namespace {
+
+std::string write_text(const std::string& name, const std::string& text) {
+  const std::string p = tmp(name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    gk::read_material_database(path);
+  } catch (const gk::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Materials, DatabaseHoldsThePapersSolids) {
+  const gk::MaterialDatabase db = gk::read_material_database("configs/materials.toml");
+  EXPECT_EQ(db.names(), "SiO2, glass, steel304, Li4SiO4");
+  const gk::MaterialRecord* sio2 = db.find("SiO2");
+  ASSERT_NE(sio2, nullptr);
+  EXPECT_DOUBLE_EQ(*sio2->k_s, 1.38);  // paper sec. 4, alpha ~ 9 against helium at 1e5 Pa
+  EXPECT_DOUBLE_EQ(*sio2->molar_mass, 60.08);
+  EXPECT_DOUBLE_EQ(*sio2->youngs_modulus, 72e9);
+  EXPECT_DOUBLE_EQ(*db.find("steel304")->k_s, 16.2);
+  EXPECT_EQ(db.find("unobtainium"), nullptr);
+}
+
+TEST(Materials, BadEntriesAreNamed) {
+  struct Case {
+    std::string text, expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"[a]\nk_s = 1.0\ncolour = 2\n", "a.colour: unknown key"},
+           {"[a]\nk_s = \"high\"\n", "a.k_s: is not a number"},
+           {"[a]\ndensity = -2500.0\n", "a.density: must be a positive number (kg/m^3)"},
+           {"[a]\nk_s = 1380.0e3\n", "a.k_s: above any solid's conductivity"},
+           {"[a]\nyoungs_modulus = 72.0\n", "a.youngs_modulus: below any solid's modulus"},
+           {"[a]\npoisson_ratio = 0.5\n", "a.poisson_ratio: must lie in [0, 0.5)"},
+           {"[a]\nfriction = nan\n", "a.friction: must lie in [0, 10]"},
+           {"a = 3\n", "a: is not a material table"},
+           {"[a\n", "cannot read materials"},
+       }) {
+    const std::string path = write_text("materials.toml", c.text);
+    const std::string what = error_of(path);
+    EXPECT_NE(what.find(c.expected), std::string::npos) << c.text << " -> " << what;
+    EXPECT_NE(what.find(path), std::string::npos) << what;  // the message names the file
+  }
 }

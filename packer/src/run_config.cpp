@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gk/error.hpp"
+#include "gk/materials.hpp"
 
 namespace gk {
 namespace {
@@ -98,34 +99,23 @@ void require_range(const std::string& file, const std::string& field, double v, 
 }  // namespace
 
 MaterialProps read_material(const std::string& materials_path, const std::string& name, const std::string& config_file) {
-  toml::table t;
-  try {
-    t = toml::parse_file(materials_path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(materials_path, "", std::string("cannot read materials: ") + std::string(e.description()),
-                     "set run.materials to configs/materials.toml (relative to the config file)");
-  }
-  if (!t[name].is_table())
-    throw InputError(config_file, "run.material", "material '" + name + "' not in " + materials_path, "use a table name from that file");
-  MaterialProps m;
-  m.name = name;
-  auto get = [&](const char* key) {
-    auto v = t[name][key].value<double>();
-    if (!v) throw InputError(materials_path, name + "." + key, "missing or not a number");
+  const MaterialDatabase db = read_material_database(materials_path);
+  const MaterialRecord* r = db.find(name);
+  if (!r)
+    throw InputError(config_file, "run.material", "material '" + name + "' not in " + materials_path,
+                     "use one of: " + db.names());
+  auto need = [&](const std::optional<double>& v, const char* key) {
+    if (!v) throw InputError(materials_path, name + "." + key, "missing (the packer needs it)", "add " + std::string(key) + " = ...");
     return *v;
   };
-  m.youngs_modulus = get("youngs_modulus");
-  m.poisson_ratio = get("poisson_ratio");
-  m.density = get("density");
-  m.restitution = get("restitution");
-  m.friction = get("friction");
-  m.thermal_conductivity = get("k_s");
-  require_positive(materials_path, name + ".youngs_modulus", m.youngs_modulus);
-  require_positive(materials_path, name + ".density", m.density);
-  require_range(materials_path, name + ".poisson_ratio", m.poisson_ratio, 0.0, 0.5);
-  require_range(materials_path, name + ".restitution", m.restitution, 0.05, 1.0);
-  require_range(materials_path, name + ".friction", m.friction, 0.0, 10.0);
-  require_positive(materials_path, name + ".k_s", m.thermal_conductivity);
+  MaterialProps m;
+  m.name = name;
+  m.youngs_modulus = need(r->youngs_modulus, "youngs_modulus");
+  m.poisson_ratio = need(r->poisson_ratio, "poisson_ratio");
+  m.density = need(r->density, "density");
+  m.restitution = need(r->restitution, "restitution");
+  m.friction = need(r->friction, "friction");
+  m.thermal_conductivity = need(r->k_s, "k_s");
   return m;
 }
 

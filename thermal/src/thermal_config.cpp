@@ -9,6 +9,7 @@
 
 #include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
+#include "gk/materials.hpp"
 
 #ifndef GK_CONFIG_DIR
 #define GK_CONFIG_DIR "configs"
@@ -114,32 +115,26 @@ Material load_material(const toml::table& cfg, const std::string& file, const st
   const std::string name = get<std::string>(cfg, "material", "name", "SiO2", file);
   Material m;
   m.name = name;
-  const std::string dbfile = db + "/materials.toml";
-  toml::table mats = parse_file(dbfile);
-  if (auto* e = mats[name].as_table()) {
-    auto num = [&](const char* k) { return (*e)[k].value<double>().value_or(0.0); };
-    m.k_s = num("k_s");
-    m.molar_mass = num("molar_mass");
-    m.youngs_modulus = num("youngs_modulus");
-    m.poisson_ratio = num("poisson_ratio");
-    m.density = num("density");
+  const MaterialDatabase mats = read_material_database(db + "/materials.toml");
+  if (const MaterialRecord* r = mats.find(name)) {
+    m.k_s = r->k_s.value_or(0.0);
+    m.molar_mass = r->molar_mass.value_or(0.0);
+    m.youngs_modulus = r->youngs_modulus.value_or(0.0);
+    m.poisson_ratio = r->poisson_ratio.value_or(0.0);
+    m.density = r->density.value_or(0.0);
   } else if (!cfg["material"]["k_s"]) {
-    std::string known;
-    for (auto&& [k, v] : mats) { (void)v; known += (known.empty() ? "" : ", ") + std::string(k.str()); }
-    throw InputError(file, "material.name", "unknown material '" + name + "' in " + dbfile,
-                     "use one of: " + known + ", or give k_s, molar_mass, ... inline");
+    throw InputError(file, "material.name", "unknown material '" + name + "' in " + mats.path,
+                     "use one of: " + mats.names() + ", or give k_s, molar_mass, ... inline");
   }
+  // Inline values override the database and pass the same checks.
   m.k_s = get<double>(cfg, "material", "k_s", m.k_s, file);
   m.molar_mass = get<double>(cfg, "material", "molar_mass", m.molar_mass, file);
   m.youngs_modulus = get<double>(cfg, "material", "youngs_modulus", m.youngs_modulus, file);
   m.poisson_ratio = get<double>(cfg, "material", "poisson_ratio", m.poisson_ratio, file);
   m.density = get<double>(cfg, "material", "density", m.density, file);
-  require_positive(m.k_s, file, "material.k_s", "W/mK");
-  if (m.k_s > 5000)
-    throw InputError(file, "material.k_s", "above any solid's conductivity", "units are W/mK");
-  require_positive(m.molar_mass, file, "material.molar_mass", "g/mol");
-  if (m.poisson_ratio < 0 || m.poisson_ratio >= 0.5)
-    throw InputError(file, "material.poisson_ratio", "must lie in [0, 0.5)");
+  check_material_value(file, "material.k_s", "k_s", m.k_s);
+  check_material_value(file, "material.molar_mass", "molar_mass", m.molar_mass);
+  check_material_value(file, "material.poisson_ratio", "poisson_ratio", m.poisson_ratio);
   return m;
 }
 
