@@ -96,8 +96,9 @@ void pair_units_of(const Snapshot& s, const CellGrid& grid, size_t i, double gap
     const double dx = p_j[0] - p_i[0], dy = p_j[1] - p_i[1], dz = p_j[2] - p_i[2];
     const double d2 = dx * dx + dy * dy + dz * dz;
     const double r_j = s.radius[j];
-    // r_ij <= (r_i + r_j) / 2 bounds the reach: most candidates leave before the sqrt and division.
-    const double bound = (r_i + r_j) * (1 + 0.5 * gap_cutoff);
+    // r_ij <= (r_i + r_j) / 2 bounds the reach: most candidates leave before the sqrt and division
+    // (with a 1e-12 margin, so a pair exactly at the cutoff is still decided by the exact test below).
+    const double bound = (r_i + r_j) * (1 + 0.5 * gap_cutoff) * (1 + 1e-12);
     if (d2 > bound * bound) return;
     const double r_ij = bob::effective_radius(r_i, r_j);
     const double dist = std::sqrt(d2);
