@@ -1,6 +1,7 @@
-// Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC), for networks
-// small enough that neither a CHOLMOD factorisation (its fill grows like a 3-D mesh's) nor an AMG
-// hierarchy pays off: a single solve of a 5000-grain bed in about a millisecond.
+// Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC). Up to ~1e6
+// unknowns it beats a CHOLMOD factorisation (whose fill grows like a 3-D mesh's) and AMG-PCG
+// (whose set-up and V-cycles cost more than its fewer iterations save): one solve of a
+// 5000-grain bed in about 2 ms (thermal_bench, README).
 //
 // DIC (OpenFOAM's default CG preconditioner): M = (D + L) D^-1 (D + L)^T with L the strict lower
 // triangle of A; only D is computed, d_i = a_ii - sum_{j<i} a_ij^2 / d_j. With S = D^-1/2 and
