@@ -281,6 +281,11 @@ TEST(Network, PcgSolvesAnSpdMatrixThatIsNotAnMMatrix) {
     norm = std::max(norm, std::abs(x_direct[i]));
   }
   EXPECT_LT(err / norm, 1e-8);
+  // A tolerance below round-off cannot be met: the solver must say so, not return its iterate.
+  auto unreachable = gk::make_pcg_solver(1e-30);
+  unreachable->analyse(net);
+  unreachable->factorize(values);
+  EXPECT_THROW(unreachable->solve(rhs), std::runtime_error);
 }
 
 TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {

@@ -12,6 +12,7 @@
 // IncompleteCholesky (AMD ordering, threshold factorisation) with Eigen's CG.
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -113,7 +114,7 @@ class PcgSolver : public LinearSolver {
     p = r;
     double rho = dot(r, r), target = tol_ * tol_ * rho;
     const int max_iterations = std::max(1000, n_);
-    double true_residual = 0;
+    double true_residual = std::numeric_limits<double>::infinity();  // until the proxy first passes
     for (int k = 0; k < max_iterations; ++k) {
       // q = t + P^-1 (p - K t), t = P^-T p
       t = p;
@@ -141,7 +142,7 @@ class PcgSolver : public LinearSolver {
       for (int i = 0; i < n_; ++i) p[i] = r[i] + beta * p[i];
     }
     timings_.solve_s = seconds_since(t0);
-    if (!(true_residual <= tol_) || timings_.iterations == 0) {
+    if (!(true_residual <= tol_)) {  // ran out of iterations
       to_original(y, x);
       true_residual = residual_norm(x, b) / b_norm;
       if (!(true_residual <= tol_))

@@ -31,7 +31,8 @@ class LinearSolver {
 std::unique_ptr<LinearSolver> make_cholmod_solver(size_t metis_above = 20000);
 // Conjugate gradients preconditioned by hypre BoomerAMG, to a relative residual `tolerance`.
 std::unique_ptr<LinearSolver> make_amg_solver(double tolerance);
-// Conjugate gradients preconditioned by incomplete Cholesky (Eigen), to a relative residual `tolerance`.
+// Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC, Eisenstat's
+// trick), to a true relative residual `tolerance`; throws when it cannot get there.
 std::unique_ptr<LinearSolver> make_pcg_solver(double tolerance);
 // "cholmod" | "amg" | "pcg" | "auto" (amg when the network has more than `amg_above` unknowns).
 std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name, size_t unknowns,
