@@ -1,6 +1,5 @@
 # Every third-party library comes from Debian packages (see Makefile DEPS).
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -14,9 +14,8 @@ add_library(gk_thermal
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
-  PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(thermal src/thermal_main.cpp)
 target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR})

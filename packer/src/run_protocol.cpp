@@ -360,6 +360,8 @@ class Protocol {
     // than the stiff one) and the stiff stage only rings down. Jumps of 10x, not 1000x: a big
     // jump throws grains out.
     s_.command("velocity all set 0 0 0");
+    // Start the plate just above the highest grain: from the container top it would take far
+    // longer to arrive than the compression itself.
     std::vector<int64_t> id;
     std::vector<Vec3> pos;
     std::vector<double> rad;
