@@ -16,3 +16,12 @@ add_executable(thermal_cli_test thermal_cli_test.cpp)
 target_link_libraries(thermal_cli_test PRIVATE gk_packer GTest::gtest_main)
 add_dependencies(thermal_cli_test thermal packer)
 gtest_discover_tests(thermal_cli_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(output_clash_test output_clash_test.cpp)
+target_link_libraries(output_clash_test PRIVATE gk_io GTest::gtest_main)
+add_dependencies(output_clash_test packer thermal structure gkpipe)
+gtest_discover_tests(output_clash_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(thermal_checks_test thermal_checks_test.cpp)
+target_link_libraries(thermal_checks_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(thermal_checks_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

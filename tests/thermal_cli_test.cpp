@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 
+#include "cli_run.hpp"
 #include "gk/lattice.hpp"
 #include "gk/packing.hpp"
 #include "gk/provenance.hpp"
@@ -18,24 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string bin(const std::string& rel) {
-  const char* b = std::getenv("GK_BIN");
-  return std::string(b ? b : "build") + "/" + rel;
-}
-
-struct RunResult {
-  int code;
-  std::string output;
-};
-
-RunResult run(const std::string& cmd) {
-  std::array<char, 4096> buf;
-  std::string out;
-  std::unique_ptr<FILE, decltype(&pclose)> p(popen((cmd + " 2>&1").c_str(), "r"), pclose);
-  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
-  int status = pclose(p.release());
-  return {WEXITSTATUS(status), out};
-}
+using gk::test::bin;
+using gk::test::run;
+using gk::test::RunResult;
 
 // One directory per test: ctest runs tests in parallel and each checks its own leftovers.
 std::string dir() {
@@ -147,7 +133,16 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"no path to a plate", [] {
          return good_packing("floating", [](gk::Snapshot& s) {
            s.container.z_top += 0.05;
-           s.container.z_bottom -= 0.05; }); }, "no grain has a thermal path to a plate"},
+           s.container.z_bottom -= 0.05; }); }, "no thermal path from the hot to the cold plate"},
+      {"one plate only", [] {
+         return good_packing("oneplate", [](gk::Snapshot& s) { s.container.z_top += 0.05; }); },
+       "12 grains reach only the bottom plate, 0 only the top plate"},
+      {"temperature in Celsius, positive", [] { return good_packing("k5b") + " --set gas.temperature=20"; },
+       "20 K is outside the range of the helium conductivity correlation (fix: did you mean 293.15 K?"},
+      {"air above its correlation", [] { return good_packing("k5c") + " --set gas.name=air --set gas.temperature=1273"; },
+       "gas.temperature: 1273 K is outside the range of the air conductivity correlation"},
+      {"unit suffix in --set", [] { return good_packing("k5d") + " --set gas.pressure=1bar"; }, "gas.pressure"},
+      {"unit suffix in --pressures", [] { return good_packing("k5e") + " --pressures 10,1bar"; }, "Could not convert: --pressures = 10,1bar"},
       {"unknown config key", [] { return good_packing("k1") + " --config " + text_file("k1.toml", "[gas]\npresure = 10\n"); }, "gas.presure: unknown key"},
       {"unknown section", [] { return good_packing("k2") + " --config " + text_file("k2.toml", "[gass]\n"); }, "gass: unknown section"},
       {"TOML syntax", [] { return good_packing("k3") + " --config " + text_file("k3.toml", "[gas\n"); }, "fix the TOML syntax"},
@@ -159,7 +154,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"bad override", [] { return good_packing("k9") + " --set pressure"; }, "expected section.key=value"},
       {"hertz without DEM modulus", [] {
          return good_packing("nodem", [](gk::Snapshot& s) { s.dem = {}; }); }, "dem/youngs_modulus"},
-      {"output over input", [] { const auto p = good_packing("same"); return p + " --out " + p; }, "is the input packing file"},
+      {"output over input", [] { const auto p = good_packing("same"); return p + " --out " + p; }, "is the same file as the packing"},
       {"missing config file", [] { return good_packing("k10") + " --config " + dir() + "/none.toml"; }, "config file does not exist"},
       {"negative sweep pressure", [] { return good_packing("k11") + " --pressures 10,-1"; }, "pressures must be positive"},
   };

@@ -1,6 +1,7 @@
 add_library(gk_thermal
   src/bob_formulas.cpp
   src/thermal_config.cpp
+  src/gas_database.cpp
   src/contact_units.cpp
   src/conductance_model.cpp
   src/model_modified_bob.cpp

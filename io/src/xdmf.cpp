@@ -3,16 +3,11 @@
 #include <sstream>
 
 #include "gk/atomic_file.hpp"
+#include "gk/path_guard.hpp"
 
 namespace gk {
 
-std::string xdmf_path_for(const std::string& h5_path) {
-  auto dot = h5_path.find_last_of('.');
-  auto slash = h5_path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return h5_path + ".xdmf";
-  return h5_path.substr(0, dot) + ".xdmf";
-}
+std::string xdmf_path_for(const std::string& h5_path) { return sibling_path(h5_path, ".xdmf"); }
 
 std::string file_name_of(const std::string& path) {
   auto slash = path.find_last_of('/');

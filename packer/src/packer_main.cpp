@@ -8,10 +8,13 @@
 #include <sstream>
 
 #include "gk/cli_main.hpp"
+#include "gk/cli_parse.hpp"
 #include "gk/error.hpp"
 #include "gk/heat_reference.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/path_guard.hpp"
+#include "gk/xdmf.hpp"
 #include "gk/atomic_file.hpp"
 #include "gk/provenance.hpp"
 #include "gk/run_config.hpp"
@@ -57,6 +60,10 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
 // starts), all ranks drive LIGGGHTS, rank 0 writes.
 int run_dem(const std::string& config_path, const std::string& out) {
   const gk::RunOutputPaths paths = gk::run_output_paths(out);
+  gk::check_output_paths({{"config", config_path}}, {{"--out", paths.packing},
+                                                     {"XDMF beside --out", gk::xdmf_path_for(paths.packing)},
+                                                     {"LIGGGHTS script beside --out", paths.script},
+                                                     {"run sidecar beside --out", paths.sidecar}});
   const gk::RunConfig cfg = gk::load_run_config(config_path);
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
@@ -84,6 +91,9 @@ struct HeatReferenceArgs {
 // `packer heat-reference`: LIGGGHTS' explicit heat conduction on a frozen snapshot. The
 // conductivity comes from --conductivity or from the material's k_s in the materials file.
 int heat_reference(HeatReferenceArgs a) {
+  const gk::RunOutputPaths paths = gk::run_output_paths(a.out);
+  gk::check_output_paths({{"packing", a.packing}, {"--materials", a.materials}},
+                         {{"--out", paths.packing}, {"LIGGGHTS script beside --out", paths.script}});
   const gk::Snapshot snap = gk::read_snapshot(a.packing, a.snapshot);
   if (!(a.options.conductivity > 0)) {
     const std::string name = a.material.empty() ? snap.dem.material : a.material;
@@ -94,7 +104,6 @@ int heat_reference(HeatReferenceArgs a) {
     a.options.conductivity = m.thermal_conductivity;
     a.options.density = m.density;
   }
-  const gk::RunOutputPaths paths = gk::run_output_paths(a.out);
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
   int rank = 0;
@@ -194,7 +203,7 @@ int main(int argc, char** argv) {
                      "initial grain temperatures: uniform (cold plate, heated from the top as in the paper) or linear");
     heat->add_option("--max-steps", ha.options.max_steps, "give up after this many steps");
 
-    CLI11_PARSE(app, argc, argv);
+    if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
     if (*run) return run_dem(run_config, run_out);
     if (*heat) return heat_reference(ha);
     const std::string cmd = gk::command_line(argc, argv);
@@ -211,6 +220,7 @@ int main(int argc, char** argv) {
       spec.nz = n[2];
       spec.cylinder = cyl > 0;
       spec.cylinder_radius = cyl;
+      gk::check_output_paths({}, {{"--out", out_lat}, {"XDMF beside --out", gk::xdmf_path_for(out_lat)}});
       gk::PackingFile f;
       f.provenance = gk::make_provenance("packer lattice", cmd);
       f.snapshots.push_back(gk::make_lattice(spec));
@@ -224,6 +234,8 @@ int main(int argc, char** argv) {
       if (!*o_cyl && !*o_box)
         throw gk::InputError(in_file, "--cylinder/--box", "container not given",
                              "pass --cylinder R [--center x,y] or --box xmin,xmax,ymin,ymax");
+      gk::check_output_paths({{"input", in_file}},
+                             {{"--out", out_imp}, {"XDMF beside --out", gk::xdmf_path_for(out_imp)}});
       if (format == "auto") format = (ends_with(in_file, ".dump") || ends_with(in_file, ".liggghts")) ? "dump" : "xyzr";
       std::vector<gk::Snapshot> snaps;
       if (format == "dump") snaps = gk::read_liggghts_dump(in_file, scale);

@@ -15,8 +15,11 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
+#include "gk/cli_parse.hpp"
 #include "gk/error.hpp"
 #include "gk/packing.hpp"
+#include "gk/path_guard.hpp"
+#include "gk/xdmf.hpp"
 #include "gk/pipeline_tables.hpp"
 #include "gk/provenance.hpp"
 #include "gk/zehner_schlunder.hpp"
@@ -26,6 +29,9 @@ namespace {
 // Radii of one snapshot multiplied by `factor` (centres and container kept): Fig. 11.
 int scale_radii(const std::string& in, const std::string& snapshot, double factor, double phi,
                 const std::string& out, const std::string& cmdline) {
+  const std::string json_out = gk::sibling_path(out, ".json");
+  gk::check_output_paths({{"packing", in}},
+                         {{"--out", out}, {"XDMF beside --out", gk::xdmf_path_for(out)}, {"JSON beside --out", json_out}});
   gk::Snapshot s = gk::read_snapshot(in, snapshot);
   const double phi0 = gk::container_packing_fraction(s);
   if (phi > 0) factor = std::cbrt(phi / phi0);
@@ -53,7 +59,7 @@ int scale_radii(const std::string& in, const std::string& snapshot, double facto
   nlohmann::json j{{"source", in}, {"source_label", label}, {"factor", factor},
                    {"phi_container_source", phi0}, {"phi_container", phi1}, {"grains", s.size()},
                    {"output", out}};
-  gk::write_text_atomic(out.substr(0, out.find_last_of('.')) + ".json", j.dump() + "\n");
+  gk::write_text_atomic(json_out, j.dump() + "\n");
   fmt::print("{} -> {}: radii x {:.6g}, container packing fraction {:.4f} -> {:.4f}\n", in, out, factor,
              phi0, phi1);
   fmt::print("{}\n", j.dump());
@@ -62,6 +68,9 @@ int scale_radii(const std::string& in, const std::string& snapshot, double facto
 
 // Label, time and vibration duration of one snapshot, for the tables.
 int snapinfo(const std::string& in, const std::string& snapshot, const std::string& out) {
+  // The packer's X.run.json (beside X.h5) records the target load and the plate pressure.
+  const std::string run_json = gk::sibling_path(in, ".run.json");
+  gk::check_output_paths({{"packing", in}, {"run sidecar", run_json}}, {{"--out", out}});
   const gk::Snapshot s = gk::read_snapshot(in, snapshot);
   double vib = 0;
   const std::string pre = "vibrated_";
@@ -77,8 +86,6 @@ int snapinfo(const std::string& in, const std::string& snapshot, const std::stri
                    {"material", s.dem.material},
                    {"load_Pa", nullptr},
                    {"plate_pressure_Pa", nullptr}};
-  // The packer's X.run.json (beside X.h5) records the target load and the plate pressure.
-  const std::string run_json = in.substr(0, in.find_last_of('.')) + ".run.json";
   if (std::ifstream(run_json)) {
     const nlohmann::json r = gk::read_json_file(run_json);
     if (r.contains("snapshots"))
@@ -163,11 +170,7 @@ int main(int argc, char** argv) {
     z->add_option("--phi", phis, "packing fractions, comma separated")->required()->delimiter(',');
     z->add_option("--shape", shape, "shape factor C (1.25 spheres)")->capture_default_str();
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
     if (sr->parsed()) {
       if (of->count() == 0 && op->count() == 0)
         throw gk::InputError("", "scale-radii", "needs --factor or --phi", "give one of them");

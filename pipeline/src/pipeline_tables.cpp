@@ -9,6 +9,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/error.hpp"
+#include "gk/path_guard.hpp"
 
 namespace gk {
 namespace fs = std::filesystem;
@@ -97,7 +98,23 @@ std::vector<std::vector<std::string>> table_rows(const std::string& case_name, c
   return rows;
 }
 
+namespace {
+
+// The stage summaries a case directory contributes (read by table_rows / regression_case).
+std::vector<NamedPath> case_summaries(const std::vector<std::string>& specs, const std::string& option) {
+  std::vector<NamedPath> in;
+  for (const std::string& spec : specs) {
+    const fs::path d(split_assignment(spec, option).second);
+    for (const char* f : {"thermal.json", "snapshot.json", "structure.json", "tensor.json", "scaled.json"})
+      in.push_back({option + " " + spec + " summary", (d / f).string()});
+  }
+  return in;
+}
+
+}  // namespace
+
 int write_table(const std::vector<std::string>& rows, const std::string& out, const std::string& cmdline) {
+  check_output_paths(case_summaries(rows, "--row"), {{"--out", out}});
   std::ostringstream o;
   o << "# " << cmdline << "\n";
   const auto& cols = table_columns();
@@ -135,6 +152,7 @@ nlohmann::json regression_case(const std::string& dir) {
 }
 
 int regress_merge(const std::vector<std::string>& cases, const std::string& out) {
+  check_output_paths(case_summaries(cases, "--case"), {{"--out", out}});
   nlohmann::json j;
   j["format"] = "granular-keff/regression";
   j["note"] = "values recomputed by pipeline/tests/regress.sh; refresh with `make regress-update`";

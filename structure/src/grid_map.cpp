@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "gk/atomic_file.hpp"
+#include "gk/error.hpp"
 #include "gk/h5.hpp"
 
 namespace gk {
@@ -29,8 +30,15 @@ MapGrid make_map_grid(const Container& c, double bin) {
   g.origin0 = g.radial ? 0.0 : c.x_min;
   const double extent0 = g.radial ? c.radius : c.x_max - c.x_min;
   g.origin_z = c.z_bottom;
-  g.n0 = std::max<size_t>(1, size_t(std::ceil(extent0 / bin - 1e-9)));
-  g.nz = std::max<size_t>(1, size_t(std::ceil(c.height() / bin - 1e-9)));
+  // Cell counts as doubles first: a tiny bin must give an error, not an overflow or bad_alloc.
+  const double n0 = std::max(1.0, std::ceil(extent0 / bin - 1e-9)), nz = std::max(1.0, std::ceil(c.height() / bin - 1e-9));
+  if (!(n0 * nz <= kMaxMapCells))
+    throw InputError("", "--bin",
+                     fmt::format("a bin of {:g} m makes {:.3g} x {:.3g} cells, more than the {:g} allowed", bin, n0, nz,
+                                 kMaxMapCells),
+                     "use a larger --bin (the default is one mean grain diameter)");
+  g.n0 = size_t(n0);
+  g.nz = size_t(nz);
   return g;
 }
 

@@ -8,11 +8,13 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
+#include "gk/cli_parse.hpp"
 #include "gk/error.hpp"
 #include "gk/grain_tensor.hpp"
 #include "gk/grid_map.hpp"
 #include "gk/h5.hpp"
 #include "gk/packing.hpp"
+#include "gk/path_guard.hpp"
 #include "gk/provenance.hpp"
 #include "gk/structure.hpp"
 #include "gk/structure_io.hpp"
@@ -41,7 +43,24 @@ struct AnalyseArgs {
   gk::StructureOptions opt;
 };
 
+// Options that cannot mean anything are refused before any work.
+void check_options(const gk::StructureOptions& o) {
+  if (!(o.s6_threshold > -1 && o.s6_threshold <= 1))
+    throw gk::InputError("", "--threshold", fmt::format("{:g} is outside (-1, 1]", o.s6_threshold),
+                         "d6 is a normalised correlation; the paper uses 0.7");
+  if (!(o.gap_epsilon >= 0) || !std::isfinite(o.gap_epsilon))
+    throw gk::InputError("", "--gap-epsilon", fmt::format("must be a number >= 0 (got {:g})", o.gap_epsilon),
+                         "gaps h <= eps r_ij count as neighbours; the thermal stage uses 0.5");
+  if (!(o.wall_exclusion_diameters >= 0) || !std::isfinite(o.wall_exclusion_diameters))
+    throw gk::InputError("", "--wall-exclusion",
+                         fmt::format("must be a number >= 0 (got {:g})", o.wall_exclusion_diameters),
+                         "give a distance in grain diameters, e.g. 1");
+}
+
 int run_analyse(const AnalyseArgs& a, const std::string& cmdline) {
+  check_options(a.opt);
+  gk::check_output_paths({{"packing", a.packing}},
+                         {{"--out", a.out}, {"XDMF beside --out", gk::xdmf_path_for(a.out)}, {"--json", a.json}});
   gk::PackingFile pf = gk::read_packing(a.packing);
   // Resolve the selector to an index so the structure file names its snapshot exactly.
   const gk::Snapshot chosen = gk::read_snapshot(a.packing, a.snapshot);
@@ -49,6 +68,13 @@ int run_analyse(const AnalyseArgs& a, const std::string& cmdline) {
   for (size_t i = 0; i < pf.snapshots.size(); ++i)
     if (pf.snapshots[i].label == chosen.label && pf.snapshots[i].id == chosen.id) index = i;
   const gk::StructureResult r = gk::analyse_structure(chosen, a.opt, a.packing);
+  if (r.globals.counts.interior == 0)
+    throw gk::InputError(a.packing, "--wall-exclusion",
+                         fmt::format("no interior grain is left: of {} grains, {} are within {:g} diameters of a wall "
+                                     "and {} have cells that are unbounded or cut by the container",
+                                     r.globals.grains, r.globals.counts.near_wall, a.opt.wall_exclusion_diameters,
+                                     r.globals.counts.unbounded + r.globals.counts.cut_by_wall),
+                         "use a smaller --wall-exclusion or a larger packing");
   gk::write_structure(a.out, chosen, r, gk::make_provenance("structure analyse", cmdline),
                       a.packing, std::to_string(index));
   std::cout << fmt::format("structure of {} (snapshot {} '{}') -> {}\n", a.packing, index,
@@ -68,6 +94,9 @@ struct MapArgs {
 
 int run_map(const MapArgs& a, const std::string& cmdline) {
   const gk::StructureFile sf = gk::read_structure(a.structure);
+  gk::check_output_paths({{"structure", a.structure}, {"--result", a.result},
+                          {"packing", a.packing.empty() ? sf.source_packing : a.packing}},
+                         {{"--out", a.out}, {"--csv", a.csv}});
   const gk::Snapshot s = gk::structure_snapshot(sf, a.packing);
   gk::ThermalResult tr;
   const gk::ThermalSolve* solve = nullptr;
@@ -78,6 +107,9 @@ int run_map(const MapArgs& a, const std::string& cmdline) {
     solve = &pick_solve(tr, a.solve);
     tensor = gk::grain_tensor(*solve, sf.result.grains.volume);
   }
+  if (!(a.bin >= 0) || !std::isfinite(a.bin))
+    throw gk::InputError("", "--bin", fmt::format("must be a positive cell size in m (got {:g})", a.bin),
+                         "omit it for one mean grain diameter");
   const double bin = a.bin > 0 ? a.bin : gk::mean_diameter(s.radius);
   const gk::MapGrid grid = gk::make_map_grid(s.container, bin);
   const std::vector<uint8_t> mask = a.interior_only ? sf.result.grains.interior : std::vector<uint8_t>{};
@@ -111,6 +143,8 @@ struct CorrelateArgs {
 };
 
 int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
+  gk::check_output_paths({{"structure", a.structure}, {"result", a.result}},
+                         {{"--out", a.out}, {"XDMF beside --out", gk::xdmf_path_for(a.out)}, {"--json", a.json}});
   const gk::StructureFile sf = gk::read_structure(a.structure);
   const gk::ThermalResult tr = gk::read_thermal_result(a.result);
   gk::check_same_grains(tr, sf.id, a.structure);
@@ -217,11 +251,7 @@ int main(int argc, char** argv) {
     sc->add_option("--out", co.out, "GRAIN_TENSOR.h5 (an XDMF file is written next to it)")->required();
     sc->add_option("--json", co.json, "also write the one-line JSON summary here");
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
     if (*sa) return run_analyse(an, cmdline);
     if (*sm) return run_map(mp, cmdline);
     return run_correlate(co, cmdline);

@@ -102,3 +102,35 @@ TEST(StructureCli, TooFewGrainsFailsWithoutOutput) {
   EXPECT_FALSE(exists(out));
   EXPECT_FALSE(exists(gk::xdmf_path_for(out)));
 }
+
+TEST(StructureCli, OptionsOutOfRangeAreRefusedBeforeAnyWork) {
+  const auto packing = tmp("range.h5"), structure = tmp("range_structure.h5");
+  gk::write_packing(packing, {gk::make_provenance("test", ""), {sc()}});
+  std::remove(structure.c_str());
+  const std::vector<std::pair<std::string, std::string>> analyse = {
+      {"--threshold 1.5", "--threshold: 1.5 is outside (-1, 1]"},
+      {"--threshold -1", "--threshold: -1 is outside (-1, 1]"},
+      {"--gap-epsilon -0.1", "--gap-epsilon: must be a number >= 0"},
+      {"--wall-exclusion -1", "--wall-exclusion: must be a number >= 0"},
+      // A 4 x 4 x 6 lattice has no grain two diameters from every wall.
+      {"--wall-exclusion 2", "--wall-exclusion: no interior grain is left: of 96 grains, 96 are within 2 diameters"},
+      {"--threshold 0.7x", "--threshold"},
+  };
+  for (const auto& [args, expected] : analyse) {
+    const CliRun r = run("analyse " + packing + " --out " + structure + " " + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << ": " << r.out;
+    EXPECT_FALSE(exists(structure)) << args;
+  }
+  EXPECT_EQ(run("analyse " + packing + " --out " + structure + " --threshold 1").code, 0);
+  const std::vector<std::pair<std::string, std::string>> map = {
+      {"--bin -1e-3", "--bin: must be a positive cell size in m"},
+      {"--bin 1e-9", "--bin: a bin of 1e-09 m makes"},
+  };
+  for (const auto& [args, expected] : map) {
+    const CliRun r = run("map " + structure + " --out " + tmp("range_map.h5") + " " + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos) << args << ": " << r.out;
+    EXPECT_FALSE(exists(tmp("range_map.h5"))) << args;
+  }
+}

@@ -36,15 +36,20 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   DisjointSets sets(n);
   for (size_t u = 0; u < units.size(); ++u)
     if (g[u] > 0 && !units[u].is_wall()) sets.unite(units[u].i, units[u].j);
-  std::vector<uint8_t> root_has_plate(n, 0), root_seen(n, 0);
+  constexpr uint8_t kBottom = 1, kTop = 2;
+  std::vector<uint8_t> root_plates(n, 0), root_seen(n, 0);
   for (size_t u = 0; u < units.size(); ++u)
-    if (g[u] > 0 && units[u].is_wall()) root_has_plate[sets.find(units[u].i)] = 1;
+    if (g[u] > 0 && units[u].is_wall())
+      root_plates[sets.find(units[u].i)] |= units[u].j == kBottomPlate ? kBottom : kTop;
   net.unknown_of_grain.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
     const int32_t root = sets.find(static_cast<int32_t>(i));
-    if (root_has_plate[root]) {
+    if (root_plates[root]) {
       net.unknown_of_grain[i] = static_cast<int64_t>(net.grain_of_unknown.size());
       net.grain_of_unknown.push_back(static_cast<int32_t>(i));
+      ++(root_plates[root] == kBottom ? net.grains_bottom_only
+         : root_plates[root] == kTop  ? net.grains_top_only
+                                      : net.grains_spanning);
     } else {
       ++net.excluded_grains;
       if (!root_seen[root]) {

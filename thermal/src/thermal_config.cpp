@@ -9,6 +9,7 @@
 
 #include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
+#include "gk/gas_database.hpp"
 #include "gk/materials.hpp"
 
 #ifndef GK_CONFIG_DIR
@@ -138,30 +139,6 @@ Material load_material(const toml::table& cfg, const std::string& file, const st
   return m;
 }
 
-Gas load_gas(const toml::table& cfg, const std::string& file, const std::string& db) {
-  const std::string name = get<std::string>(cfg, "gas", "name", "helium", file);
-  const std::string dbfile = db + "/gases.toml";
-  toml::table gases = parse_file(dbfile);
-  auto* e = gases[name].as_table();
-  if (!e) {
-    std::string known;
-    for (auto&& [k, v] : gases) { (void)v; known += (known.empty() ? "" : ", ") + std::string(k.str()); }
-    throw InputError(file, "gas.name", "unknown gas '" + name + "' in " + dbfile, "use one of: " + known);
-  }
-  Gas g;
-  g.name = name;
-  g.correlation = (*e)["correlation"].value_or(std::string("constant"));
-  g.coeff = (*e)["coeff"].value_or(0.0);
-  g.exponent = (*e)["exponent"].value_or(0.0);
-  if (auto* arr = (*e)["coeffs"].as_array())
-    for (auto&& c : *arr) g.coeffs.push_back(c.value_or(0.0));
-  g.molecular_diameter = (*e)["molecular_diameter"].value_or(0.0);
-  g.molar_mass = (*e)["molar_mass"].value_or(0.0);
-  require_positive(g.molecular_diameter, dbfile, name + ".molecular_diameter", "m");
-  require_positive(g.molar_mass, dbfile, name + ".molar_mass", "g/mol");
-  return g;
-}
-
 }  // namespace
 
 ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
@@ -174,7 +151,7 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   ThermalConfig c;
   c.source = file;
   c.material = load_material(t, file, db);
-  c.gas = load_gas(t, file, db);
+  c.gas = read_gas(db + "/gases.toml", get<std::string>(t, "gas", "name", "helium", file), file);
   c.pressure = get<double>(t, "gas", "pressure", c.pressure, file);
   c.temperature = get<double>(t, "gas", "temperature", c.temperature, file);
   if (t["gas"]["conductivity"]) c.fixed_gas_conductivity = get<double>(t, "gas", "conductivity", 0.0, file);
@@ -205,8 +182,7 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   require_positive(c.pressure, file, "gas.pressure", "Pa");
   for (double p : c.sweep_pressures) require_positive(p, file, "sweep.pressures", "Pa");
   require_positive(c.temperature, file, "gas.temperature", "K", "temperatures are absolute, in K");
-  if (c.temperature > 3000)
-    throw InputError(file, "gas.temperature", "above 3000 K", "temperatures are in K");
+  check_gas_temperature(c.gas, c.temperature, file, "gas.temperature");
   if (c.fixed_gas_conductivity) require_positive(*c.fixed_gas_conductivity, file, "gas.conductivity", "W/mK");
   if (!(c.k_gas() > 0))
     throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive k_g here");

@@ -7,20 +7,14 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
+#include "gk/cli_parse.hpp"
 #include "gk/error.hpp"
+#include "gk/path_guard.hpp"
+#include "gk/xdmf.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
 
 namespace fs = std::filesystem;
-
-namespace {
-
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  return fs::exists(b, ec) && fs::equivalent(a, b, ec);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   return gk::guarded_main([&]() -> int {
@@ -43,10 +37,13 @@ int main(int argc, char** argv) {
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
     solve->add_flag("--quiet", quiet, "print only the JSON summary");
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
-    CLI11_PARSE(app, argc, argv);
+    if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
 
-    if (same_file(packing, out))
-      throw gk::InputError(out, "--out", "is the input packing file", "write results to a new file");
+    if (json_path.empty()) json_path = gk::sibling_path(out, ".json");
+    gk::check_output_paths({{"packing", packing}, {"--config", config},
+                            {"materials database", (fs::path(database) / "materials.toml").string()},
+                            {"gases database", (fs::path(database) / "gases.toml").string()}},
+                           {{"--out", out}, {"XDMF beside --out", gk::xdmf_path_for(out)}, {"--json", json_path}});
     if (!fs::exists(packing))
       throw gk::InputError(packing, "", "packing file does not exist", "check the path");
     if (!config.empty() && !fs::exists(config))
@@ -73,7 +70,7 @@ int main(int argc, char** argv) {
                               gk::command_line(argc, argv)};
     gk::write_thermal_result(out, problem, results, prov);
     const std::string json = gk::summary_json(problem, results);
-    gk::write_text_atomic(json_path.empty() ? out.substr(0, out.find_last_of('.')) + ".json" : json_path, json + "\n");
+    gk::write_text_atomic(json_path, json + "\n");
     if (!quiet) fmt::print("{}", gk::summary_table(problem, results));
     fmt::print("{}\n", json);
     return 0;

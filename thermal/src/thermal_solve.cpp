@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,7 @@ namespace gk {
 
 namespace {
 constexpr double kPlateDifference = 1.0;  // K, Delta T_gap of the paper
+constexpr double kDirectResidualLimit = 1e-9;  // relative; a direct solve of the network gives ~1e-15
 
 // The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
 PlateTemperatures plate_temperatures(const Container& c) {
@@ -49,16 +51,18 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     auto t0 = std::chrono::steady_clock::now();
     ModelStats stats;
     std::vector<double> g = model_->conductances(units_, p, stats);
+    check_conductances(units_, snapshot_, g, p, packing_file_);
     r.conductance_s = seconds_since(t0);
     bool analysed = false;
     if (!solver || !same_active_set(net, units_, g)) {
       t0 = std::chrono::steady_clock::now();
       net = build_reduced_network(snapshot_.size(), units_, g);
-      if (net.unknowns() == 0)
+      if (net.grains_spanning == 0)
         throw InputError(packing_file_, "position",
-                         "no grain has a thermal path to a plate (" + std::to_string(net.excluded_grains) +
-                             " grains excluded)",
-                         "check plate heights and model.gap_cutoff");
+                         fmt::format("no thermal path from the hot to the cold plate at {:g} Pa: {} grains reach "
+                                     "only the bottom plate, {} only the top plate, {} neither",
+                                     p, net.grains_bottom_only, net.grains_top_only, net.excluded_grains),
+                         "check the plate heights (container z_bottom, z_top) and model.gap_cutoff");
       solver = make_linear_solver(config_.solver, net.unknowns(),
                                   static_cast<size_t>(config_.auto_amg_above), config_.amg_tolerance);
       r.pattern_s = seconds_since(t0);
@@ -87,6 +91,7 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     r.timings = solver->timings();
     if (!analysed) r.timings.analyse_s = 0;  // the pattern of an earlier solve served
     r.geometry_s = out.empty() ? geometry_s_ : 0.0;
+    check_solution(r, snapshot_.container, config_.amg_tolerance, packing_file_);
     r.post_s = seconds_since(t0);
     r.build_s = r.geometry_s + r.conductance_s + r.pattern_s + r.assemble_s;
     const double elapsed = seconds_since(start);
@@ -96,6 +101,55 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string describe_unit(const std::vector<ContactUnit>& units, const Snapshot& snapshot, size_t u) {
+  const ContactUnit& c = units[u];
+  static const char* kinds[] = {"pair contact", "pair gap", "plate contact", "plate gap"};
+  const std::string other = c.j == kBottomPlate ? "bottom plate"
+                            : c.j == kTopPlate  ? "top plate"
+                                                : fmt::format("grain id {}", snapshot.id[c.j]);
+  return fmt::format("unit {} (grain id {} - {}, {})", u, snapshot.id[c.i], other, kinds[static_cast<int>(c.kind)]);
+}
+
+// A NaN, infinite or negative conductance is an error, never a silently dropped link.
+void check_conductances(const std::vector<ContactUnit>& units, const Snapshot& snapshot, const std::vector<double>& g,
+                        double pressure, const std::string& file) {
+  for (size_t u = 0; u < g.size(); ++u)
+    if (!std::isfinite(g[u]) || g[u] < 0)
+      throw InputError(file, describe_unit(units, snapshot, u),
+                       fmt::format("conductance {} W/K at {:g} Pa", g[u], pressure),
+                       "check the material's k_s, the gas conductivity and the grain radii");
+}
+
+// Results that cannot be right: a residual above the solver's tolerance, heat that does not
+// run from the hot plate to the cold one, a non-finite k_eff, an eq. 2-14 slope of the wrong sign.
+void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
+                    const std::string& file) {
+  const std::string where = fmt::format("solve at {:g} Pa", r.pressure);
+  // Direct solves reach round-off; iterative ones stop at their tolerance on a residual that
+  // may differ from the true one by a small factor.
+  const double limit = std::max(kDirectResidualLimit, 100 * iterative_tolerance);
+  if (!std::isfinite(r.residual) || r.residual > limit)
+    throw InputError(file, where,
+                     fmt::format("relative residual {:.3g} of the {} solve exceeds {:.1g}", r.residual, r.solver, limit),
+                     "try --solver cholmod, or a smaller solver.tolerance");
+  if (!(r.heat_in > 0) || !std::isfinite(r.heat_in) || !std::isfinite(r.heat_balance))
+    throw InputError(file, where,
+                     fmt::format("heat from the hot plate {:.6g} W, to the cold plate {:.6g} W: heat does not "
+                                 "run from the hot to the cold plate",
+                                 r.heat_in, r.heat_out),
+                     "check the packing's plates and the conductances (--units)");
+  const bool top_hot = container.hot_plate == "top";
+  // A bed too thin for the fit has no eq. 2-14 value (NaN, never written as a number).
+  if (std::isfinite(r.gradient) && ((top_hot && !(r.gradient > 0)) || (!top_hot && !(r.gradient < 0))))
+    throw InputError(file, where + ": k_eff (eq. 2-14)",
+                     fmt::format("the fitted temperature gradient {:.6g} K/m points from the {} plate to the other: "
+                                 "heat would run up the gradient",
+                                 r.gradient, top_hot ? "top (hot)" : "bottom (hot)"),
+                     "inspect the temperature field (XDMF); the bed may be too thin or split into clusters");
+  if (!std::isfinite(r.k_eff_flux))
+    throw InputError(file, where, "k_eff is not finite", "check the container's cross-section and height");
 }
 
 void ThermalProblem::post_process(const std::vector<double>& g, const std::vector<double>& temp,

@@ -20,6 +20,9 @@ struct MapGrid {
 };
 
 // Grid covering the container with cells of `bin` metres.
+// Cells of one map at most (16 bytes per cell and field): a clear error instead of bad_alloc.
+inline constexpr double kMaxMapCells = 1e7;
+// Throws gk::InputError (field --bin) when `bin` would make more than kMaxMapCells cells.
 MapGrid make_map_grid(const Container& c, double bin);
 // Default bin: the mean grain diameter.
 double mean_diameter(const std::vector<double>& radius);

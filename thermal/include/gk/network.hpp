@@ -13,6 +13,9 @@ struct ReducedNetwork {
   std::vector<int64_t> unknown_of_grain;  // -1: excluded
   std::vector<int32_t> grain_of_unknown;
   size_t excluded_grains = 0, excluded_clusters = 0;
+  // Kept grains by the plates their cluster reaches: a network with no spanning cluster carries
+  // no heat from one plate to the other.
+  size_t grains_bottom_only = 0, grains_top_only = 0, grains_spanning = 0;
   // Lower triangle (diagonal included) in compressed-column form, rows sorted.
   std::vector<int64_t> col_ptr, row_idx;
   // Slots of each unit's contributions in the value array (-1 where none).

@@ -18,10 +18,11 @@ struct Material {
 struct Gas {
   std::string name;
   std::string correlation;            // "power" | "polynomial_celsius" | "constant"
-  double coeff = 0, exponent = 0;     // power
+  double coeff = 0, exponent = 0;     // power (coeff), constant (coeff = k_g)
   std::vector<double> coeffs;         // polynomial_celsius
   double molecular_diameter = 0;      // m
   double molar_mass = 0;              // g/mol
+  double t_min = 0, t_max = 0;        // K, range of the correlation
   double conductivity(double temperature_k) const;  // Table 1 correlation
 };
 

@@ -17,7 +17,7 @@ namespace gk {
 struct SolveResult {
   double pressure = 0;          // Pa
   double k_eff_flux = 0;        // eq. 2-13
-  double k_eff_gradient = 0;    // eq. 2-14 (NaN when too few bins)
+  double k_eff_gradient = 0;    // eq. 2-14
   double gradient = 0;          // fitted dT/dz, K/m
   double heat_in = 0, heat_out = 0, heat_balance = 0;  // W, W, |in-out|/in
   double residual = 0;          // true relative residual of the linear solve
@@ -53,6 +53,7 @@ class ThermalProblem {
  private:
   void post_process(const std::vector<double>& g, const std::vector<double>& temperature,
                     double pressure, SolveResult& r) const;
+
   Snapshot snapshot_;
   ThermalConfig config_;
   std::string packing_file_;
@@ -60,6 +61,17 @@ class ThermalProblem {
   std::unique_ptr<ConductanceModel> model_;
   double geometry_s_ = 0;
 };
+
+// "unit 7 (grain id 3 - top plate, plate contact)": names a unit in error messages.
+std::string describe_unit(const std::vector<ContactUnit>& units, const Snapshot& snapshot, size_t u);
+// Throws gk::InputError naming the unit for a NaN, infinite or negative conductance.
+void check_conductances(const std::vector<ContactUnit>& units, const Snapshot& snapshot, const std::vector<double>& g,
+                        double pressure, const std::string& file);
+// Throws gk::InputError for a result that cannot be right: residual above the solver's tolerance
+// (1e-9 for direct solves), heat not running from the hot plate to the cold one, a non-finite
+// k_eff, or an eq. 2-14 slope whose sign says heat runs up the gradient.
+void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
+                    const std::string& file);
 
 // Eq. 2-14 helper: slope of bin-mean temperature against bin centre height; bins of about one
 // mean diameter (H / round(H / d_mean)), the bin touching each plate dropped. Returns NaN with fewer than two usable bins.

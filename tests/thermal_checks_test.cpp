@@ -1,0 +1,197 @@
+// Results that cannot be right are refused: bad conductances, spanning-path counts, solution
+// checks (residual, heat direction, slope sign) and the gas database's validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "gk/error.hpp"
+#include "gk/gas_database.hpp"
+#include "gk/network.hpp"
+#include "gk/thermal_solve.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+gk::ContactUnit unit(int32_t i, int32_t j, gk::UnitKind kind) {
+  gk::ContactUnit u;
+  u.i = i;
+  u.j = j;
+  u.kind = kind;
+  return u;
+}
+
+gk::Snapshot ids(std::vector<int64_t> id) {
+  gk::Snapshot s;
+  s.id = std::move(id);
+  s.radius.assign(s.id.size(), 1e-3);
+  s.position.assign(s.id.size(), gk::Vec3{0, 0, 0});
+  return s;
+}
+
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const gk::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Checks, ANanInfiniteOrNegativeConductanceNamesTheUnit) {
+  const std::vector<gk::ContactUnit> units{unit(0, 1, gk::UnitKind::PairContact), unit(1, gk::kTopPlate, gk::UnitKind::WallGap)};
+  const gk::Snapshot s = ids({41, 42});
+  EXPECT_EQ(refusal([&] { gk::check_conductances(units, s, {1e-3, 0.0}, 1e5, "p.h5"); }), "");  // 0: no link
+  EXPECT_EQ(refusal([&] { gk::check_conductances(units, s, {NAN, 1.0}, 1e5, "p.h5"); }),
+            "p.h5: unit 0 (grain id 41 - grain id 42, pair contact): conductance nan W/K at 100000 Pa "
+            "(fix: check the material's k_s, the gas conductivity and the grain radii)");
+  EXPECT_NE(refusal([&] { gk::check_conductances(units, s, {1.0, -1e-9}, 10, "p.h5"); })
+                .find("unit 1 (grain id 42 - top plate, plate gap): conductance -1e-09 W/K at 10 Pa"),
+            std::string::npos);
+  EXPECT_NE(refusal([&] { gk::check_conductances(units, s, {INFINITY, 1.0}, 10, "p.h5"); }), "");
+}
+
+TEST(Checks, NetworkCountsGrainsByThePlatesTheirClusterReaches) {
+  // 0-1 on the bottom plate, 2-3 on the top plate, 4 alone, 5-6-7 spanning.
+  using K = gk::UnitKind;
+  const std::vector<gk::ContactUnit> units{
+      unit(0, gk::kBottomPlate, K::WallContact), unit(0, 1, K::PairContact), unit(2, 3, K::PairGap),
+      unit(3, gk::kTopPlate, K::WallGap),        unit(5, gk::kBottomPlate, K::WallContact),
+      unit(5, 6, K::PairContact),                unit(6, 7, K::PairContact), unit(7, gk::kTopPlate, K::WallContact)};
+  const auto net = gk::build_reduced_network(8, units, std::vector<double>(units.size(), 1.0));
+  EXPECT_EQ(net.grains_bottom_only, 2u);
+  EXPECT_EQ(net.grains_top_only, 2u);
+  EXPECT_EQ(net.grains_spanning, 3u);
+  EXPECT_EQ(net.excluded_grains, 1u);
+  // Without the spanning cluster's middle link nothing spans.
+  std::vector<double> g(units.size(), 1.0);
+  g[6] = 0;
+  const auto cut = gk::build_reduced_network(8, units, g);
+  EXPECT_EQ(cut.grains_spanning, 0u);
+  EXPECT_EQ(cut.grains_bottom_only, 4u);
+  EXPECT_EQ(cut.grains_top_only, 3u);
+}
+
+TEST(Checks, SolutionsThatCannotBeRightAreRefused) {
+  gk::SolveResult good;
+  good.pressure = 1e3;
+  good.solver = "cholmod";
+  good.residual = 3e-15;
+  good.heat_in = 2e-3;
+  good.heat_out = 2e-3;
+  good.heat_balance = 1e-15;
+  good.gradient = 150;  // K/m, top hot: temperature rises upwards
+  good.k_eff_flux = 0.5;
+  good.k_eff_gradient = 0.52;
+  const gk::Container top_hot = gk::Container::box(0, 1, 0, 1, 0, 1);
+  gk::Container bottom_hot = top_hot;
+  bottom_hot.hot_plate = "bottom";
+  bottom_hot.cold_plate = "top";
+  EXPECT_EQ(refusal([&] { gk::check_solution(good, top_hot, 1e-12, "p.h5"); }), "");
+  auto with = [&](const std::function<void(gk::SolveResult&)>& edit, const gk::Container& c) {
+    gk::SolveResult r = good;
+    edit(r);
+    return refusal([&] { gk::check_solution(r, c, 1e-12, "p.h5"); });
+  };
+  EXPECT_NE(with([](gk::SolveResult& r) { r.residual = 2e-9; }, top_hot).find("relative residual 2e-09 of the cholmod solve exceeds 1e-09"),
+            std::string::npos);
+  EXPECT_NE(with([](gk::SolveResult& r) { r.residual = NAN; }, top_hot), "");
+  EXPECT_NE(with([](gk::SolveResult& r) { r.heat_in = 0; r.heat_balance = NAN; }, top_hot).find("heat does not run from the hot"),
+            std::string::npos);
+  EXPECT_NE(with([](gk::SolveResult& r) { r.heat_in = -1e-3; }, top_hot), "");
+  EXPECT_NE(with([](gk::SolveResult& r) { r.gradient = -150; }, top_hot).find("heat would run up the gradient"),
+            std::string::npos);
+  EXPECT_NE(with([](gk::SolveResult& r) {}, bottom_hot).find("heat would run up the gradient"), std::string::npos);
+  EXPECT_EQ(with([](gk::SolveResult& r) { r.gradient = -150; }, bottom_hot), "");
+  // A bed too thin for the eq. 2-14 fit has no gradient: that is not an error.
+  EXPECT_EQ(with([](gk::SolveResult& r) { r.gradient = NAN; r.k_eff_gradient = NAN; }, top_hot), "");
+  EXPECT_NE(with([](gk::SolveResult& r) { r.k_eff_flux = INFINITY; }, top_hot), "");
+  // An iterative solver's own tolerance sets the bound when it is looser.
+  EXPECT_EQ(refusal([&] {
+              gk::SolveResult r = good;
+              r.residual = 5e-7;
+              gk::check_solution(r, top_hot, 1e-8, "p.h5");
+            }),
+            "");
+}
+
+namespace {
+
+std::string gases_file(const std::string& name, const std::string& text) {
+  const fs::path d = fs::path(::testing::TempDir()) / "gk_gas_db";
+  fs::create_directories(d);
+  const std::string p = (d / name).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kHelium = R"([helium]
+correlation = "power"
+coeff = 3.366e-3
+exponent = 0.668
+molecular_diameter = 2.15e-10
+molar_mass = 4.0
+t_min_K = 50.0
+t_max_K = 1500.0
+)";
+
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = kHelium;
+  s.replace(s.find(from), from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+TEST(GasDatabase, TheShippedFileReadsAndGivesTableOne) {
+  const gk::Gas he = gk::read_gas("configs/gases.toml", "helium", "cfg.toml");
+  EXPECT_NEAR(he.conductivity(293.15), 0.1497, 5e-5);  // Table 1
+  const gk::Gas air = gk::read_gas("configs/gases.toml", "air", "cfg.toml");
+  EXPECT_NEAR(air.conductivity(293.15), 0.0257, 5e-5);
+  EXPECT_LT(air.t_min, 293.15);
+  EXPECT_GT(air.t_max, 293.15);
+}
+
+TEST(GasDatabase, EveryMistakeInAnEntryIsNamed) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {edited("coeff =", "coef ="), "helium.coef: unknown key for correlation 'power'"},
+      {edited("\"power\"", "\"powerlaw\""), "helium.correlation: unknown correlation 'powerlaw'"},
+      {edited("molar_mass = 4.0\n", ""), "helium.molar_mass: missing"},
+      {edited("coeff = 3.366e-3", "coeff = -3.366e-3"), "helium.coeff: must be a positive number"},
+      {edited("molar_mass = 4.0", "molar_mass = \"4\""), "helium.molar_mass: is not a finite number"},
+      {edited("molecular_diameter = 2.15e-10", "molecular_diameter = 2.15"), "larger than any gas molecule"},
+      {edited("t_min_K = 50.0\n", ""), "helium.t_min_K: missing"},
+      {edited("t_max_K = 1500.0", "t_max_K = 40.0"), "helium.t_max_K: must exceed t_min_K"},
+      {std::string(kHelium) + "[argon]\ncorrelation = \"constant\"\n", "argon.conductivity: missing"},
+      {std::string(kHelium) + "[air]\ncorrelation = \"polynomial_celsius\"\ncoeffs = [-0.02]\nmolecular_diameter = 3.66e-10\n"
+                              "molar_mass = 28.96\nt_min_K = 200.0\nt_max_K = 700.0\n",
+       "air: the correlation gives k_g = -0.02 W/mK at 200 K"},
+      {"helium = 3\n", "helium: is not a gas table"},
+      {"[helium\n", "cannot read gases"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string p = gases_file("g" + std::to_string(i++) + ".toml", text);
+    const std::string m = refusal([&] { gk::read_gas(p, "helium", "cfg.toml"); });
+    EXPECT_NE(m.find(p), std::string::npos) << m;
+    EXPECT_NE(m.find(expected), std::string::npos) << expected << " / " << m;
+  }
+  EXPECT_NE(refusal([&] { gk::read_gas(gases_file("ok.toml", kHelium), "neon", "cfg.toml"); })
+                .find("cfg.toml: gas.name: unknown gas 'neon'"),
+            std::string::npos);
+}
+
+TEST(GasDatabase, TemperaturesOutsideTheCorrelationAreRefusedWithAHint) {
+  const gk::Gas he = gk::read_gas(gases_file("he.toml", kHelium), "helium", "cfg.toml");
+  EXPECT_EQ(refusal([&] { gk::check_gas_temperature(he, 293.15, "cfg.toml", "gas.temperature"); }), "");
+  EXPECT_EQ(refusal([&] { gk::check_gas_temperature(he, 20, "cfg.toml", "gas.temperature"); }),
+            "cfg.toml: gas.temperature: 20 K is outside the range of the helium conductivity correlation (fix: did "
+            "you mean 293.15 K? the helium correlation holds from 50 K to 1500 K)");
+  const std::string hot = refusal([&] { gk::check_gas_temperature(he, 1e4, "cfg.toml", "gas.temperature"); });
+  EXPECT_NE(hot.find("10000 K is outside"), std::string::npos);
+  EXPECT_EQ(hot.find("did you mean"), std::string::npos);
+}
