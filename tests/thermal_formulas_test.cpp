@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gk/bob_formulas.hpp"
+#include "gk/error.hpp"
 #include "gk/thermal_config.hpp"
 
 using namespace gk::bob;
@@ -111,7 +112,97 @@ TEST(Geometry, RadiiAndHertz) {
   EXPECT_NEAR(hertz_rescale_factor(5e6, 0.24, 63e9, 0.24), 0.0429751, 1e-6);
   EXPECT_DOUBLE_EQ(hertz_rescale_factor(1e9, 0.2, 1e9, 0.2), 1.0);
   EXPECT_NEAR(cylinder_resistance(1e-3, 1.0, 0.5e-3), 1e-3 / (M_PI * 0.25e-6), 1e-9);
-  // lens of two unit spheres 1.9 apart: a^2 = 1 - 0.95^2 = 0.0975
-  EXPECT_NEAR(lens_radius_sq(1.0, 1.0, 1.9), 0.0975, 1e-12);
-  EXPECT_NEAR(plane_lens_radius_sq(1.0, 0.9), 0.19, 1e-12);
+}
+
+TEST(Geometry, LensContactRadius) {
+  // two unit spheres 1.9 apart (d = 0.1): the circle lies at x = 0.95, a^2 = 1 - 0.95^2 = 0.0975
+  EXPECT_NEAR(lens_contact_radius(1.0, 1.0, 0.1), std::sqrt(0.0975), 1e-15);
+  // r_i = 1, r_j = 2, D = 2.5 (d = 0.5): x = (6.25 + 1 - 4) / 5 = 0.65, a^2 = 1 - 0.4225 = 0.5775
+  EXPECT_NEAR(lens_contact_radius(1.0, 2.0, 0.5), std::sqrt(0.5775), 1e-15);
+  EXPECT_NEAR(lens_contact_radius(2.0, 1.0, 0.5), std::sqrt(0.5775), 1e-15);  // symmetric
+  // small overlap, equal radii: a^2 = d (4r - d) / 4 = r d - d^2 / 4 (no cancellation at d = 1e-9 r)
+  EXPECT_NEAR(lens_contact_radius(1e-3, 1e-3, 1e-12) / std::sqrt(1e-15 - 0.25e-24), 1.0, 1e-15);
+  // sqrt(2) times the Hertz radius sqrt(r d / 2) as d -> 0
+  EXPECT_NEAR(lens_contact_radius(1e-3, 1e-3, 1e-12) / hertz_contact_radius(1e-3, 1e-12), std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(lens_contact_radius(1.0, 1.0, 0.0), 0.0);
+  EXPECT_EQ(lens_contact_radius(1.0, 1.0, -0.1), 0.0);
+  // a plane 0.9 from the centre of a unit sphere (d = 0.1): a^2 = 1 - 0.81 = 0.19 = d (2r - d)
+  EXPECT_NEAR(plane_lens_contact_radius(1.0, 0.1), std::sqrt(0.19), 1e-15);
+  EXPECT_EQ(plane_lens_contact_radius(1.0, -0.1), 0.0);
+  // the plane is the limit of an ever larger sphere
+  EXPECT_NEAR(lens_contact_radius(1.0, 1e8, 0.1) / plane_lens_contact_radius(1.0, 0.1), 1.0, 1e-7);
+}
+
+TEST(ContactBranch, VacuumIsTheLimitOfVanishingGas) {  // eq. 2-2, beta -> infinity at k_g -> 0
+  const double k_s = 2.5, r_ij = 1e-3, r_cont = 1e-5;
+  EXPECT_DOUBLE_EQ(vacuum_contact_conductance(k_s, r_cont), 2 * 2.5 * 1e-5);
+  // pi k_g r_ij f = 2 k_s r_cont - 2 pi k_g r_ij ln(r_cont / r_ij): the gas part vanishes with k_g
+  for (double k_g : {1e-6, 1e-9, 1e-12}) {
+    const double alpha = k_s / k_g;
+    const double h = M_PI * k_g * r_ij * contact_factor(alpha, contact_beta(alpha, r_cont, r_ij));
+    const double gas_part = -2 * M_PI * k_g * r_ij * std::log(r_cont / r_ij);
+    EXPECT_NEAR(h, vacuum_contact_conductance(k_s, r_cont) + gas_part, 1e-12 * h) << k_g;
+  }
+}
+
+TEST(Chi, RuleParsing) {  // model.chi
+  const gk::ChiRule paper = gk::parse_chi_rule("f.toml", std::string("paper"), std::nullopt);
+  EXPECT_EQ(paper.kind, gk::ChiRule::Kind::Paper);
+  EXPECT_DOUBLE_EQ(paper.at(120), chi(120));
+  const gk::ChiRule constant = gk::parse_chi_rule("f.toml", std::nullopt, 0.71);
+  EXPECT_EQ(constant.kind, gk::ChiRule::Kind::Constant);
+  EXPECT_EQ(constant.at(10), 0.71);
+  EXPECT_EQ(constant.at(1e6), 0.71);
+  EXPECT_EQ(constant.describe(), "0.71");
+  for (double bad : {0.0, -0.5, 2.5, std::nan("")}) {
+    try {
+      gk::parse_chi_rule("f.toml", std::nullopt, bad);
+      ADD_FAILURE() << bad;
+    } catch (const gk::InputError& e) {
+      EXPECT_EQ(e.field(), "model.chi");
+      EXPECT_NE(std::string(e.what()).find("f.toml: model.chi: a constant chi must lie in (0, 2]"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(gk::parse_chi_rule("f.toml", std::string("fem"), std::nullopt), gk::InputError);
+  EXPECT_THROW(gk::parse_chi_rule("f.toml", std::nullopt, std::nullopt), gk::InputError);  // e.g. a boolean
+  // through the config: the default is the paper's rule, a number or "paper" may be given
+  EXPECT_EQ(gk::load_thermal_config("", {}, gk::default_database_dir()).chi.kind, gk::ChiRule::Kind::Paper);
+  EXPECT_EQ(gk::load_thermal_config("", {"model.chi=paper"}, gk::default_database_dir()).chi.kind,
+            gk::ChiRule::Kind::Paper);
+  EXPECT_EQ(gk::load_thermal_config("", {"model.chi=0.5"}, gk::default_database_dir()).chi.constant, 0.5);
+  EXPECT_EQ(gk::load_thermal_config("", {"model.chi=1"}, gk::default_database_dir()).chi.constant, 1.0);  // TOML integer
+}
+
+namespace {
+// The field named by the InputError that loading these overrides throws ("" if none).
+std::string refused_field(const std::vector<std::string>& sets) {
+  try {
+    gk::load_thermal_config("", sets, gk::default_database_dir());
+  } catch (const gk::InputError& e) {
+    return e.field();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, ComparisonConventionsAndTheirBadCombinations) {
+  const auto dir = gk::default_database_dir();
+  const auto c = gk::load_thermal_config("", {"boundary.kind=grain-layers", "model.contact_radius=lens",
+                                              "gas.name=vacuum", "model.chi=0.71"}, dir);
+  EXPECT_EQ(c.boundary, gk::BoundaryKind::GrainLayers);
+  EXPECT_EQ(c.contact_radius, "lens");
+  EXPECT_TRUE(c.gas.is_vacuum());
+  EXPECT_EQ(c.k_gas(), 0.0);
+  EXPECT_EQ(gk::load_thermal_config("", {}, dir).boundary, gk::BoundaryKind::Plates);
+  EXPECT_EQ(refused_field({"boundary.kind=walls"}), "boundary.kind");
+  EXPECT_EQ(refused_field({"boundary.side=top"}), "boundary.side");
+  EXPECT_EQ(refused_field({"model.contact_radius=circle"}), "model.contact_radius");
+  EXPECT_EQ(refused_field({"model.chi=fem"}), "model.chi");
+  EXPECT_EQ(refused_field({"gas.name=vacuum", "gas.conductivity=0.1"}), "gas.conductivity");
+  EXPECT_EQ(refused_field({"gas.name=vacuum", "sweep.pressures=[10, 100]"}), "sweep.pressures");
+  EXPECT_EQ(refused_field({"gas.name=vacuum", "model.cylinders=on"}), "model.chi");  // chi(inf) = 0
+  EXPECT_EQ(refused_field({"gas.name=vacuum", "model.cylinders=on", "model.chi=0.71"}), "");
+  EXPECT_EQ(refused_field({"gas.name=vacuum"}), "");  // cylinders=auto: original BOB, 2 k_s r_cont
+  EXPECT_EQ(refused_field({"model.chi=0.71", "model.cylinders=off"}), "model.chi");
+  EXPECT_EQ(refused_field({"model.chi=0.71", "model.name=liggghts-contact"}), "model.chi");
 }

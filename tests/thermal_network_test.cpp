@@ -299,6 +299,112 @@ TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {
   EXPECT_NEAR(r.heat_in / (1 / (1 / gp + 2 / gw)), 1.0, 1e-12);
 }
 
+// The published resistor-network codes' conventions, by hand. Equal grains r overlapping by d:
+// lens radius a^2 = d (4r - d) / 4 (plate overlap d_w: a^2 = d_w (2r - d_w)); in a vacuum the
+// contact conducts 2 k_s a, in series with cylinders r / (pi k_s (chi r)^2) on each side.
+namespace {
+double vacuum_lens_pair(double k_s, double chi, double r, double d) {
+  const double a = std::sqrt(d * (4 * r - d) / 4);
+  return 1 / (1 / (2 * k_s * a) + 2 * r / (M_PI * k_s * chi * chi * r * r));
+}
+double vacuum_lens_plate(double k_s, double chi, double r, double d_w) {
+  const double a = std::sqrt(d_w * (2 * r - d_w));
+  return 1 / (1 / (2 * k_s * a) + r / (M_PI * k_s * chi * chi * r * r));
+}
+const std::vector<std::string> kPublishedConventions = {"gas.name=vacuum", "model.contact_radius=lens", "model.chi=0.71"};
+}  // namespace
+
+TEST(Network, ScColumnInVacuumWithLensRadiiAndConstantChiIsASeriesSum) {
+  // 8 grains, overlaps kGap between grains and kGap / 2 at the plates; SiO2, k_s = 1.38.
+  const int n = 8;
+  const auto cfg = config(kPublishedConventions);
+  auto r = gk::ThermalProblem(sc_column(n, kR, -kGap), cfg, "vacuum").solve({1e5}).front();
+  const double gp = vacuum_lens_pair(1.38, 0.71, kR, kGap), gw = vacuum_lens_plate(1.38, 0.71, kR, kGap / 2);
+  const double pitch = 2 * kR - kGap;
+  const double expected = 1 / ((n - 1) / gp + 2 / gw) * n * pitch / (pitch * pitch);
+  EXPECT_NEAR(r.k_eff_flux / expected, 1.0, 1e-12);
+  EXPECT_NEAR(expected, 0.0493553456277, 1e-13);  // the hand value, W/mK (a = a_w = 43.1478 um)
+  EXPECT_FALSE(r.model.has_gas);
+  EXPECT_EQ(r.model.mean_chi, 0.71);
+  EXPECT_EQ(r.model.units_with_cylinders, 9u);
+  // a vacuum is the limit of a vanishing gas (gap units then carry next to nothing)
+  auto faint = gk::ThermalProblem(sc_column(n, kR, -kGap),
+                                  config({"gas.conductivity=1e-12", "model.smoluchowski=false",
+                                          "model.contact_radius=lens", "model.chi=0.71"}),
+                                  "faint").solve({1e5}).front();
+  EXPECT_NEAR(faint.k_eff_flux / r.k_eff_flux, 1.0, 1e-8);
+}
+
+TEST(Network, GrainLayersOnAnScLatticeGivePairConductanceOverPitch) {
+  // 3 x 3 columns of 8 grains: the bottom and top layers (9 grains each) are held, no plates;
+  // L = 7 pitches, H = g_pair / 7 per column, so k_eff = g_pair / pitch in every convention.
+  const int n = 8;
+  const double pitch = 2 * kR - kGap;
+  for (bool published : {true, false}) {
+    std::vector<std::string> sets = {"boundary.kind=grain-layers"};
+    if (published) sets.insert(sets.end(), kPublishedConventions.begin(), kPublishedConventions.end());
+    const auto cfg = config(sets);
+    gk::ThermalProblem prob(sc_column(n, kR, -kGap, 3), cfg, "layers");
+    auto r = prob.solve({1e5}).front();
+    const double gp = published ? vacuum_lens_pair(1.38, 0.71, kR, kGap) : unit_conductance(cfg, false, kR, kGap, 1e5);  // overlap kGap
+    EXPECT_NEAR(r.k_eff_flux / (gp / pitch), 1.0, 1e-12) << published;
+    if (published) EXPECT_NEAR(gp / pitch, 0.0549053951462, 1e-13);  // the hand value, W/mK
+    EXPECT_NEAR(r.k_eff_gradient / (gp / pitch), 1.0, 1e-10) << published;  // eq. 2-14 over the free grains
+    EXPECT_NEAR(r.length / (7 * pitch), 1.0, 1e-14);
+    EXPECT_NEAR(r.heat_in / (9 * gp / 7), 1.0, 1e-12);
+    EXPECT_LE(r.heat_balance, 1e-12);
+    EXPECT_EQ(r.units.wall_contact + r.units.wall_gap, 0u);  // no plates
+    EXPECT_EQ(prob.layers().bottom, 9u);
+    EXPECT_EQ(prob.layers().top, 9u);
+    for (size_t i = 0; i < prob.snapshot().size(); ++i) {
+      const double z = prob.snapshot().position[i][2];
+      const bool held = prob.layers().held[i] != gk::HeldAt::Free;
+      EXPECT_EQ(r.included[i], held ? 0 : 1);  // held grains are boundary values, not solved for
+      if (held) EXPECT_EQ(r.temperature[i], prob.layers().held[i] == gk::HeldAt::Top ? 1.0 : 0.0);
+      else EXPECT_NEAR(r.temperature[i], (z - prob.layers().z_bottom) / (7 * pitch), 1e-12);
+    }
+  }
+}
+
+TEST(Network, GrainLayersExcludeGrainsWithNoPathToALayer) {
+  auto s = sc_column(5, kR, -kGap, 1);
+  s.container.x_max = 0.02;
+  s.position.push_back({0.012, kR, 5 * kR});  // a lone grain half-way up, far from the column
+  s.radius.push_back(kR);
+  s.id.push_back(99);
+  const auto cfg = config({"boundary.kind=grain-layers"});
+  auto r = gk::ThermalProblem(s, cfg, "lonely").solve({1e5}).front();
+  EXPECT_EQ(r.excluded_grains, 1u);
+  EXPECT_EQ(r.excluded_clusters, 1u);
+  EXPECT_TRUE(std::isnan(r.temperature.back()));
+  auto column = gk::ThermalProblem(sc_column(5, kR, -kGap, 1), cfg, "column").solve({1e5}).front();
+  EXPECT_NEAR(r.heat_in / column.heat_in, 1.0, 1e-12);
+}
+
+TEST(Network, GrainLayersRefuseBedsWithNothingToSolve) {
+  const auto cfg = config({"boundary.kind=grain-layers"});
+  for (int layers : {1, 2}) {  // one layer: both at once; two layers: no grain left unknown
+    try {
+      gk::ThermalProblem(sc_column(layers, kR, -kGap, 2), cfg, "thin");
+      ADD_FAILURE() << layers;
+    } catch (const gk::InputError& e) {
+      EXPECT_EQ(e.field(), "boundary.kind");
+      EXPECT_NE(std::string(e.what()).find(layers == 1 ? "too thin for two layers" : "no grain is left unknown"),
+                std::string::npos) << e.what();
+    }
+  }
+  // a column cut in two: each half touches one layer only, so no heat can flow
+  auto s = sc_column(4, kR, -kGap, 1);
+  s.container.z_top += kR;
+  for (int k : {2, 3}) s.position[k][2] += 0.8 * kR;  // gap 0.8 r > eps r_ij
+  try {
+    gk::ThermalProblem(s, cfg, "cut").solve({1e5});
+    ADD_FAILURE();
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no heat flows"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Network, HertzRescaledNeedsTheDemModulus) {
   auto s = sc_column(3, 1e-3, -1e-6);
   EXPECT_THROW(gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),

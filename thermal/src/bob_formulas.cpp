@@ -102,12 +102,27 @@ double polynomial_celsius_conductivity(const double* c, int n, double t_k) {
   return v;
 }
 
-double lens_radius_sq(double r_i, double r_j, double d) {
-  // a^2 = (-d + ri - rj)(-d - ri + rj)(-d + ri + rj)(d + ri + rj) / (4 d^2)
-  const double v = (-d + r_i - r_j) * (-d - r_i + r_j) * (-d + r_i + r_j) * (d + r_i + r_j);
-  return std::max(0.0, v / (4 * d * d));
+// Centres D = r_i + r_j - d apart; the circle lies in the plane at distance x from centre i where
+// both spheres' surfaces meet: r_i^2 - x^2 = r_j^2 - (D - x)^2, so x = (D^2 + r_i^2 - r_j^2) / (2D)
+// and a^2 = r_i^2 - x^2 = (r_i - x)(r_i + x). Factorised,
+//   r_i - x = (r_j^2 - (D - r_i)^2) / (2D) = d (D - r_i + r_j) / (2D),
+//   r_i + x = ((D + r_i)^2 - r_j^2) / (2D) = (D + r_i - r_j)(D + r_i + r_j) / (2D),
+// so a^2 = d (D - r_i + r_j)(D + r_i - r_j)(D + r_i + r_j) / (4 D^2): written with the overlap d
+// itself, with no cancellation of nearly equal numbers for small overlaps. Equal radii r:
+// a^2 = d (4r - d) / 4, i.e. a ~ sqrt(r d), sqrt(2) times the Hertz radius sqrt(r d / 2).
+double lens_contact_radius(double r_i, double r_j, double d) {
+  if (!(d > 0)) return 0.0;
+  const double D = r_i + r_j - d;
+  return std::sqrt(d * (D - r_i + r_j) * (D + r_i - r_j) * (D + r_i + r_j)) / (2 * D);
 }
 
-double plane_lens_radius_sq(double r_i, double dist) { return std::max(0.0, r_i * r_i - dist * dist); }
+// A plane at distance r_i - d from the centre cuts the sphere in a circle of radius
+// a^2 = r_i^2 - (r_i - d)^2 = d (2 r_i - d) (the r_j -> infinity limit of the pair formula).
+double plane_lens_contact_radius(double r_i, double d) {
+  if (!(d > 0)) return 0.0;
+  return std::sqrt(d * (2 * r_i - d));
+}
+
+double vacuum_contact_conductance(double k_s, double r_cont) { return 2 * k_s * r_cont; }
 
 }  // namespace gk::bob

@@ -127,7 +127,7 @@ void pair_units_of(const Snapshot& s, const CellGrid& grid, size_t i, double gap
 
 }  // namespace
 
-std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff) {
+std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff, bool plate_units) {
   const size_t n = s.size();
   const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
   // Largest reach of any pair: r_i + r_j + eps r_ij <= 2 r_max (1 + eps).
@@ -155,12 +155,46 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   std::vector<ContactUnit> units = std::move(part[0]);
   units.reserve(total + n / 4);
   for (int b = 1; b < blocks; ++b) units.insert(units.end(), part[b].begin(), part[b].end());
+  if (!plate_units) return units;
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {
       ContactUnit u = wall_unit(s, static_cast<int32_t>(i), plate);
       if (u.overlap > 0 || -u.overlap <= gap_cutoff * u.r_eff) units.push_back(u);
     }
   return units;
+}
+
+GrainLayers find_grain_layers(const Snapshot& s) {
+  GrainLayers layers;
+  const size_t n = s.size();
+  layers.held.assign(n, HeldAt::Free);
+  if (n == 0) return layers;
+  double r_mean = 0, z_min = s.position[0][2], z_max = s.position[0][2];
+  for (size_t i = 0; i < n; ++i) {
+    r_mean += s.radius[i];
+    z_min = std::min(z_min, s.position[i][2]);
+    z_max = std::max(z_max, s.position[i][2]);
+  }
+  r_mean /= n;
+  double sum_bottom = 0, sum_top = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double z = s.position[i][2];
+    const bool low = z - z_min <= r_mean, high = z_max - z <= r_mean;
+    if (low && high) {
+      ++layers.shared;
+    } else if (low) {
+      layers.held[i] = HeldAt::Bottom;
+      ++layers.bottom;
+      sum_bottom += z;
+    } else if (high) {
+      layers.held[i] = HeldAt::Top;
+      ++layers.top;
+      sum_top += z;
+    }
+  }
+  layers.z_bottom = layers.bottom ? sum_bottom / layers.bottom : z_min;
+  layers.z_top = layers.top ? sum_top / layers.top : z_max;
+  return layers;
 }
 
 UnitCounts count_units(const std::vector<ContactUnit>& units) {

@@ -23,9 +23,9 @@ class LiggghtsContactModel : public ConductanceModel {
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       if (!c.is_contact()) continue;
-      const double a2 = c.is_wall() ? bob::plane_lens_radius_sq(c.r_i, c.r_i - c.overlap)
-                                    : bob::lens_radius_sq(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap);
-      g[u] = k_harm * std::sqrt(M_PI * a2);
+      const double a = c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
+                                   : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
+      g[u] = k_harm * std::sqrt(M_PI) * a;
     }
     stats.note = "solid contacts only (no gas), as LIGGGHTS heat/gran/conduction";
     return g;

@@ -1,6 +1,7 @@
 // The paper's modified Batchelor & O'Brien unit: BOB gap/contact conductance with the
 // Smoluchowski-corrected gas, in series with the grains' cylinder resistors (sec. 2.1-2.3).
 #include <cmath>
+#include <limits>
 
 #include "gk/bob_formulas.hpp"
 #include "gk/conductance_model.hpp"
@@ -13,43 +14,40 @@ namespace {
 class ModifiedBobModel : public ConductanceModel {
  public:
   ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor)
-      : cfg_(cfg), factor_(contact_radius_factor),
-        gamma_(bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
+      : cfg_(cfg), factor_(contact_radius_factor), vacuum_(cfg.gas.is_vacuum()),
+        gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
 
   std::string name() const override { return "modified-bob"; }
+  // In a vacuum gaps carry nothing: only touching and overlapping pairs need to be found.
+  double gap_reach(double configured_cutoff) const override { return vacuum_ ? 0.0 : configured_cutoff; }
 
   std::vector<double> conductances(const std::vector<ContactUnit>& units, double pressure,
                                    ModelStats& stats) const override {
-    const double k_s = cfg_.material.k_s, k_g = cfg_.k_gas();
+    const double k_s = cfg_.material.k_s;
     std::vector<double> g(units.size());
     double sum_alpha = 0, sum_chi = 0;
     size_t n_cyl = 0;
 #pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static)
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
-      const double r_cont =
-          c.is_contact() ? factor_ * bob::hertz_contact_radius(c.r_eff, c.overlap) : 0.0;
-      const double h = c.gap();
-      double length;  // L_f, eq. 2-9 ... 2-12
-      if (c.is_wall())
-        length = c.is_contact() ? bob::feature_length_wall_contact(c.r_i, r_cont)
-                                : bob::feature_length_wall_gap(c.r_i, h);
-      else
-        length = c.is_contact() ? bob::feature_length_pair_contact(c.r_i, c.r_j, r_cont)
-                                : bob::feature_length_pair_gap(c.r_i, c.r_j, h);
-      const double k_gas =
-          cfg_.smoluchowski
-              ? bob::smoluchowski_conductivity(
-                    k_g, gamma_, bob::knudsen(cfg_.temperature, cfg_.gas.molecular_diameter, pressure, length))
-              : k_g;
-      const double alpha = k_s / k_gas;
-      const double f = c.is_contact()
-                           ? bob::contact_factor(alpha, bob::contact_beta(alpha, r_cont, c.r_eff))
-                           : bob::gap_factor(alpha, h, c.r_eff);
-      const double h_bob = M_PI * k_gas * c.r_eff * f;  // eq. 2-1 / 2-2
-      double resistance = 1.0 / h_bob;
+      const double r_cont = contact_radius(c);
+      double resistance, alpha;
+      if (vacuum_) {
+        g[u] = 0;  // a gap carries nothing
+        if (!(r_cont > 0)) continue;
+        alpha = std::numeric_limits<double>::infinity();
+        resistance = 1.0 / bob::vacuum_contact_conductance(k_s, r_cont);
+      } else {
+        const double k_gas = unit_gas_conductivity(c, r_cont, pressure);
+        alpha = k_s / k_gas;
+        const double f = c.is_contact()
+                             ? bob::contact_factor(alpha, bob::contact_beta(alpha, r_cont, c.r_eff))
+                             : bob::gap_factor(alpha, c.gap(), c.r_eff);
+        resistance = 1.0 / (M_PI * k_gas * c.r_eff * f);  // eq. 2-1 / 2-2
+        sum_alpha += alpha;
+      }
       if (use_cylinders(alpha)) {
-        const double chi = bob::chi(alpha);
+        const double chi = cfg_.chi.at(alpha);
         const double r_min = c.is_wall() ? c.r_i : std::min(c.r_i, c.r_j);
         resistance += bob::cylinder_resistance(c.r_i, k_s, chi * r_min);
         if (!c.is_wall()) resistance += bob::cylinder_resistance(c.r_j, k_s, chi * r_min);
@@ -57,26 +55,57 @@ class ModifiedBobModel : public ConductanceModel {
         ++n_cyl;
       }
       g[u] = 1.0 / resistance;
-      sum_alpha += alpha;
     }
-    stats.mean_alpha = units.empty() ? 0 : sum_alpha / units.size();
+    stats.has_gas = !vacuum_;
+    stats.mean_alpha = vacuum_ || units.empty() ? 0 : sum_alpha / units.size();
     stats.mean_chi = n_cyl ? sum_chi / n_cyl : 0;
     stats.units_with_cylinders = n_cyl;
     stats.contact_radius_factor = factor_;
-    stats.note = "cylinders=" + cfg_.cylinders + (cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
+    stats.note = "cylinders=" + cfg_.cylinders + ", chi=" + cfg_.chi.describe() +
+                 (vacuum_ ? ", vacuum" : cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
                  ", contact_radius=" + cfg_.contact_radius;
     return g;
   }
 
  private:
+  // r_cont of a contacting unit (0 for a gap): Hertz from the overlap (sec. 2.1), optionally
+  // rescaled to the real modulus, or the exact lens circle of the undeformed spheres.
+  double contact_radius(const ContactUnit& c) const {
+    if (!c.is_contact()) return 0.0;
+    if (cfg_.contact_radius == "lens")
+      return c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
+                         : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
+    return factor_ * bob::hertz_contact_radius(c.r_eff, c.overlap);
+  }
+
+  // k'_g of the unit: Smoluchowski-reduced over its feature length L_f (eq. 2-6 ... 2-12).
+  double unit_gas_conductivity(const ContactUnit& c, double r_cont, double pressure) const {
+    const double k_g = cfg_.k_gas();
+    if (!cfg_.smoluchowski) return k_g;
+    const double h = c.gap();
+    double length;
+    if (c.is_wall())
+      length = c.is_contact() ? bob::feature_length_wall_contact(c.r_i, r_cont)
+                              : bob::feature_length_wall_gap(c.r_i, h);
+    else
+      length = c.is_contact() ? bob::feature_length_pair_contact(c.r_i, c.r_j, r_cont)
+                              : bob::feature_length_pair_gap(c.r_i, c.r_j, h);
+    return bob::smoluchowski_conductivity(
+        k_g, gamma_, bob::knudsen(cfg_.temperature, cfg_.gas.molecular_diameter, pressure, length));
+  }
+
   bool use_cylinders(double alpha) const {
     if (cfg_.cylinders == "on") return true;
     if (cfg_.cylinders == "off") return false;
-    return alpha <= cfg_.original_bob_above_alpha;  // paper: original BOB preferable above 1e4
+    // auto: a constant chi is a request for cylinders; with eq. 2-5 the paper prefers the
+    // original BOB above alpha = 1e4 (always so in a vacuum, alpha infinite).
+    if (cfg_.chi.kind == ChiRule::Kind::Constant) return true;
+    return alpha <= cfg_.original_bob_above_alpha;
   }
 
   const ThermalConfig& cfg_;
   double factor_;
+  bool vacuum_;
   double gamma_;
 };
 

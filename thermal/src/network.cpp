@@ -29,20 +29,29 @@ struct DisjointSets {
 }  // namespace
 
 ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& units,
-                                     const std::vector<double>& g) {
+                                     const std::vector<double>& g, const std::vector<HeldAt>& held) {
   ReducedNetwork net;
   net.n_grains = n;
-  // Clusters, and which of them reach a plate.
+  net.held = held.empty() ? std::vector<HeldAt>(n, HeldAt::Free) : held;
+  // Clusters, and which boundaries they reach (bit 1: bottom, bit 2: top; a plate unit or a
+  // held grain).
   DisjointSets sets(n);
   for (size_t u = 0; u < units.size(); ++u)
     if (g[u] > 0 && !units[u].is_wall()) sets.unite(units[u].i, units[u].j);
-  std::vector<uint8_t> root_has_plate(n, 0), root_seen(n, 0);
+  std::vector<uint8_t> root_has_boundary(n, 0), root_seen(n, 0);
   for (size_t u = 0; u < units.size(); ++u)
-    if (g[u] > 0 && units[u].is_wall()) root_has_plate[sets.find(units[u].i)] = 1;
+    if (g[u] > 0 && units[u].is_wall())
+      root_has_boundary[sets.find(units[u].i)] |= units[u].j == kBottomPlate ? 1 : 2;
+  for (size_t i = 0; i < n; ++i)
+    if (net.held[i] != HeldAt::Free)
+      root_has_boundary[sets.find(static_cast<int32_t>(i))] |= net.held[i] == HeldAt::Bottom ? 1 : 2;
+  for (size_t i = 0; i < n; ++i)
+    if (root_has_boundary[i] == 3) net.boundaries_joined = true;
   net.unknown_of_grain.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
+    if (net.held[i] != HeldAt::Free) continue;  // a known temperature, not an unknown
     const int32_t root = sets.find(static_cast<int32_t>(i));
-    if (root_has_plate[root]) {
+    if (root_has_boundary[root]) {
       net.unknown_of_grain[i] = static_cast<int64_t>(net.grain_of_unknown.size());
       net.grain_of_unknown.push_back(static_cast<int32_t>(i));
     } else {
@@ -54,18 +63,18 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
     }
   }
 
-  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair, filled
-  // column by column (counting sort), rows sorted and de-duplicated within each column.
+  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair of two
+  // unknowns, filled column by column (counting sort), rows sorted and de-duplicated within each
+  // column. A unit to a plate or a held grain adds to its unknown's diagonal only.
   const size_t m = net.unknowns();
   net.active.assign(units.size(), 0);
+  auto unknown_j = [&](const ContactUnit& c) { return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j]; };
   std::vector<int64_t> count(m + 1, 1);  // the diagonal
   for (size_t u = 0; u < units.size(); ++u) {
-    if (!(g[u] > 0)) continue;
-    const int64_t a = net.unknown_of_grain[units[u].i];
-    if (a < 0) continue;
+    if (!(g[u] > 0) || !net.kept(units[u].i)) continue;  // both ends share a cluster
     net.active[u] = 1;
-    if (!units[u].is_wall())
-      ++count[std::min(a, net.unknown_of_grain[units[u].j])];
+    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
+    if (a >= 0 && b >= 0) ++count[std::min(a, b)];
   }
   std::vector<int64_t> start(m + 1, 0);
   for (size_t k = 0; k < m; ++k) start[k + 1] = start[k] + count[k];
@@ -73,9 +82,9 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   std::vector<int64_t> fill(start.begin(), start.end() - 1);
   for (size_t k = 0; k < m; ++k) rows[fill[k]++] = static_cast<int64_t>(k);
   for (size_t u = 0; u < units.size(); ++u) {
-    if (!net.active[u] || units[u].is_wall()) continue;
-    const int64_t a = net.unknown_of_grain[units[u].i], b = net.unknown_of_grain[units[u].j];
-    rows[fill[std::min(a, b)]++] = std::max(a, b);
+    if (!net.active[u]) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
+    if (a >= 0 && b >= 0) rows[fill[std::min(a, b)]++] = std::max(a, b);
   }
   net.col_ptr.assign(m + 1, 0);
   net.row_idx.reserve(rows.size());
@@ -96,12 +105,10 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   net.slot_off.assign(units.size(), -1);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
-    const int64_t a = net.unknown_of_grain[units[u].i];
-    net.slot_diag_i[u] = slot(a, a);
-    if (units[u].is_wall()) continue;
-    const int64_t b = net.unknown_of_grain[units[u].j];
-    net.slot_diag_j[u] = slot(b, b);
-    net.slot_off[u] = slot(std::min(a, b), std::max(a, b));
+    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
+    if (a >= 0) net.slot_diag_i[u] = slot(a, a);
+    if (b >= 0) net.slot_diag_j[u] = slot(b, b);
+    if (a >= 0 && b >= 0) net.slot_off[u] = slot(std::min(a, b), std::max(a, b));
   }
   return net;
 }
@@ -110,7 +117,7 @@ bool same_active_set(const ReducedNetwork& net, const std::vector<ContactUnit>& 
                      const std::vector<double>& g) {
   if (net.active.size() != units.size()) return false;
   for (size_t u = 0; u < units.size(); ++u) {
-    const bool kept = net.unknown_of_grain[units[u].i] >= 0;
+    const bool kept = net.kept(units[u].i);
     if (kept && (g[u] > 0) != static_cast<bool>(net.active[u])) return false;
     if (!kept && g[u] > 0) return false;  // might connect an excluded cluster
   }
@@ -124,13 +131,16 @@ void assemble(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
   rhs.assign(net.unknowns(), 0.0);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
-    values[net.slot_diag_i[u]] += g[u];
-    if (units[u].is_wall()) {
-      const double t = units[u].j == kBottomPlate ? plates.bottom : plates.top;
-      rhs[net.unknown_of_grain[units[u].i]] += g[u] * t;
-    } else {
-      values[net.slot_diag_j[u]] += g[u];
+    const ContactUnit& c = units[u];
+    if (net.slot_diag_i[u] >= 0) values[net.slot_diag_i[u]] += g[u];
+    if (net.slot_diag_j[u] >= 0) values[net.slot_diag_j[u]] += g[u];
+    if (net.slot_off[u] >= 0) {
       values[net.slot_off[u]] -= g[u];
+    } else if (net.slot_diag_i[u] >= 0) {  // j is a plate or a held grain
+      const double t_j = c.is_wall() ? (c.j == kBottomPlate ? plates.bottom : plates.top) : plates.of(net.held[c.j]);
+      rhs[net.unknown_of_grain[c.i]] += g[u] * t_j;
+    } else if (net.slot_diag_j[u] >= 0) {  // i is a held grain
+      rhs[net.unknown_of_grain[c.j]] += g[u] * plates.of(net.held[c.i]);
     }
   }
 }

@@ -20,6 +20,7 @@ namespace gk {
 std::string default_database_dir() { return GK_CONFIG_DIR; }
 
 double Gas::conductivity(double t) const {
+  if (is_vacuum()) return 0.0;
   if (correlation == "power") return bob::power_law_conductivity(coeff, exponent, t);
   if (correlation == "polynomial_celsius")
     return bob::polynomial_celsius_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), t);
@@ -36,7 +37,8 @@ const std::map<std::string, std::set<std::string>> kSchema = {
     {"material", {"name", "k_s", "molar_mass", "youngs_modulus", "poisson_ratio", "density"}},
     {"gas", {"name", "pressure", "temperature", "conductivity"}},
     {"model", {"name", "cylinders", "original_bob_above_alpha", "smoluchowski", "contact_radius",
-               "gap_cutoff"}},
+               "gap_cutoff", "chi"}},
+    {"boundary", {"kind"}},
     {"solver", {"name", "tolerance", "auto_amg_above"}},
     {"sweep", {"pressures"}},
     {"output", {"units"}},
@@ -49,7 +51,7 @@ void check_keys(const toml::table& t, const std::string& file) {
     auto it = kSchema.find(section);
     if (it == kSchema.end() || !v.is_table())
       throw InputError(file, section, "unknown section",
-                       "known sections: material, gas, model, solver, sweep, output, packing");
+                       "known sections: material, gas, model, boundary, solver, sweep, output, packing");
     for (auto&& [k2, v2] : *v.as_table()) {
       (void)v2;
       if (!it->second.count(std::string(k2.str())))
@@ -140,6 +142,12 @@ Material load_material(const toml::table& cfg, const std::string& file, const st
 
 Gas load_gas(const toml::table& cfg, const std::string& file, const std::string& db) {
   const std::string name = get<std::string>(cfg, "gas", "name", "helium", file);
+  if (name == Gas::kVacuumName) {  // not a gas of the database: nothing to look up
+    Gas g;
+    g.name = name;
+    g.correlation = "constant";
+    return g;
+  }
   const std::string dbfile = db + "/gases.toml";
   toml::table gases = parse_file(dbfile);
   auto* e = gases[name].as_table();
@@ -162,7 +170,83 @@ Gas load_gas(const toml::table& cfg, const std::string& file, const std::string&
   return g;
 }
 
+BoundaryKind parse_boundary_kind(const std::string& file, const std::string& word) {
+  if (word == "plates") return BoundaryKind::Plates;
+  if (word == "grain-layers") return BoundaryKind::GrainLayers;
+  throw InputError(file, "boundary.kind", "unknown boundary '" + word + "'", "use plates or grain-layers");
+}
+
+ChiRule load_chi_rule(const toml::table& t, const std::string& file) {
+  auto node = t["model"]["chi"];
+  if (!node) return {};
+  return parse_chi_rule(file, node.value_exact<std::string>(), node.is_number() ? node.value<double>() : std::nullopt);
+}
+
+// Combinations of valid values that make no sense together.
+void check_combinations(const ThermalConfig& c, const std::string& file) {
+  const bool constant_chi = c.chi.kind == ChiRule::Kind::Constant;
+  if (c.gas.is_vacuum()) {
+    if (c.fixed_gas_conductivity)
+      throw InputError(file, "gas.conductivity", "a vacuum has no gas conductivity",
+                       "drop gas.conductivity or choose a gas");
+    if (!c.sweep_pressures.empty())
+      throw InputError(file, "sweep.pressures", "a vacuum has no gas pressure to sweep",
+                       "drop sweep.pressures or choose a gas");
+    if (c.model == "modified-bob" && c.cylinders == "on" && !constant_chi)
+      throw InputError(file, "model.chi", "chi = 1.3121 alpha^-0.19 (eq. 2-5) is 0 in a vacuum (alpha infinite), "
+                       "so cylinders = on would block every contact",
+                       "give a constant, e.g. model.chi = 0.71, or model.cylinders = auto");
+  }
+  if (constant_chi && c.model != "modified-bob")
+    throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + c.model + " has none",
+                     "drop model.chi or use model.name = modified-bob");
+  if (constant_chi && c.cylinders == "off")
+    throw InputError(file, "model.chi", "a constant chi sets the cylinders' radius, but model.cylinders = off",
+                     "drop model.chi or set model.cylinders = auto or on");
+}
+
 }  // namespace
+
+double ChiRule::at(double alpha) const {
+  switch (kind) {
+    case Kind::Paper: return bob::chi(alpha);
+    case Kind::Constant: return constant;
+  }
+  return constant;
+}
+
+std::string ChiRule::describe() const {
+  switch (kind) {
+    case Kind::Paper: return "paper (eq. 2-5)";
+    case Kind::Constant: {
+      std::ostringstream s;
+      s << constant;
+      return s.str();
+    }
+  }
+  return "";
+}
+
+ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>& word,
+                       const std::optional<double>& number) {
+  ChiRule r;
+  if (word && *word == "paper") return r;
+  if (number) {
+    // chi = r_eff / r_min: a cylinder of no width, or much wider than the grain, is no cylinder
+    if (!std::isfinite(*number) || !(*number > 0) || *number > 2)
+      throw InputError(file, "model.chi", "a constant chi must lie in (0, 2]",
+                       "the literature uses 0.5 at alpha = 120 and 0.71 at alpha = 10");
+    r.kind = ChiRule::Kind::Constant;
+    r.constant = *number;
+    return r;
+  }
+  throw InputError(file, "model.chi", word ? "unknown rule '" + *word + "'" : "has the wrong type",
+                   "use \"paper\" (eq. 2-5) or a number, e.g. 0.71");
+}
+
+std::string boundary_name(BoundaryKind kind) {
+  return kind == BoundaryKind::GrainLayers ? "grain-layers" : "plates";
+}
 
 ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
                                   const std::string& db) {
@@ -184,6 +268,8 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.smoluchowski = get<bool>(t, "model", "smoluchowski", c.smoluchowski, file);
   c.contact_radius = get<std::string>(t, "model", "contact_radius", c.contact_radius, file);
   c.gap_cutoff = get<double>(t, "model", "gap_cutoff", c.gap_cutoff, file);
+  c.chi = load_chi_rule(t, file);
+  c.boundary = parse_boundary_kind(file, get<std::string>(t, "boundary", "kind", "plates", file));
   c.solver = get<std::string>(t, "solver", "name", c.solver, file);
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);
@@ -208,20 +294,21 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   if (c.temperature > 3000)
     throw InputError(file, "gas.temperature", "above 3000 K", "temperatures are in K");
   if (c.fixed_gas_conductivity) require_positive(*c.fixed_gas_conductivity, file, "gas.conductivity", "W/mK");
-  if (!(c.k_gas() > 0))
+  if (!c.gas.is_vacuum() && !(c.k_gas() > 0))
     throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive k_g here");
   if (c.model != "modified-bob" && c.model != "liggghts-contact")
     throw InputError(file, "model.name", "unknown model '" + c.model + "'",
                      "use modified-bob or liggghts-contact");
   if (c.cylinders != "auto" && c.cylinders != "on" && c.cylinders != "off")
     throw InputError(file, "model.cylinders", "must be auto, on or off");
-  if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled")
-    throw InputError(file, "model.contact_radius", "must be overlap or hertz-rescaled");
+  if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled" && c.contact_radius != "lens")
+    throw InputError(file, "model.contact_radius", "must be overlap, hertz-rescaled or lens");
   if (!(c.gap_cutoff >= 0) || c.gap_cutoff > 10)
     throw InputError(file, "model.gap_cutoff", "must lie in [0, 10] (units of r_ij)");
   if (c.solver != "auto" && c.solver != "cholmod" && c.solver != "amg" && c.solver != "pcg")
     throw InputError(file, "solver.name", "must be cholmod, amg, pcg or auto");
   require_positive(c.amg_tolerance, file, "solver.tolerance", "relative residual");
+  check_combinations(c, file);
 
   std::ostringstream s;
   s << t;

@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
     if (!pressures.empty()) cfg.sweep_pressures = pressures;
     for (double p : cfg.sweep_pressures)
       if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
+    if (!pressures.empty() && cfg.gas.is_vacuum())
+      throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
 
     const gk::Provenance packing_prov = gk::read_provenance(packing);
     gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);

@@ -35,7 +35,9 @@ void write_solve(hid_t file, const ThermalProblem& p, const SolveResult& r, size
   h5::set_attr(g.id(), "residual", r.residual);
   h5::set_attr(g.id(), "k_s", p.config().material.k_s);
   h5::set_attr(g.id(), "k_gas", p.config().k_gas());
-  h5::set_attr(g.id(), "alpha_mean", r.model.mean_alpha);
+  if (r.model.has_gas) h5::set_attr(g.id(), "alpha_mean", r.model.mean_alpha);  // infinite in a vacuum
+  h5::set_attr(g.id(), "boundary", boundary_name(p.config().boundary));
+  h5::set_attr(g.id(), "length", r.length);
   h5::set_attr(g.id(), "chi_mean", r.model.mean_chi);
   h5::set_attr(g.id(), "units_with_cylinders", static_cast<int64_t>(r.model.units_with_cylinders));
   h5::set_attr(g.id(), "contact_radius_factor", r.model.contact_radius_factor);
@@ -116,6 +118,12 @@ void write_thermal_result(const std::string& path, const ThermalProblem& p,
         for (int c = 0; c < 3; ++c) pos[3 * i + c] = s.position[i][c];
       h5::write(gg.id(), "position", pos, 3);
       h5::write(gg.id(), "radius", s.radius);
+    if (p.config().boundary == BoundaryKind::GrainLayers) {
+      std::vector<uint8_t> layer(s.size());
+      for (size_t i = 0; i < s.size(); ++i) layer[i] = static_cast<uint8_t>(p.layers().held[i]);
+      h5::write(gg.id(), "boundary_layer", layer);
+      h5::set_attr(gg.id(), "boundary_layer", "0 free (solved for), 1 held in the bottom layer, 2 held in the top layer");
+    }
     }
     h5::Handle sg = h5::create_group(file.id(), "solves");
     h5::set_attr(sg.id(), "count", static_cast<int64_t>(results.size()));
@@ -143,6 +151,9 @@ std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>
   j["material"] = p.config().material.name;
   j["gas"] = p.config().gas.name;
   j["model"] = p.config().model;
+  j["boundary"] = boundary_name(p.config().boundary);
+  if (p.config().boundary == BoundaryKind::GrainLayers)
+    j["held_grains"] = {{"bottom", p.layers().bottom}, {"top", p.layers().top}};
   j["git_revision"] = git_revision();
   for (const auto& r : results) {
     j["solves"].push_back({{"pressure", r.pressure},
@@ -152,7 +163,8 @@ std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>
                            {"heat_out", r.heat_out},
                            {"heat_balance", r.heat_balance},
                            {"residual", r.residual},
-                           {"alpha_mean", r.model.mean_alpha},
+                           {"alpha_mean", r.model.has_gas ? nlohmann::json(r.model.mean_alpha) : nlohmann::json()},
+                           {"length", r.length},
                            {"chi_mean", r.model.mean_chi},
                            {"pair_contacts", r.units.pair_contact},
                            {"pair_gaps", r.units.pair_gap},
@@ -176,13 +188,18 @@ std::string summary_table(const ThermalProblem& p, const std::vector<SolveResult
                      "excluded {} grains in {} clusters\n",
                      r.units.pair_contact, r.units.pair_gap, r.units.wall_contact, r.units.wall_gap,
                      r.excluded_grains, r.excluded_clusters);
+    if (c.boundary == BoundaryKind::GrainLayers)
+      s += fmt::format("boundary: grain layers, {} grains held at the bottom, {} at the top; L = {:.6g} m between "
+                       "their mean heights\n",
+                       p.layers().bottom, p.layers().top, r.length);
   }
   s += fmt::format("{:>10} {:>10} {:>8} {:>12} {:>12} {:>11} {:>10} {:>10} {:>8} {:>9}\n", "P/Pa",
                    "alpha", "chi", "k_eff(2-13)", "k_eff(2-14)", "H_in/W", "balance", "residual",
                    "solver", "time/ms");
   for (const auto& r : results)
-    s += fmt::format("{:>10.4g} {:>10.4g} {:>8.4f} {:>12.6g} {:>12.6g} {:>11.5g} {:>10.2e} {:>10.2e} {:>8} {:>9.2f}\n",
-                     r.pressure, r.model.mean_alpha, r.model.mean_chi, r.k_eff_flux, r.k_eff_gradient,
+    s += fmt::format("{:>10.4g} {:>10} {:>8.4f} {:>12.6g} {:>12.6g} {:>11.5g} {:>10.2e} {:>10.2e} {:>8} {:>9.2f}\n",
+                     r.pressure, r.model.has_gas ? fmt::format("{:.4g}", r.model.mean_alpha) : std::string("vacuum"),
+                     r.model.mean_chi, r.k_eff_flux, r.k_eff_gradient,
                      r.heat_in, r.heat_balance, r.residual, r.solver,
                      1e3 * (r.build_s + r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s));
   return s;

@@ -15,9 +15,24 @@ namespace {
 constexpr double kPlateDifference = 1.0;  // K, Delta T_gap of the paper
 
 // The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
+// Held grain layers take the temperature of the plate on their side.
 PlateTemperatures plate_temperatures(const Container& c) {
   return c.hot_plate == "top" ? PlateTemperatures{0.0, kPlateDifference}
                               : PlateTemperatures{kPlateDifference, 0.0};
+}
+
+// Grain layers that leave nothing to solve, or that overlap, are refused.
+void check_grain_layers(const GrainLayers& layers, size_t grains, const std::string& config_file) {
+  if (layers.shared > 0)
+    throw InputError(config_file, "boundary.kind",
+                     fmt::format("grain-layers: {} grains lie within one mean radius of both the lowest and the "
+                                 "highest centre (the packing is too thin for two layers)", layers.shared),
+                     "use boundary.kind = plates or a taller packing");
+  if (layers.bottom + layers.top >= grains)
+    throw InputError(config_file, "boundary.kind",
+                     fmt::format("grain-layers hold all {} grains ({} bottom, {} top): no grain is left unknown",
+                                 grains, layers.bottom, layers.top),
+                     "use boundary.kind = plates or a packing more than two layers tall");
 }
 }  // namespace
 
@@ -25,10 +40,17 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
     : snapshot_(std::move(snapshot)), config_(std::move(config)), packing_file_(std::move(packing_file)) {
   auto t0 = std::chrono::steady_clock::now();
   model_ = make_conductance_model(config_, snapshot_, packing_file_);
+  const bool plates = config_.boundary == BoundaryKind::Plates;
   try {
-    units_ = find_contact_units(snapshot_, model_->gap_reach(config_.gap_cutoff));
+    units_ = find_contact_units(snapshot_, model_->gap_reach(config_.gap_cutoff), plates);
   } catch (const InputError& e) {
     throw e.in_file(packing_file_);
+  }
+  if (plates) {
+    layers_.held.assign(snapshot_.size(), HeldAt::Free);
+  } else {
+    layers_ = find_grain_layers(snapshot_);
+    check_grain_layers(layers_, snapshot_.size(), config_.source);
   }
   geometry_s_ = seconds_since(t0);
 }
@@ -53,12 +75,19 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     bool analysed = false;
     if (!solver || !same_active_set(net, units_, g)) {
       t0 = std::chrono::steady_clock::now();
-      net = build_reduced_network(snapshot_.size(), units_, g);
+      net = build_reduced_network(snapshot_.size(), units_, g, layers_.held);
       if (net.unknowns() == 0)
         throw InputError(packing_file_, "position",
-                         "no grain has a thermal path to a plate (" + std::to_string(net.excluded_grains) +
-                             " grains excluded)",
+                         std::string(config_.boundary == BoundaryKind::Plates
+                                         ? "no grain has a thermal path to a plate ("
+                                         : "no free grain has a thermal path to a held grain layer (") +
+                             std::to_string(net.excluded_grains) + " grains excluded)",
                          "check plate heights and model.gap_cutoff");
+      if (!net.boundaries_joined)  // every temperature would be a boundary value and no heat flow
+        throw InputError(packing_file_, "position", "no thermal path joins the hot and the cold side: no heat flows",
+                         config_.boundary == BoundaryKind::Plates
+                             ? "check plate heights and model.gap_cutoff"
+                             : "check the packing: nothing connects the two grain layers");
       solver = make_linear_solver(config_.solver, net.unknowns(),
                                   static_cast<size_t>(config_.auto_amg_above), config_.amg_tolerance);
       r.pattern_s = seconds_since(t0);
@@ -78,6 +107,8 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     t0 = std::chrono::steady_clock::now();
     std::vector<double> temperature(snapshot_.size(), std::numeric_limits<double>::quiet_NaN());
     for (size_t k = 0; k < x.size(); ++k) temperature[net.grain_of_unknown[k]] = x[k];
+    for (size_t i = 0; i < temperature.size(); ++i)
+      if (layers_.held[i] != HeldAt::Free) temperature[i] = plates.of(layers_.held[i]);
     post_process(g, temperature, p, r);
     r.residual = relative_residual(net, values, x, rhs);
     r.excluded_grains = net.excluded_grains;
@@ -102,13 +133,17 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
                                   double pressure, SolveResult& r) const {
   const Snapshot& s = snapshot_;
   const bool top_hot = s.container.hot_plate == "top";
+  const bool plates_mode = config_.boundary == BoundaryKind::Plates;
+  const HeldAt hot_side = top_hot ? HeldAt::Top : HeldAt::Bottom;
+  const HeldAt cold_side = top_hot ? HeldAt::Bottom : HeldAt::Top;
+  const std::vector<HeldAt>& held = layers_.held;
   const PlateTemperatures plates = plate_temperatures(s.container);
   r.pressure = pressure;
   r.delta_t = kPlateDifference;
   r.units = count_units(units_);
   r.temperature = temp;
   r.included.resize(s.size());
-  for (size_t i = 0; i < s.size(); ++i) r.included[i] = std::isfinite(temp[i]) ? 1 : 0;
+  for (size_t i = 0; i < s.size(); ++i) r.included[i] = std::isfinite(temp[i]) && held[i] == HeldAt::Free ? 1 : 0;
   r.heat_flow.assign(s.size(), 0.0);
   r.heat_moment.assign(s.size(), Vec3{0, 0, 0});
   r.unit_conductance = g;
@@ -116,7 +151,7 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
   double into_hot_side = 0, out_cold_side = 0;
   for (size_t u = 0; u < units_.size(); ++u) {
     const ContactUnit& c = units_[u];
-    if (!r.included[c.i] || !(g[u] > 0)) continue;
+    if (!std::isfinite(temp[c.i]) || !(g[u] > 0)) continue;
     const double t_j = c.j == kBottomPlate ? plates.bottom : c.j == kTopPlate ? plates.top : temp[c.j];
     const double h = g[u] * (temp[c.i] - t_j);  // heat leaving i through this unit
     r.unit_heat_flow[u] = h;
@@ -131,16 +166,25 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
       // grain j: contact point at -r_j n, heat leaving j is -h
       for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += c.r_j * c.normal[k] * h;
       r.heat_flow[c.j] += std::max(-h, 0.0);
+      // Grain layers: heat crossing a layer's edge (units inside a layer carry none).
+      if (held[c.i] == hot_side && held[c.j] != hot_side) into_hot_side += h;
+      if (held[c.j] == hot_side && held[c.i] != hot_side) into_hot_side -= h;
+      if (held[c.j] == cold_side && held[c.i] != cold_side) out_cold_side += h;
+      if (held[c.i] == cold_side && held[c.j] != cold_side) out_cold_side -= h;
     }
   }
   r.heat_in = into_hot_side;
   r.heat_out = out_cold_side;
   r.heat_balance = std::abs(into_hot_side - out_cold_side) / std::abs(into_hot_side);
-  const double area = s.container.cross_section(), length = s.container.height();
-  r.k_eff_flux = r.heat_in * length / (area * kPlateDifference);  // eq. 2-13
+  const double area = s.container.cross_section();
+  // Plates: the paper's H_in over the plate separation. Grain layers: the mean of the heat
+  // leaving the hot layer and entering the cold one, over the distance of their mean heights.
+  const double heat = plates_mode ? r.heat_in : 0.5 * (r.heat_in + r.heat_out);
+  r.length = plates_mode ? s.container.height() : layers_.separation();
+  r.k_eff_flux = heat * r.length / (area * kPlateDifference);  // eq. 2-13
   r.gradient = fitted_gradient(s, temp, r.included);
   // eq. 2-14: heat flows against the gradient; the magnitude is the conductivity.
-  r.k_eff_gradient = (r.heat_in / area) / std::abs(r.gradient);
+  r.k_eff_gradient = (heat / area) / std::abs(r.gradient);
 }
 
 double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,

@@ -1,6 +1,6 @@
 #pragma once
-// The paper's formulas, one small function each (equation numbers of Dai, Hanaor & Gan, as
-// corrected in shared/model-notes.md). SI units: m, W/mK, Pa, K.
+// The paper's formulas, one small function each (equation numbers of Dai, Hanaor & Gan, with
+// the corrections listed in docs/thermal-model.md). SI units: m, W/mK, Pa, K.
 
 namespace gk::bob {
 
@@ -43,9 +43,15 @@ double feature_length_wall_gap(double r_i, double h);                       // 2
 double power_law_conductivity(double coeff, double exponent, double temperature_k);
 double polynomial_celsius_conductivity(const double* coeffs, int n, double temperature_k);
 
-// Radius of the circle where two spheres (or a sphere and a plane, r_j = infinity via
-// plane_lens_radius_sq) intersect; used by the LIGGGHTS contact model (A = pi a^2).
-double lens_radius_sq(double r_i, double r_j, double distance);
-double plane_lens_radius_sq(double r_i, double distance_to_plane);
+// Radius a of the circle in which two undeformed spheres overlapping by d = r_i + r_j - D
+// intersect (the "lens" contact radius of the published resistor-network codes and of the
+// LIGGGHTS contact model); 0 when they do not overlap. Derivation in bob_formulas.cpp.
+double lens_contact_radius(double r_i, double r_j, double overlap);
+// The same for a sphere cutting a plane by d = r_i - (distance from centre to plane).
+double plane_lens_contact_radius(double r_i, double overlap);
+
+// Vacuum (k_g = 0): the beta -> infinity limit of eq. 2-2, H = 2 k_s r_cont (two half-spaces
+// joined by a disc of radius r_cont). Taken as the limit: pi k_g r_ij f is 0 * infinity at k_g = 0.
+double vacuum_contact_conductance(double k_s, double r_cont);
 
 }  // namespace gk::bob

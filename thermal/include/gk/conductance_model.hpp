@@ -12,6 +12,7 @@
 namespace gk {
 
 struct ModelStats {
+  bool has_gas = true;          // false in a vacuum: alpha is infinite, mean_alpha not reported
   double mean_alpha = 0;        // over units with gas (k_s / k'_g)
   double mean_chi = 0;          // over units that used cylinders
   size_t units_with_cylinders = 0;

@@ -28,9 +28,24 @@ struct UnitCounts {
   size_t pair_contact = 0, pair_gap = 0, wall_contact = 0, wall_gap = 0;
 };
 
-// All pair units with d > 0 or gap h <= cutoff * r_ij, and all plate units with
-// h <= cutoff * 2 r_i. The lateral wall is adiabatic and makes no unit.
-std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff);
+// All pair units with d > 0 or gap h <= cutoff * r_ij, and (with `plate_units`) all plate
+// units with h <= cutoff * 2 r_i. The lateral wall is adiabatic and makes no unit.
+std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff, bool plate_units = true);
 UnitCounts count_units(const std::vector<ContactUnit>& units);
+
+// Grain-layer boundaries: the grains held at the bottom or top temperature instead of plates.
+enum class HeldAt : uint8_t { Free = 0, Bottom = 1, Top = 2 };
+
+struct GrainLayers {
+  std::vector<HeldAt> held;        // per grain
+  size_t bottom = 0, top = 0;      // grains in each layer
+  size_t shared = 0;               // grains within reach of both layers (a bed too thin)
+  double z_bottom = 0, z_top = 0;  // mean centre height of each layer, m
+  double separation() const { return z_top - z_bottom; }
+};
+
+// Grains whose centres lie within one mean radius of the lowest (highest) centre form the
+// bottom (top) layer; a grain within reach of both is counted in `shared` and held at neither.
+GrainLayers find_grain_layers(const Snapshot& s);
 
 }  // namespace gk

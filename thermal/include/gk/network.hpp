@@ -1,6 +1,7 @@
 #pragma once
-// Solving, part 1: the reduced Laplacian of the unit network. Plates are Dirichlet values;
-// grains in clusters with no path to a plate are excluded (their block would be singular).
+// Solving, part 1: the reduced Laplacian of the unit network. Plates and held grain layers are
+// Dirichlet values; grains in clusters with no path to either are excluded (their block would
+// be singular).
 #include <cstdint>
 #include <vector>
 
@@ -10,27 +11,35 @@ namespace gk {
 
 struct ReducedNetwork {
   size_t n_grains = 0;
-  std::vector<int64_t> unknown_of_grain;  // -1: excluded
+  std::vector<int64_t> unknown_of_grain;  // -1: excluded or held
+  std::vector<HeldAt> held;               // per grain: Free, or held at a boundary temperature
   std::vector<int32_t> grain_of_unknown;
   size_t excluded_grains = 0, excluded_clusters = 0;
+  bool boundaries_joined = false;  // some cluster reaches both the bottom and the top boundary
   // Lower triangle (diagonal included) in compressed-column form, rows sorted.
   std::vector<int64_t> col_ptr, row_idx;
   // Slots of each unit's contributions in the value array (-1 where none).
   std::vector<int64_t> slot_diag_i, slot_diag_j, slot_off;
-  std::vector<uint8_t> active;  // unit linked in the network (conductance > 0, grain kept)
+  std::vector<uint8_t> active;  // unit linked in the network (conductance > 0, grains kept)
   size_t unknowns() const { return grain_of_unknown.size(); }
+  // Grain with a temperature: an unknown or a held grain (not excluded).
+  bool kept(int32_t grain) const { return unknown_of_grain[grain] >= 0 || held[grain] != HeldAt::Free; }
   size_t nonzeros() const { return row_idx.size(); }
 };
 
-// Pattern from the units whose conductance is positive.
+// Pattern from the units whose conductance is positive; `held` (empty: none) marks the grains
+// held at the bottom or top temperature.
 ReducedNetwork build_reduced_network(size_t n_grains, const std::vector<ContactUnit>& units,
-                                     const std::vector<double>& conductance);
+                                     const std::vector<double>& conductance,
+                                     const std::vector<HeldAt>& held = {});
 // True when the same pattern serves these conductances (same set of positive ones).
 bool same_active_set(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
                      const std::vector<double>& conductance);
 
+// Temperatures of the bottom and top boundaries: the plates, or the held grain layers.
 struct PlateTemperatures {
   double bottom = 0, top = 1;
+  double of(HeldAt side) const { return side == HeldAt::Top ? top : bottom; }
 };
 
 // Matrix values (aligned with row_idx) and right-hand side for these conductances.

@@ -22,8 +22,31 @@ struct Gas {
   std::vector<double> coeffs;         // polynomial_celsius
   double molecular_diameter = 0;      // m
   double molar_mass = 0;              // g/mol
-  double conductivity(double temperature_k) const;  // Table 1 correlation
+  double conductivity(double temperature_k) const;  // Table 1 correlation; 0 in a vacuum
+  // gas.name = "vacuum": no gas at all (k_g = 0, no gap conduction, no Smoluchowski effect).
+  bool is_vacuum() const { return name == kVacuumName; }
+  static constexpr const char* kVacuumName = "vacuum";
 };
+
+// model.chi: how the cylinders' radius ratio chi = r_eff / min(r_i, r_j) is chosen.
+// Add a rule by one enumerator, one branch in parse_chi_rule and one in ChiRule::at.
+struct ChiRule {
+  enum class Kind { Paper, Constant };
+  Kind kind = Kind::Paper;
+  double constant = 0;               // Kind::Constant
+  double at(double alpha) const;     // chi for a unit of conductivity ratio alpha
+  std::string describe() const;      // "paper (eq. 2-5)" | "0.71"
+};
+// `value` as written in the TOML ("paper" or a number); throws InputError naming file and key.
+ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>& word,
+                       const std::optional<double>& number);
+
+// [boundary] kind: where the temperatures are imposed.
+enum class BoundaryKind {
+  Plates,       // the container's top and bottom plates (the paper)
+  GrainLayers,  // the lowest and highest grain layers themselves (published resistor-network codes)
+};
+std::string boundary_name(BoundaryKind kind);
 
 struct ThermalConfig {
   Material material;
@@ -35,7 +58,9 @@ struct ThermalConfig {
   std::string cylinders = "auto";                // auto | on | off
   double original_bob_above_alpha = 1e4;         // cylinders=auto switches them off above
   bool smoluchowski = true;
-  std::string contact_radius = "hertz-rescaled"; // | "overlap"
+  std::string contact_radius = "hertz-rescaled"; // | "overlap" | "lens"
+  ChiRule chi;                                   // model.chi
+  BoundaryKind boundary = BoundaryKind::Plates;  // boundary.kind
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
   std::string solver = "auto";                   // cholmod | amg | pcg | auto
   double amg_tolerance = 1e-12;                  // relative residual
@@ -45,7 +70,7 @@ struct ThermalConfig {
   std::string snapshot = "-1";
   std::string source;        // file name the config came from
   std::string resolved_text; // the effective configuration, for provenance
-  double k_gas() const;      // k_g at `temperature` (before Smoluchowski)
+  double k_gas() const;      // k_g at `temperature` (before Smoluchowski); 0 in a vacuum
 };
 
 // Loads `path` (empty = defaults), applies overrides "section.key=value", validates.

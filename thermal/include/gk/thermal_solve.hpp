@@ -16,10 +16,11 @@ namespace gk {
 
 struct SolveResult {
   double pressure = 0;          // Pa
-  double k_eff_flux = 0;        // eq. 2-13
+  double k_eff_flux = 0;        // eq. 2-13 (grain layers: with the mean of H_in and H_out)
   double k_eff_gradient = 0;    // eq. 2-14 (NaN when too few bins)
   double gradient = 0;          // fitted dT/dz, K/m
   double heat_in = 0, heat_out = 0, heat_balance = 0;  // W, W, |in-out|/in
+  double length = 0;            // L of eq. 2-13: plate separation, or layer mean-height distance
   double residual = 0;          // true relative residual of the linear solve
   double delta_t = 1;           // K, plate difference
   UnitCounts units;
@@ -30,10 +31,10 @@ struct SolveResult {
   double build_s = 0;           // geometry (first solve) + conductances + pattern + assembly
   double geometry_s = 0, conductance_s = 0, pattern_s = 0, assemble_s = 0, post_s = 0;  // s
   // per grain (rows of the snapshot)
-  std::vector<double> temperature;   // K above the cold plate; NaN when excluded
+  std::vector<double> temperature;   // K above the cold side; NaN when excluded
   std::vector<double> heat_flow;     // H_flow = sum of outflows, W
   std::vector<Vec3> heat_moment;     // sum_c x_c H_c, W m
-  std::vector<uint8_t> included;
+  std::vector<uint8_t> included;     // 1: solved for (neither excluded nor held in a layer)
   // per unit
   std::vector<double> unit_conductance, unit_heat_flow;  // W/K, W (i -> j)
 };
@@ -48,6 +49,8 @@ class ThermalProblem {
   const std::vector<ContactUnit>& units() const { return units_; }
   const Snapshot& snapshot() const { return snapshot_; }
   const ThermalConfig& config() const { return config_; }
+  // Held grains (boundary.kind = grain-layers; all Free with plates).
+  const GrainLayers& layers() const { return layers_; }
   double geometry_s() const { return geometry_s_; }
 
  private:
@@ -57,12 +60,14 @@ class ThermalProblem {
   ThermalConfig config_;
   std::string packing_file_;
   std::vector<ContactUnit> units_;
+  GrainLayers layers_;
   std::unique_ptr<ConductanceModel> model_;
   double geometry_s_ = 0;
 };
 
-// Eq. 2-14 helper: slope of bin-mean temperature against bin centre height; bins of about one
-// mean diameter (H / round(H / d_mean)), the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
+// Eq. 2-14 helper: slope of bin-mean temperature against bin centre height over the `included`
+// grains; bins of about one mean diameter (H / round(H / d_mean)) between the container plates,
+// the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
 double fitted_gradient(const Snapshot& s, const std::vector<double>& temperature,
                        const std::vector<uint8_t>& included);
 
