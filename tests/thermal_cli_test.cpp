@@ -1,4 +1,4 @@
-// Bad inputs to `thermal solve`: each gives a named error, a non-zero exit and no output file.
+// Bad inputs to `thermal solve`: each gives a named error, exit code 2 and no output file.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -124,6 +124,13 @@ struct BadCase {
 }  // namespace
 
 TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
+  const auto thin = [] {  // two layers of 2 x 2 grains: grain layers would hold every grain
+    return good_packing("two_layers", [](gk::Snapshot& s) {
+      s.position.resize(8);
+      s.radius.resize(8);
+      s.id.resize(8);
+      s.container.z_top -= 2e-3; });
+  };
   const std::vector<BadCase> cases = {
       {"missing packing", [] { return dir() + "/nope.h5"; }, "packing file does not exist"},
       {"not HDF5", [] { return text_file("plain.h5", "x y z r\n"); }, "not an HDF5 file"},
@@ -162,6 +169,20 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"output over input", [] { const auto p = good_packing("same"); return p + " --out " + p; }, "is the input packing file"},
       {"missing config file", [] { return good_packing("k10") + " --config " + dir() + "/none.toml"; }, "config file does not exist"},
       {"negative sweep pressure", [] { return good_packing("k11") + " --pressures 10,-1"; }, "pressures must be positive"},
+      // the published resistor-network codes' conventions: each option, and each combination
+      // that makes no sense
+      {"unknown boundary", [] { return good_packing("b1") + " --set boundary.kind=walls"; }, "boundary.kind: unknown boundary 'walls' (fix: use plates or grain-layers)"},
+      {"unknown boundary key", [] { return good_packing("b2") + " --set boundary.layer=1"; }, "boundary.layer: unknown key"},
+      {"layers leave no unknown", [thin] { return thin() + " --set boundary.kind=grain-layers"; }, "boundary.kind: grain-layers hold all 8 grains (4 bottom, 4 top): no grain is left unknown"},
+      {"unknown contact radius", [] { return good_packing("b3") + " --set model.contact_radius=circle"; }, "model.contact_radius: must be overlap, hertz-rescaled or lens"},
+      {"unknown chi rule", [] { return good_packing("b4") + " --set model.chi=fem"; }, "model.chi: unknown rule 'fem'"},
+      {"chi out of range", [] { return good_packing("b5") + " --set model.chi=-0.7"; }, "model.chi: a constant chi must lie in (0, 2]"},
+      {"chi of the wrong type", [] { return good_packing("b6") + " --set model.chi=true"; }, "model.chi: has the wrong type"},
+      {"constant chi without cylinders", [] { return good_packing("b7") + " --set model.chi=0.71 --set model.cylinders=off"; }, "model.chi: a constant chi sets the cylinders' radius, but model.cylinders = off"},
+      {"constant chi in a model without cylinders", [] { return good_packing("b8") + " --set model.chi=0.71 --set model.name=liggghts-contact"; }, "model.chi: sets the cylinders of modified-bob"},
+      {"vacuum with a gas conductivity", [] { return good_packing("b9") + " --set gas.name=vacuum --set gas.conductivity=0.1"; }, "gas.conductivity: a vacuum has no gas conductivity"},
+      {"vacuum with eq. 2-5 cylinders", [] { return good_packing("b10") + " --set gas.name=vacuum --set model.cylinders=on"; }, "model.chi: chi = 1.3121 alpha^-0.19 (eq. 2-5) is 0 in a vacuum"},
+      {"vacuum pressure sweep", [] { return good_packing("b11") + " --set gas.name=vacuum --pressures 10,100"; }, "--pressures: a vacuum has no gas pressure to sweep"},
   };
   int counted = 0;
   for (const auto& c : cases) {
@@ -179,7 +200,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       ++counted;
       continue;
     }
-    EXPECT_NE(r.code, 0) << c.name;
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;  // input errors exit 2
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.name << ": " << r.output;
     EXPECT_NE(r.output.find("error: "), std::string::npos) << c.name;
     if (args.find(" --out " + out) != std::string::npos) {
@@ -190,7 +211,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << c.name << " left " << e.path();
     ++counted;
   }
-  EXPECT_GE(counted, 15);
+  EXPECT_GE(counted, 38);
 }
 
 TEST(ThermalCli, SolveWritesResultXdmfAndJson) {
@@ -207,5 +228,28 @@ TEST(ThermalCli, SolveWritesResultXdmfAndJson) {
   ASSERT_GE(f, 0);
   EXPECT_GT(H5Lexists(f, "solves/001/units", H5P_DEFAULT), 0);
   EXPECT_GT(H5Lexists(f, "solves/000/heat_moment", H5P_DEFAULT), 0);
+  H5Fclose(f);
+}
+
+TEST(ThermalCli, AllFourComparisonConventionsTogether) {
+  const std::string out = dir() + "/rn_result.h5";
+  // touching grains conduct nothing in a vacuum: let them overlap by 2 um
+  const std::string packing = good_packing("rn", [](gk::Snapshot& s) {
+    for (double& radius : s.radius) radius += 1e-6; });
+  const RunResult r = run(bin("thermal/thermal") + " solve " + packing +
+                          " --set boundary.kind=grain-layers --set model.contact_radius=lens"
+                          " --set gas.name=vacuum --set model.chi=0.71 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"alpha_mean\":null"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"boundary\":\"grain-layers\""), std::string::npos);
+  EXPECT_NE(r.output.find("\"held_grains\":{\"bottom\":4,\"top\":4}"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("chi=0.71, vacuum, contact_radius=lens"), std::string::npos);
+  for (const char* bad : {"inf", "nan", "NaN"}) EXPECT_EQ(r.output.find(bad), std::string::npos) << bad << ": " << r.output;
+  hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_GT(H5Lexists(f, "grains/boundary_layer", H5P_DEFAULT), 0);
+  hid_t solve = H5Gopen2(f, "solves/000", H5P_DEFAULT);
+  EXPECT_EQ(H5Aexists(solve, "alpha_mean"), 0);  // infinite in a vacuum: not written
+  H5Gclose(solve);
   H5Fclose(f);
 }

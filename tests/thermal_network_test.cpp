@@ -405,6 +405,20 @@ TEST(Network, GrainLayersRefuseBedsWithNothingToSolve) {
   }
 }
 
+// The bundled FFSN1_05 bed against the published code's own output for it (their vacuum run:
+// grain layers, lens radii, chi = 0.71, k_s = 2.5533 W/mK of Li4SiO4 at 25 C; they print
+// k_eff = 0.076275, five digits). Same 53375 contacts (coordination 5.3375 in their file).
+TEST(Network, Ffsn105BedMatchesThePublishedVacuumResult) {
+  auto box = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
+  box.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  std::vector<std::string> sets = kPublishedConventions;
+  sets.insert(sets.end(), {"boundary.kind=grain-layers", "material.name=Li4SiO4", "material.k_s=2.5533444207"});
+  auto r = gk::ThermalProblem(box, config(sets), "FFSN1_05").solve({1e5}).front();
+  EXPECT_EQ(r.units.pair_contact, 53375u);
+  EXPECT_NEAR(r.k_eff_flux / 0.076275, 1.0, 6.6e-6);  // half a unit of their last digit
+  EXPECT_LE(r.heat_balance, 1e-10);
+}
+
 TEST(Network, HertzRescaledNeedsTheDemModulus) {
   auto s = sc_column(3, 1e-3, -1e-6);
   EXPECT_THROW(gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),

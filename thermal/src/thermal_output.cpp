@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
 #include "gk/provenance.hpp"
@@ -197,9 +199,12 @@ std::string summary_table(const ThermalProblem& p, const std::vector<SolveResult
                    "alpha", "chi", "k_eff(2-13)", "k_eff(2-14)", "H_in/W", "balance", "residual",
                    "solver", "time/ms");
   for (const auto& r : results)
-    s += fmt::format("{:>10.4g} {:>10} {:>8.4f} {:>12.6g} {:>12.6g} {:>11.5g} {:>10.2e} {:>10.2e} {:>8} {:>9.2f}\n",
-                     r.pressure, r.model.has_gas ? fmt::format("{:.4g}", r.model.mean_alpha) : std::string("vacuum"),
-                     r.model.mean_chi, r.k_eff_flux, r.k_eff_gradient,
+    s += fmt::format("{:>10} {:>10} {:>8.4f} {:>12.6g} {:>12} {:>11.5g} {:>10.2e} {:>10.2e} {:>8} {:>9.2f}\n",
+                     r.model.has_gas ? fmt::format("{:.4g}", r.pressure) : std::string("-"),  // no gas, no pressure
+                     r.model.has_gas ? fmt::format("{:.4g}", r.model.mean_alpha) : std::string("vacuum"),
+                     r.model.mean_chi, r.k_eff_flux,
+                     // too few bins for eq. 2-14: say so rather than print nan
+                     std::isfinite(r.k_eff_gradient) ? fmt::format("{:.6g}", r.k_eff_gradient) : std::string("-"),
                      r.heat_in, r.heat_balance, r.residual, r.solver,
                      1e3 * (r.build_s + r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s));
   return s;
