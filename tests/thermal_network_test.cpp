@@ -490,3 +490,29 @@ TEST(Geometry, GapCutoffIsEpsilonTimesEffectiveRadius) {
     EXPECT_EQ(gk::count_units(units).wall_gap + gk::count_units(units).wall_contact, 0u);  // plates 7-8 mm away
   }
 }
+
+TEST(Geometry, GrainLayersByHand) {
+  // Radii 0.5, 1.5, 1, 1, 1 mm (mean 1 mm); centres at z = 0, 0.4, 1.2, 3, 3.5 mm. Lowest 0,
+  // highest 3.5: bottom layer z <= 1 mm {0, 0.4}, top layer z >= 2.5 mm {3, 3.5}; 1.2 is free.
+  // Mean heights 0.2 and 3.25 mm: L = 3.05 mm.
+  gk::Snapshot s;
+  const std::vector<double> z = {0, 0.4e-3, 1.2e-3, 3e-3, 3.5e-3}, r = {0.5e-3, 1.5e-3, 1e-3, 1e-3, 1e-3};
+  for (size_t i = 0; i < z.size(); ++i) {
+    s.position.push_back({0.01 * static_cast<double>(i), 0, z[i]});
+    s.radius.push_back(r[i]);
+    s.id.push_back(static_cast<int64_t>(i));
+  }
+  const gk::GrainLayers layers = gk::find_grain_layers(s);
+  const std::vector<gk::HeldAt> expected = {gk::HeldAt::Bottom, gk::HeldAt::Bottom, gk::HeldAt::Free,
+                                            gk::HeldAt::Top, gk::HeldAt::Top};
+  EXPECT_EQ(layers.held, expected);
+  EXPECT_EQ(layers.bottom, 2u);
+  EXPECT_EQ(layers.top, 2u);
+  EXPECT_EQ(layers.shared, 0u);
+  EXPECT_NEAR(layers.z_bottom, 0.2e-3, 1e-18);
+  EXPECT_NEAR(layers.z_top, 3.25e-3, 1e-18);
+  EXPECT_NEAR(layers.separation(), 3.05e-3, 1e-18);
+  // squeezed to 0.9 mm tall, every grain is within a mean radius of both ends
+  for (auto& p : s.position) p[2] *= 0.9 / 3.5;
+  EXPECT_EQ(gk::find_grain_layers(s).shared, 5u);
+}

@@ -58,7 +58,8 @@ class ModifiedBobModel : public ConductanceModel {
     }
     stats.has_gas = !vacuum_;
     stats.mean_alpha = vacuum_ || units.empty() ? 0 : sum_alpha / units.size();
-    stats.mean_chi = n_cyl ? sum_chi / n_cyl : 0;
+    // a constant chi is reported as given, not as a sum's round-off
+    stats.mean_chi = !n_cyl ? 0 : cfg_.chi.kind == ChiRule::Kind::Constant ? cfg_.chi.constant : sum_chi / n_cyl;
     stats.units_with_cylinders = n_cyl;
     stats.contact_radius_factor = factor_;
     stats.note = "cylinders=" + cfg_.cylinders + ", chi=" + cfg_.chi.describe() +
