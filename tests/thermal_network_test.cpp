@@ -419,6 +419,30 @@ TEST(Network, Ffsn105BedMatchesThePublishedVacuumResult) {
   EXPECT_LE(r.heat_balance, 1e-10);
 }
 
+TEST(Network, GrainLayersMirrorSymmetry) {
+  // Mirroring z swaps the two layers (the selection rule is symmetric); with the hot side swapped
+  // too it is the same problem: the same heat, L and temperatures.
+  auto s = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
+  s.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  auto m = s;
+  for (auto& p : m.position) p[2] = s.container.z_top - p[2];
+  m.container.hot_plate = "bottom";
+  m.container.cold_plate = "top";
+  std::vector<std::string> sets = kPublishedConventions;
+  sets.push_back("boundary.kind=grain-layers");
+  gk::ThermalProblem pa(s, config(sets), "a"), pb(m, config(sets), "b");
+  const auto a = pa.solve({1e5}).front(), b = pb.solve({1e5}).front();
+  EXPECT_EQ(pa.layers().bottom, pb.layers().top);
+  EXPECT_EQ(pa.layers().top, pb.layers().bottom);
+  EXPECT_NEAR(b.length / a.length, 1.0, 1e-12);
+  EXPECT_NEAR(b.heat_in / a.heat_in, 1.0, 1e-12);
+  EXPECT_NEAR(b.k_eff_flux / a.k_eff_flux, 1.0, 1e-12);
+  EXPECT_NEAR(b.k_eff_gradient / a.k_eff_gradient, 1.0, 1e-9);
+  EXPECT_GT(a.heat_in, 0);
+  for (size_t i = 0; i < s.size(); i += 97)
+    if (std::isfinite(a.temperature[i])) EXPECT_NEAR(b.temperature[i], a.temperature[i], 1e-10);  // z_top - z rounds
+}
+
 TEST(Network, HertzRescaledNeedsTheDemModulus) {
   auto s = sc_column(3, 1e-3, -1e-6);
   EXPECT_THROW(gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),
