@@ -122,7 +122,9 @@ Row explicit_stepping(const gk::ThermalProblem& p, double budget_s) {
 Row direct(const gk::Snapshot& s, const std::string& solver) {
   Row row;
   auto t0 = clk::now();
-  auto cfg = gk::load_thermal_config("", {"solver.name=" + solver, "material.name=SiO2"}, gk::default_database_dir());
+  // packing.max_overlap: the soft D40 dump's overlaps reach 8 % of a diameter.
+  auto cfg = gk::load_thermal_config("", {"solver.name=" + solver, "material.name=SiO2", "packing.max_overlap=0.1"},
+                                     gk::default_database_dir());
   gk::ThermalProblem p(s, cfg, "bench");
   auto r = p.solve({1e5}).front();
   row.total = gk::seconds_since(t0);
@@ -226,7 +228,8 @@ int main(int argc, char** argv) {
     for (const auto& solver : solvers) {
       if (solver == "explicit")
         rows.push_back({solver, in_child([&] {
-                          auto cfg = gk::load_thermal_config("", {"material.name=SiO2"}, gk::default_database_dir());
+                          auto cfg = gk::load_thermal_config("", {"material.name=SiO2", "packing.max_overlap=0.1"},
+                                                             gk::default_database_dir());
                           gk::ThermalProblem p(s, cfg, "bench");
                           return explicit_stepping(p, budget);
                         })});

@@ -151,7 +151,7 @@ $(1)/a$(2)/thermal.json: $(1)/scaled.json $(PAPER_THERMAL) $(DB) $(THERMAL_SRC) 
 	cp $$< $$(@D)/scaled.json
 	$(THERMAL) solve $(1)/scaled.h5 --config $(PAPER_THERMAL) --pressures 100000 \
 	  --set model.smoluchowski=false --set gas.conductivity=$(shell awk 'BEGIN{printf "%.10g", $(SIO2_KS)/$(2)}') \
-	  --set model.contact_radius=overlap --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
+	  --set model.contact_radius=overlap --allow-overlap --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
 endef
 ART_ROWS := $(foreach g,$(GEOMS),$(foreach st,$(ART_STATES),$(foreach f,$(ART_FACTORS),$(foreach a,$(ART_ALPHAS),\
   $(g)_$(word 1,$(subst :, ,$(st)))_a$(a)=$(ART)/$(g)_$(word 1,$(subst :, ,$(st)))/f$(f)/a$(a)))))

@@ -25,3 +25,8 @@ gtest_discover_tests(output_clash_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PRO
 add_executable(thermal_checks_test thermal_checks_test.cpp)
 target_link_libraries(thermal_checks_test PRIVATE gk_thermal GTest::gtest_main)
 gtest_discover_tests(thermal_checks_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+add_executable(overlap_test overlap_test.cpp)
+target_link_libraries(overlap_test PRIVATE gk_packer GTest::gtest_main)
+add_dependencies(overlap_test packer thermal structure)
+gtest_discover_tests(overlap_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

@@ -15,8 +15,12 @@ namespace {
 // 2^-10 m and 2^-19 m: binary-exact, so "touching" lattices touch to the last bit.
 constexpr double kR = 0.0009765625, kGap = 1.9073486328125e-06;
 
+// The bundled D40 dump is a soft DEM packing (E = 5 MPa): 64 of its 14 310 contacts overlap by
+// more than the default 5 % of a diameter, the largest by 7.99 %. Tests on it raise the limit.
+constexpr const char* kSoftDemOverlap = "packing.max_overlap=0.1";
+
 gk::ThermalConfig config(const std::vector<std::string>& sets = {}) {
-  std::vector<std::string> all = {"model.contact_radius=overlap"};
+  std::vector<std::string> all = {"model.contact_radius=overlap", kSoftDemOverlap};
   all.insert(all.end(), sets.begin(), sets.end());
   return gk::load_thermal_config("", all, gk::default_database_dir());
 }
@@ -183,11 +187,40 @@ TEST(Network, GrainsLinkedToOnePlateTakeItsTemperature) {
   EXPECT_NEAR(r.temperature.back(), 0.0, 1e-14);
 }
 
+// Overlaps beyond the shared limit are refused by name unless the run raises or lifts it.
+TEST(Network, OverlapsBeyondTheLimitAreRefusedNamingTheGrains) {
+  auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
+  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.dem = {"glass", 5e6, 0.24};
+  try {
+    gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "d40.h5");
+    ADD_FAILURE() << "7.99 % overlap accepted";
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("d40.h5: position/radius: grain id"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("% of the smaller diameter, more than the 5 %"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(gk::ThermalProblem(s, config(), "d40.h5"));
+  EXPECT_NO_THROW(gk::ThermalProblem(
+      s, gk::load_thermal_config("", {"packing.allow_overlap=true"}, gk::default_database_dir()), "d40.h5"));
+  // A column whose grains overlap by 0.9 r (45 % of a diameter) is refused, as is a grain
+  // pushed 0.1 r into a plate beyond the limit.
+  auto deep = sc_column(4, kR, -0.9 * kR);
+  EXPECT_THROW(gk::ThermalProblem(deep, config(), "deep"), gk::InputError);
+  auto plate = sc_column(4, kR, -kGap);
+  plate.container.z_bottom += 0.25 * kR;  // 12.5 % of the diameter into the bottom plate
+  try {
+    gk::ThermalProblem(plate, config(), "plate");
+    ADD_FAILURE();
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlaps the bottom plate by 12.5 %"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Network, SweepEqualsSeparateSolves) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
   s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
-  const auto cfg = gk::load_thermal_config("", {}, gk::default_database_dir());  // hertz-rescaled
+  const auto cfg = gk::load_thermal_config("", {kSoftDemOverlap}, gk::default_database_dir());  // hertz-rescaled
   const std::vector<double> ps = {10, 1e3, 1e5};
   gk::ThermalProblem sweep(s, cfg, "sweep");
   auto all = sweep.solve(ps);

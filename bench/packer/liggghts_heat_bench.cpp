@@ -76,7 +76,8 @@ int run(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c1 = std::clock();
       auto cfg = gk::load_thermal_config(
-          "", {"model.name=liggghts-contact", "material.name=" + s.dem.material, "solver.name=" + solver},
+          "", {"model.name=liggghts-contact", "material.name=" + s.dem.material, "solver.name=" + solver,
+               "packing.max_overlap=0.1"},  // the soft D40 dump's overlaps reach 8 % of a diameter
           gk::default_database_dir());
       gk::ThermalProblem problem(s, cfg, label);
       run.r = problem.solve({cfg.pressure}).front();

@@ -13,6 +13,7 @@
 #include "gk/heat_reference.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/overlap.hpp"
 #include "gk/path_guard.hpp"
 #include "gk/xdmf.hpp"
 #include "gk/atomic_file.hpp"
@@ -134,6 +135,13 @@ int main(int argc, char** argv) {
     // --- shared DEM facts
     std::string material = "unknown";
     double youngs = 0, poisson = 0;
+    gk::OverlapLimit overlap;
+    auto add_overlap = [&](CLI::App* c) {
+      c->add_option("--max-overlap", overlap.max_share,
+                    "largest pair or plate overlap, as a share of the smaller diameter")
+          ->check(CLI::Range(0.0, 0.999))->capture_default_str();
+      c->add_flag("--allow-overlap", overlap.allowed, "accept larger overlaps; recorded in the provenance");
+    };
     auto add_dem = [&](CLI::App* c) {
       c->add_option("--material", material, "material name recorded with the packing");
       c->add_option("--youngs-modulus", youngs, "Young's modulus used in the DEM, Pa")->check(CLI::NonNegativeNumber);
@@ -153,6 +161,7 @@ int main(int argc, char** argv) {
     lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box");
     lat->add_option("--out", out_lat, "output HDF5 file")->required();
     add_dem(lat);
+    add_overlap(lat);
 
     // --- import
     auto* imp = app.add_subcommand("import", "convert a LIGGGHTS dump or an x y z r table");
@@ -172,6 +181,7 @@ int main(int argc, char** argv) {
     imp->add_option("--frames", frames, "all | last");
     imp->add_option("--out", out_imp, "output HDF5 file")->required();
     add_dem(imp);
+    add_overlap(imp);
 
     // --- info
     auto* info = app.add_subcommand("info", "describe a packing file");
@@ -226,6 +236,7 @@ int main(int argc, char** argv) {
       f.snapshots.push_back(gk::make_lattice(spec));
       f.snapshots.back().label = kind;
       f.snapshots.back().dem = dem;
+      gk::check_overlaps(f.snapshots.back(), overlap, out_lat);
       gk::write_packing(out_lat, f);
       print_summary(out_lat, f);
       return 0;
@@ -253,6 +264,7 @@ int main(int argc, char** argv) {
         s.container = *o_cyl ? gk::Container::cylinder(center[0], center[1], cyl_r, b, t)
                              : gk::Container::box(box[0], box[1], box[2], box[3], b, t);
         s.dem = dem;
+        gk::check_overlaps(s, overlap, in_file);
       }
       f.snapshots = std::move(snaps);
       gk::write_packing(out_imp, f);

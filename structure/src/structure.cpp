@@ -55,12 +55,33 @@ double voronoi_packing_fraction(double radius, double cell_volume) {
   return 4.0 / 3.0 * M_PI * radius * radius * radius / cell_volume;
 }
 
+// The shared overlap limit over the pairs the neighbour table links (every overlapping pair is
+// linked) and over the plates, before any cell is computed.
+void check_linked_overlaps(const Snapshot& s, const NeighbourTable& table, const OverlapLimit& limit,
+                           const std::string& source) {
+  if (limit.allowed) return;
+  for (size_t i = 0; i < s.size(); ++i) {
+    for (uint64_t a = table.linked_offset[i]; a < table.linked_offset[i + 1]; ++a) {
+      const uint32_t j = table.linked[a];
+      if (j <= i) continue;
+      const Vec3 &p = s.position[i], &q = s.position[j];
+      const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                 (p[2] - q[2]) * (p[2] - q[2]));
+      check_overlap_share(limit, source, s.id[i], s.id[j], pair_overlap_share(s.radius[i], s.radius[j], d));
+    }
+    const double z = s.position[i][2];
+    check_overlap_share(limit, source, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
+    check_overlap_share(limit, source, s.id[i], kTopPlateId, plate_overlap_share(s.radius[i], s.container.z_top - z));
+  }
+}
+
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
                                   const std::string& source) {
   check_input(s, source);
   const size_t n = s.size();
   const NeighbourTable table = build_neighbours(s.position, s.radius, o.gap_epsilon);
   check_distinct_centres(s, table, source);
+  check_linked_overlaps(s, table, o.overlap, source);
 
   StructureResult res;
   res.options = o;

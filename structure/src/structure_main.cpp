@@ -51,6 +51,9 @@ void check_options(const gk::StructureOptions& o) {
   if (!(o.gap_epsilon >= 0) || !std::isfinite(o.gap_epsilon))
     throw gk::InputError("", "--gap-epsilon", fmt::format("must be a number >= 0 (got {:g})", o.gap_epsilon),
                          "gaps h <= eps r_ij count as neighbours; the thermal stage uses 0.5");
+  if (!(o.overlap.max_share >= 0 && o.overlap.max_share < 1))
+    throw gk::InputError("", "--max-overlap", fmt::format("{:g} is outside [0, 1)", o.overlap.max_share),
+                         "a share of the smaller diameter; the default is 0.05");
   if (!(o.wall_exclusion_diameters >= 0) || !std::isfinite(o.wall_exclusion_diameters))
     throw gk::InputError("", "--wall-exclusion",
                          fmt::format("must be a number >= 0 (got {:g})", o.wall_exclusion_diameters),
@@ -230,6 +233,10 @@ int main(int argc, char** argv) {
     sa->add_option("--wall-exclusion", an.opt.wall_exclusion_diameters,
                    "grains within this many diameters of a wall are not interior")->capture_default_str();
     sa->add_option("--json", an.json, "also write the one-line JSON summary here");
+    sa->add_option("--max-overlap", an.opt.overlap.max_share,
+                   "largest pair or plate overlap, as a share of the smaller diameter")->capture_default_str();
+    sa->add_flag("--allow-overlap", an.opt.overlap.allowed,
+                 "accept larger overlaps (artificial media with scaled radii); recorded in the provenance");
 
     MapArgs mp;
     auto* sm = app.add_subcommand("map", "bin per-grain fields on a (radial|x, z) grid");

@@ -43,7 +43,7 @@ const std::map<std::string, std::set<std::string>> kSchema = {
     {"solver", {"name", "tolerance", "auto_amg_above"}},
     {"sweep", {"pressures"}},
     {"output", {"units"}},
-    {"packing", {"snapshot"}},
+    {"packing", {"snapshot", "max_overlap", "allow_overlap"}},
 };
 
 void check_keys(const toml::table& t, const std::string& file) {
@@ -256,6 +256,11 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);
   c.write_units = get<bool>(t, "output", "units", c.write_units, file);
+  c.overlap.max_share = get<double>(t, "packing", "max_overlap", c.overlap.max_share, file);
+  c.overlap.allowed = get<bool>(t, "packing", "allow_overlap", c.overlap.allowed, file);
+  if (!(c.overlap.max_share >= 0 && c.overlap.max_share < 1))
+    throw InputError(file, "packing.max_overlap", "must lie in [0, 1) (a share of the smaller diameter)",
+                     "the default is 0.05");
   if (auto n = t["packing"]["snapshot"]) {
     if (auto s = n.value<std::string>()) c.snapshot = *s;
     else if (auto i = n.value<int64_t>()) c.snapshot = std::to_string(*i);

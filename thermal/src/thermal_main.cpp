@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     std::string packing, config, out, snapshot, solver, json_path, database = gk::default_database_dir();
     std::vector<std::string> sets;
     std::vector<double> pressures;
-    bool units = false, quiet = false, progress = false;
+    bool units = false, quiet = false, progress = false, allow_overlap = false;
     solve->add_option("packing", packing, "packing HDF5 file")->required();
     solve->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
     solve->add_option("--out", out, "result HDF5 file (an XDMF and a JSON file go next to it)")->required();
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
     solve->add_option("--solver", solver, "cholmod | amg | pcg | auto")->check(CLI::IsMember({"cholmod", "amg", "pcg", "auto"}));
     solve->add_option("--database", database, "directory with materials.toml and gases.toml");
     solve->add_option("--json", json_path, "also write the one-line JSON summary here");
+    solve->add_flag("--allow-overlap", allow_overlap,
+                    "accept overlaps beyond packing.max_overlap (artificial media); recorded in the provenance");
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
     solve->add_flag("--quiet", quiet, "print only the JSON summary");
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
     if (!solver.empty()) sets.push_back("solver.name=" + solver);
     if (!snapshot.empty()) sets.push_back("packing.snapshot=\"" + snapshot + "\"");
     if (units) sets.push_back("output.units=true");
+    if (allow_overlap) sets.push_back("packing.allow_overlap=true");
     gk::ThermalConfig cfg = gk::load_thermal_config(config, sets, database);
     if (!pressures.empty()) cfg.sweep_pressures = pressures;
     for (double p : cfg.sweep_pressures)

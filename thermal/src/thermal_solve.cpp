@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "gk/error.hpp"
+#include "gk/overlap.hpp"
 
 namespace gk {
 
@@ -48,6 +49,12 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   } catch (const InputError& e) {
     throw e.in_file(packing_file_);
   }
+  for (const ContactUnit& c : units_)  // every overlapping pair and plate contact is a unit
+    if (c.is_contact())
+      check_overlap_share(config_.overlap, packing_file_, snapshot_.id[c.i],
+                          c.j == kBottomPlate ? kBottomPlateId : c.j == kTopPlate ? kTopPlateId : snapshot_.id[c.j],
+                          c.is_wall() ? plate_overlap_share(c.r_i, c.r_i - c.overlap)
+                                      : pair_overlap_share(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap));
   if (plates) {
     layers_.held.assign(snapshot_.size(), HeldAt::Free);
   } else {

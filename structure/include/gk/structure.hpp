@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "gk/overlap.hpp"
 #include "gk/packing.hpp"
 
 namespace gk {
@@ -14,6 +15,7 @@ struct StructureOptions {
   double wall_exclusion_diameters = 1;  // grains this close (own diameters) to a wall are not interior
   double image_depth_diameters = 3;     // wall images of grains this close (largest diameters)
   int ordered_s6 = 10;                  // S6 >= this counts as ordered
+  OverlapLimit overlap;                 // pair / plate overlaps beyond it are refused
 };
 
 struct GrainStructure {
@@ -52,7 +54,7 @@ struct StructureResult {
 };
 
 // Throws gk::InputError (naming `source` and the field) for fewer than 13 grains, non-finite
-// positions or radii, and coincident centres.
+// positions or radii, coincident centres, and overlaps beyond `o.overlap`.
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o = {},
                                   const std::string& source = "");
 

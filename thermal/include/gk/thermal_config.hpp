@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "gk/overlap.hpp"
+
 namespace gk {
 
 struct Material {
@@ -69,6 +71,7 @@ struct ThermalConfig {
   std::vector<double> sweep_pressures;           // empty = single solve at `pressure`
   bool write_units = false;
   std::string snapshot = "-1";
+  OverlapLimit overlap;      // packing.max_overlap, packing.allow_overlap
   std::string source;        // file name the config came from
   std::string resolved_text; // the effective configuration, for provenance
   double k_gas() const;      // k_g at `temperature` (before Smoluchowski); 0 in a vacuum

@@ -1,0 +1,95 @@
+#include "gk/overlap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_map>
+
+#include "gk/error.hpp"
+
+namespace gk {
+
+double pair_overlap_share(double r_i, double r_j, double d) { return (r_i + r_j - d) / (2 * std::min(r_i, r_j)); }
+
+double plate_overlap_share(double r, double centre_to_plane) { return (r - centre_to_plane) / (2 * r); }
+
+void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
+                         double share) {
+  if (limit.allowed || !(share > limit.max_share)) return;
+  const std::string other = other_id == kBottomPlateId ? "the bottom plate"
+                            : other_id == kTopPlateId  ? "the top plate"
+                                                       : "grain id " + std::to_string(other_id);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "grain id %lld overlaps %s by %.3g %% of the smaller diameter, more than the %.3g %% "
+                "the contact models represent",
+                static_cast<long long>(id), other.c_str(), 100 * share, 100 * limit.max_share);
+  throw InputError(file, "position/radius", buf,
+                   "check the radii and units; for deliberately overlapping media (radii scaled as in Fig. 11) "
+                   "pass --allow-overlap");
+}
+
+void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_t, size_t, double)>& visit) {
+  if (s.size() == 0) return;
+  const double rmax = *std::max_element(s.radius.begin(), s.radius.end());
+  const double cell = 2 * rmax;
+  // Exact cell key (no hash collisions, so no pair is seen twice): 21 bits per axis.
+  auto key = [](long i, long j, long k) { return ((i + (1L << 20)) << 42) | ((j + (1L << 20)) << 21) | (k + (1L << 20)); };
+  auto index = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
+  std::unordered_multimap<long, size_t> grid;
+  for (size_t i = 0; i < s.size(); ++i)
+    grid.emplace(key(index(s.position[i][0]), index(s.position[i][1]), index(s.position[i][2])), i);
+  for (size_t i = 0; i < s.size(); ++i) {
+    const auto& p = s.position[i];
+    const long ci = index(p[0]), cj = index(p[1]), ck = index(p[2]);
+    for (long a = -1; a <= 1; ++a)
+      for (long b = -1; b <= 1; ++b)
+        for (long c = -1; c <= 1; ++c) {
+          auto range = grid.equal_range(key(ci + a, cj + b, ck + c));
+          for (auto it = range.first; it != range.second; ++it) {
+            const size_t j = it->second;
+            if (j <= i) continue;
+            const auto& q = s.position[j];
+            const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                       (p[2] - q[2]) * (p[2] - q[2]));
+            if (s.radius[i] + s.radius[j] - d > 0) visit(i, j, d);
+          }
+        }
+  }
+}
+
+OverlapStats overlap_stats(const Snapshot& s) {
+  OverlapStats st;
+  double sum = 0;
+  for_each_overlapping_pair(s, [&](size_t i, size_t j, double d) {
+    const double rel = pair_overlap_share(s.radius[i], s.radius[j], d);
+    st.max_pair = std::max(st.max_pair, rel);
+    sum += rel;
+    ++st.contacts;
+  });
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double z = s.position[i][2];
+    st.max_plate = std::max({st.max_plate, plate_overlap_share(s.radius[i], z - s.container.z_bottom),
+                             plate_overlap_share(s.radius[i], s.container.z_top - z)});
+  }
+  st.mean_pair = st.contacts ? sum / st.contacts : 0;
+  return st;
+}
+
+void check_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::string& file) {
+  if (limit.allowed) return;
+  // The worst pair is named, so a user sees the largest problem first.
+  double worst = 0;
+  size_t wi = 0, wj = 0;
+  for_each_overlapping_pair(s, [&](size_t i, size_t j, double d) {
+    const double share = pair_overlap_share(s.radius[i], s.radius[j], d);
+    if (share > worst) worst = share, wi = i, wj = j;
+  });
+  if (worst > 0) check_overlap_share(limit, file, s.id[wi], s.id[wj], worst);
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double z = s.position[i][2];
+    check_overlap_share(limit, file, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
+    check_overlap_share(limit, file, s.id[i], kTopPlateId, plate_overlap_share(s.radius[i], s.container.z_top - z));
+  }
+}
+
+}  // namespace gk
