@@ -29,6 +29,12 @@ if(GK_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/pipeline_regression_dem ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_regression_dem PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED packer_small)
+  # The chain killed with SIGKILL at five points and rerun, and two chains at once: the same table.
+  add_test(NAME pipeline_interrupt
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/interrupt_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/pipeline_interrupt_test
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_interrupt PROPERTIES TIMEOUT 300)
   # The report's verdicts on synthetic tables with known answers (and flipped numbers).
   add_test(NAME pipeline_report
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_test.sh ${CMAKE_BINARY_DIR}/pipeline_report_test

@@ -7,7 +7,9 @@ set logscale x; set logscale y2
 set xlabel "helium pressure / Pa"; set ylabel "k / (W/mK)"; set y2label "alpha = k_s / k'_g"
 set y2tics; set ytics nomirror
 set key left top
-set title "demo: 400 glass grains (configs/packer/small.toml), last snapshot, helium 20 C"
+# The grain count comes from the table, so the title says what was run.
+stats data using (column('grains')) nooutput
+set title sprintf("demo: %d glass grains (configs/packer/small.toml), last snapshot, helium 293.15 K", STATS_max)
 plot data using (column('pressure_Pa')):(column('k_eff_flux')) w lp pt 7 t "k_eff eq. 2-13", \
      '' using (column('pressure_Pa')):(column('k_eff_gradient')) w lp pt 5 t "k_eff eq. 2-14", \
      '' using (column('pressure_Pa')):(column('kzz_volume_mean')) w lp pt 9 t "<k_zz>_V (eq. 4-2)", \

@@ -135,7 +135,7 @@ BEGIN {
   # consistency <k_zz>_V vs k_eff
   line = ""
   for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; line = line sprintf("%s %.3f; ", c, kzz[c, n, 100000] / keff[c, n, 100000]) }
-  printf "- **⟨k_zz⟩_V is close to k_eff (model-notes consistency):** ratio ⟨k_zz⟩_V / k_eff(2-14) at 10⁵ Pa, last snapshot: %s\n", line
+  printf "- **⟨k_zz⟩_V is close to k_eff (eq. 4-1 consistency):** ratio ⟨k_zz⟩_V / k_eff(2-14) at 10⁵ Pa, last snapshot: %s\n", line
   if (have_rsh) {
     ok = 1; line = ""
     for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsh[c, n, 100000] * rsh[c, n, 100000] < rsk[c, n, 100000] * rsk[c, n, 100000] && rsh[c, n, 100000] * rsh[c, n, 100000] < 0.04)) ok = 0

@@ -1,4 +1,4 @@
-// Every formula of the paper against values computed by hand (model-notes numbering).
+// Every formula of the paper against values computed by hand (the paper's numbering; corrections in docs/thermal-model.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // Joins a thermal result with the structure: grain conductivity tensor column and correlations
-// (paper eq. 4-1, 4-2; model-notes, Grain-scale analysis).
+// (paper eq. 4-1, 4-2; docs/thermal-model.md).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,7 +38,7 @@ struct GrainTensor {
   std::vector<double> k_zx, k_zy, k_zz, theta_z;  // W/mK, rad; NaN where excluded or no volume
 };
 
-// z column of k*_i = -heat_moment_i / (V_i * gradient) (eq. 4-2, sign of model-notes).
+// z column of k*_i = -heat_moment_i / (V_i * gradient) (eq. 4-2, sign as in docs/thermal-model.md).
 Vec3 grain_conductivity_z(const Vec3& heat_moment, double volume, double gradient);
 // theta_z = arccos(k_zz / |(k_zx, k_zy, k_zz)|).
 double tensor_tilt(const Vec3& k_column);

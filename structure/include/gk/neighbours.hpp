@@ -22,7 +22,7 @@ struct NeighbourTable {
 inline double pair_overlap(double r_i, double r_j, double distance) { return r_i + r_j - distance; }
 // Effective radius of a pair: r_ij = 2 r_i r_j / (r_i + r_j).
 inline double effective_radius(double r_i, double r_j) { return 2 * r_i * r_j / (r_i + r_j); }
-// Thermal link criterion of model-notes: contact, or gap h = -d <= eps * r_ij.
+// Thermal link criterion of the thermal stage: contact, or gap h = -d <= eps * r_ij.
 inline bool thermally_linked(double r_i, double r_j, double distance, double gap_epsilon) {
   return -pair_overlap(r_i, r_j, distance) <= gap_epsilon * effective_radius(r_i, r_j);
 }

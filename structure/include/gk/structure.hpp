@@ -60,7 +60,7 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o =
 
 // Centre distance to the nearest wall: plates and lateral wall.
 double wall_distance(const Container& c, const Vec3& p);
-// phi_V,i = (4/3 pi r_i^3) / V_i (model-notes, Structure).
+// phi_V,i = (4/3 pi r_i^3) / V_i (radical cell when radii differ).
 double voronoi_packing_fraction(double radius, double cell_volume);
 
 }  // namespace gk

@@ -10,7 +10,7 @@ constexpr double kBoltzmann = 1.380649e-23;  // J/K
 double effective_radius(double r_i, double r_j);
 // r_cont = sqrt(r_ij d / 2), Hertz (sec. 2.1).
 double hertz_contact_radius(double r_ij, double overlap);
-// Equal-force Hertz rescaling: r_cont_real = r_cont_DEM (E*_DEM / E*_real)^(1/3) (model-notes).
+// Equal-force Hertz rescaling: r_cont_real = r_cont_DEM (E*_DEM / E*_real)^(1/3) (docs/thermal-model.md).
 double hertz_rescale_factor(double youngs_dem, double poisson_dem, double youngs_real,
                             double poisson_real);
 
@@ -38,7 +38,7 @@ double feature_length_pair_gap(double r_i, double r_j, double h);           // 2
 double feature_length_wall_contact(double r_i, double r_cont);              // 2-11
 double feature_length_wall_gap(double r_i, double h);                       // 2-12 (+h)
 
-// Gas correlations of Table 1 (model-notes): helium k = 3.366e-3 T^0.668 (T in K);
+// Gas correlations of Table 1 (corrected in docs/thermal-model.md): helium k = 3.366e-3 T^0.668 (T in K);
 // air k = -1e-11 t^3 - 4e-8 t^2 + 8e-5 t + 0.0241 (t in deg C).
 double power_law_conductivity(double coeff, double exponent, double temperature_k);
 double polynomial_celsius_conductivity(const double* coeffs, int n, double temperature_k);
