@@ -30,3 +30,17 @@ add_library(gk::hdf5 INTERFACE IMPORTED)
 target_include_directories(gk::hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gk::hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 target_compile_definitions(gk::hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+# Finite-element contact units (thermal unit / chi-table): gmsh meshes (its OpenCASCADE kernel
+# comes with Debian's libgmsh), GetFEM assembles. Neither ships a pkg-config file or CMake config.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(gk::gmsh INTERFACE IMPORTED)
+target_include_directories(gk::gmsh INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(gk::gmsh INTERFACE ${GMSH_LIBRARY})
+
+find_path(GETFEM_INCLUDE_DIR getfem/getfem_generic_assembly.h REQUIRED)
+find_library(GETFEM_LIBRARY getfem REQUIRED)
+add_library(gk::getfem INTERFACE IMPORTED)
+target_include_directories(gk::getfem INTERFACE ${GETFEM_INCLUDE_DIR})
+target_link_libraries(gk::getfem INTERFACE ${GETFEM_LIBRARY})

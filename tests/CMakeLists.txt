@@ -16,3 +16,7 @@ add_executable(thermal_cli_test thermal_cli_test.cpp)
 target_link_libraries(thermal_cli_test PRIVATE gk_packer GTest::gtest_main)
 add_dependencies(thermal_cli_test thermal packer)
 gtest_discover_tests(thermal_cli_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(thermal_fem_unit_test thermal_fem_unit_test.cpp)
+target_link_libraries(thermal_fem_unit_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(thermal_fem_unit_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

@@ -14,6 +14,18 @@ TEST(Chi, PaperValues) {  // eq. 2-5, sec. 2.2
   EXPECT_NEAR(chi(1), 1.3121, 1e-12);
 }
 
+TEST(Chi, FromConductancesInvertsTheCylinders) {  // eq. 2-4 is eq. 2-3 solved for chi
+  // Build H_FEM from H_BOB and two cylinders of r_eff = 0.6 r (k_s = 2, r = 3): chi = 0.6 back.
+  const double k_s = 2, r = 3, h_bob = 5.0;
+  const double h_fem = 1 / (1 / h_bob + 2 * cylinder_resistance(r, k_s, 0.6 * r));
+  EXPECT_NEAR(chi_from_conductances(h_fem, h_bob, k_s, r), 0.6, 1e-12);
+  // BOB below the resolved conductance: no cylinder fits, the value is negative.
+  EXPECT_LT(chi_from_conductances(h_bob * 1.01, h_bob, k_s, r), 0);
+  EXPECT_TRUE(std::isinf(chi_from_conductances(h_bob, h_bob, k_s, r)));
+  // 1 % error in H_FEM where H_FEM = 0.9 H_BOB moves chi by 0.5 / 0.1 = 5 %.
+  EXPECT_NEAR(chi_sensitivity(0.9, 1.0), 5.0, 1e-12);
+}
+
 TEST(Gas, TableOneCorrelations) {
   const auto cfg = gk::load_thermal_config("", {}, gk::default_database_dir());
   EXPECT_EQ(cfg.gas.name, "helium");

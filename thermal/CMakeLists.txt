@@ -10,12 +10,15 @@ add_library(gk_thermal
   src/solver_amg.cpp
   src/solver_pcg.cpp
   src/thermal_solve.cpp
-  src/thermal_output.cpp)
+  src/thermal_output.cpp
+  src/fem_unit_mesh.cpp
+  src/fem_unit_solve.cpp
+  src/fem_unit_output.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)
 target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE gk::gmsh gk::getfem tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(thermal src/thermal_main.cpp)
 target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR})

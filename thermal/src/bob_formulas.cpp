@@ -52,6 +52,15 @@ double cylinder_resistance(double r, double k_s, double r_eff) {
 
 double chi(double alpha) { return 1.3121 * std::pow(alpha, -0.19); }
 
+double chi_from_conductances(double h_fem, double h_bob, double k_s, double r) {
+  if (!(h_fem > 0) || !(h_bob > 0)) return NAN;  // no gas conductance (alpha = 1): undefined
+  const double excess = 1 / h_fem - 1 / h_bob;  // resistance the cylinders must supply
+  if (excess == 0) return INFINITY;
+  return std::copysign(1.0 / std::sqrt(std::abs(excess) * M_PI * k_s * r / 2), excess);
+}
+
+double chi_sensitivity(double h_fem, double h_bob) { return 0.5 / std::abs(1 - h_fem / h_bob); }
+
 double gamma_coefficient(double m_s, double m_g) {
   const double mr = m_s / m_g;
   return (2 * (1 + mr) * (1 + mr) - 2.4 * mr) / (2.4 * mr);

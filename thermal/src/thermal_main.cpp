@@ -8,6 +8,7 @@
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
 #include "gk/error.hpp"
+#include "gk/fem_unit.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
 
@@ -43,7 +44,36 @@ int main(int argc, char** argv) {
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
     solve->add_flag("--quiet", quiet, "print only the JSON summary");
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
+
+    auto* unit = app.add_subcommand("unit", "FEM contact unit of sec. 2.2: H_FEM, H_BOB and chi (eq. 2-4)");
+    gk::fem::UnitGeometry ug;
+    double tolerance = 1e-3;
+    int max_refinements = 4;
+    std::string unit_json_path;
+    unit->add_option("--alpha", ug.alpha, "k_s / k_g")->required();
+    auto* opt_rc = unit->add_option("--contact-radius", ug.contact_radius, "r_cont / r_c (contacting unit)");
+    auto* opt_h = unit->add_option("--gap", ug.gap, "h / r_c (separated unit)");
+    opt_rc->excludes(opt_h);
+    unit->add_option("--tolerance", tolerance, "refine until H_FEM changes by less than this (relative)");
+    unit->add_option("--max-refinements", max_refinements, "uniform refinements of the base mesh at most");
+    unit->add_option("--json", unit_json_path, "also write the JSON line here");
+    gk::fem::MeshOptions mesh_opt;
+    unit->add_option("--neck-size", mesh_opt.neck_size_factor, "element size at the neck / neck scale");
+    unit->add_option("--growth", mesh_opt.growth, "element size growth per unit distance from the neck");
     CLI11_PARSE(app, argc, argv);
+
+    if (*unit) {
+      gk::fem::validate(ug, "thermal unit");
+      if (!(tolerance > 0 && tolerance < 1))
+        throw gk::InputError("thermal unit", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
+      if (max_refinements < 1 || max_refinements > 6)
+        throw gk::InputError("thermal unit", "--max-refinements", "must be 1 ... 6");
+      const gk::fem::ConvergedUnit c = gk::fem::solve_unit_converged(ug, tolerance, max_refinements, mesh_opt);
+      const std::string json = gk::fem::unit_json(c, tolerance);
+      if (!unit_json_path.empty()) gk::write_text_atomic(unit_json_path, json + "\n");
+      fmt::print("{}{}\n", gk::fem::unit_text(c, tolerance), json);
+      return 0;
+    }
 
     if (same_file(packing, out))
       throw gk::InputError(out, "--out", "is the input packing file", "write results to a new file");

@@ -24,6 +24,15 @@ double contact_beta(double alpha, double r_cont, double r_ij);
 double cylinder_resistance(double r, double k_s, double r_eff);
 // Eq. 2-5: chi = 1.3121 alpha^-0.19.
 double chi(double alpha);
+// Eq. 2-4: chi from a resolved unit conductance H_FEM and the original BOB one H_BOB (W/K,
+// Delta T = 1): the two cylinders of eq. 2-3 make up 1/H_FEM - 1/H_BOB = 2 / (pi k_s r chi^2 r).
+// Signed: when H_FEM > H_BOB (BOB alone already too resistive) no cylinder fits and the value
+// is -1/sqrt(|...|), the paper's "negative chi"; infinite when the two are equal; NaN
+// (callers report it as undefined) when a conductance is not positive.
+double chi_from_conductances(double h_fem, double h_bob, double k_s, double r);
+// |d chi / chi| per unit relative change of H_FEM: 1 / (2 |1 - H_FEM / H_BOB|). Large where
+// eq. 2-4 is ill-conditioned (H_FEM close to H_BOB).
+double chi_sensitivity(double h_fem, double h_bob);
 
 // Eq. 2-7: energy transfer coefficient from m_r = m_s / m_g.
 double gamma_coefficient(double molar_mass_solid, double molar_mass_gas);
