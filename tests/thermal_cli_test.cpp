@@ -1,5 +1,7 @@
 // Bad inputs to `thermal solve`: each gives a named error, a non-zero exit and no output file.
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <hdf5.h>
 
 #include <array>
@@ -18,24 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string bin(const std::string& rel) {
-  const char* b = std::getenv("GK_BIN");
-  return std::string(b ? b : "build") + "/" + rel;
-}
-
-struct RunResult {
-  int code;
-  std::string output;
-};
-
-RunResult run(const std::string& cmd) {
-  std::array<char, 4096> buf;
-  std::string out;
-  std::unique_ptr<FILE, decltype(&pclose)> p(popen((cmd + " 2>&1").c_str(), "r"), pclose);
-  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
-  int status = pclose(p.release());
-  return {WEXITSTATUS(status), out};
-}
+using gk::test::bin;
+using gk::test::run;
+using gk::test::RunResult;
 
 // One directory per test: ctest runs tests in parallel and each checks its own leftovers.
 std::string dir() {

@@ -13,7 +13,8 @@ add_library(gk_thermal
   src/thermal_output.cpp
   src/fem_unit_mesh.cpp
   src/fem_unit_solve.cpp
-  src/fem_unit_output.cpp)
+  src/fem_unit_output.cpp
+  src/fem_chi_table.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)

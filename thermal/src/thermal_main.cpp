@@ -2,12 +2,16 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
 #include "gk/error.hpp"
+#include "gk/chi_table.hpp"
+#include "gk/elapsed.hpp"
 #include "gk/fem_unit.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
@@ -60,7 +64,39 @@ int main(int argc, char** argv) {
     gk::fem::MeshOptions mesh_opt;
     unit->add_option("--neck-size", mesh_opt.neck_size_factor, "element size at the neck / neck scale");
     unit->add_option("--growth", mesh_opt.growth, "element size growth per unit distance from the neck");
+
+    auto* table = app.add_subcommand("chi-table", "FEM units over the paper's grid; fit chi = a alpha^b (Fig. 3)");
+    gk::fem::ChiGrid grid;
+    std::string table_out;
+    table->add_option("--out", table_out, "table HDF5 file")->required();
+    table->add_option("--alphas", grid.alphas, "alphas, comma separated")->delimiter(',');
+    table->add_option("--contact-radii", grid.contact_radii, "r_cont / r_c, comma separated")->delimiter(',');
+    table->add_option("--gaps", grid.gaps, "h / r_c, comma separated")->delimiter(',');
+    table->add_option("--tolerance", grid.tolerance, "refine until H_FEM changes by less than this");
     CLI11_PARSE(app, argc, argv);
+
+    if (*table) {
+      if (!(grid.tolerance > 0 && grid.tolerance < 1))
+        throw gk::InputError("thermal chi-table", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto units = gk::fem::compute_chi_table(
+          grid, [](size_t done, size_t total, const gk::fem::ConvergedUnit& u, double elapsed) {
+            const double eta = elapsed / done * (total - done);
+            fmt::print(stderr, "[chi-table] {:3d}/{} {:28s} H_FEM {:.5e} chi {:8.4f} {}{:.1f} s, ETA {:.0f} s\n", done,
+                       total, u.geometry.describe(), u.h_fem, std::isfinite(u.chi) ? u.chi : 0.0,
+                       u.converged ? "" : "NOT CONVERGED ", u.seconds, eta);
+          });
+      std::vector<gk::fem::PowerFit> fits;
+      for (const char* rule : {"paper", "conditioned"}) fits.push_back(gk::fem::fit_chi(units, rule));
+      const double seconds = gk::seconds_since(t0);
+      gk::fem::write_chi_table(table_out, grid, units, fits, gk::command_line(argc, argv), seconds);
+      for (const auto& f : fits)
+        fmt::print("fit ({:11s}): chi = ({:.4f} +- {:.4f}) alpha^({:.4f} +- {:.4f}); chi(10) = {:.3f}, chi(120) = {:.3f}\n",
+                   f.rule, f.a, f.a_err, f.b, f.b_err, f.at(10), f.at(120));
+      fmt::print("paper (eq. 2-5): chi = 1.3121 alpha^-0.19; chi(10) = 0.847, chi(120) = 0.528\n");
+      fmt::print("{} units in {:.1f} s -> {}\n", units.size(), seconds, table_out);
+      return 0;
+    }
 
     if (*unit) {
       gk::fem::validate(ug, "thermal unit");

@@ -1,0 +1,32 @@
+#pragma once
+// Running the stage binaries from tests: path under GK_BIN, exit code and merged output.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+namespace gk::test {
+
+inline std::string bin(const std::string& rel) {
+  const char* b = std::getenv("GK_BIN");
+  return std::string(b ? b : "build") + "/" + rel;
+}
+
+struct RunResult {
+  int code;
+  std::string output;
+};
+
+inline RunResult run(const std::string& cmd) {
+  std::array<char, 4096> buf;
+  std::string out;
+  std::unique_ptr<FILE, decltype(&pclose)> p(popen((cmd + " 2>&1").c_str(), "r"), pclose);
+  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
+  int status = pclose(p.release());
+  return {WEXITSTATUS(status), out};
+}
+
+}  // namespace gk::test
