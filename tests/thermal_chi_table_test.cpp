@@ -9,7 +9,10 @@
 #include <filesystem>
 #include <memory>
 
+#include "gk/bob_formulas.hpp"
+#include "gk/chi_provider.hpp"
 #include "gk/chi_table.hpp"
+#include "gk/error.hpp"
 #include "gk/h5.hpp"
 
 using namespace gk::fem;
@@ -107,4 +110,67 @@ TEST(ChiTableCli, UnitPrintsHFemHBobChiAndWritesJson) {
   for (const char* s : {"H_FEM / (dT k_s r_c)", "H_BOB / (dT k_s r_c)", "chi (eq. 2-4)", "change over the last refinement"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
   EXPECT_TRUE(fs::exists(json));
+}
+
+namespace {
+// A full synthetic table: units whose FEM conductance is BOB in series with two cylinders of
+// chi = chi_of(alpha) (so the table must give that chi back), one gap unit with H_FEM > H_BOB.
+std::string synthetic_table(const std::string& name, double (*chi_of)(double)) {
+  std::vector<ConvergedUnit> units;
+  for (double al : {10.0, 100.0, 1000.0})
+    for (int contact = 0; contact < 2; ++contact)
+      for (double x : {0.001, 0.01}) {
+        ConvergedUnit u;
+        u.geometry.alpha = al;
+        (contact ? u.geometry.contact_radius : u.geometry.gap) = x;
+        u.levels.emplace_back();
+        u.h_bob = unit_bob_conductance(u.geometry);
+        const double chi = chi_of(al);
+        u.h_fem = 1 / (1 / u.h_bob + 2 * gk::bob::cylinder_resistance(1, 1, chi));
+        if (!contact && al == 1000 && x == 0.01) u.h_fem = 1.1 * u.h_bob;  // no cylinder fits
+        u.chi = gk::bob::chi_from_conductances(u.h_fem, u.h_bob, 1, 1);
+        units.push_back(u);
+      }
+  const std::string path = (fs::path(::testing::TempDir()) / name).string();
+  write_chi_table(path, ChiGrid{}, units, {}, "test", 0);
+  return path;
+}
+double chi_power(double alpha) { return 1.2 * std::pow(alpha, -0.2); }
+}  // namespace
+
+TEST(ChiProvider, BilinearIsExactOnPlanesAndClamps) {
+  const std::vector<double> x = {0, 1, 3}, y = {0, 2};
+  std::vector<double> v;
+  for (double xi : x)
+    for (double yj : y) v.push_back(2 * xi - yj + 1);
+  EXPECT_NEAR(gk::bilinear_clamped(x, y, v, 2.0, 0.5), 2 * 2.0 - 0.5 + 1, 1e-12);
+  EXPECT_NEAR(gk::bilinear_clamped(x, y, v, 10.0, 5.0), 2 * 3.0 - 2 + 1, 1e-12);  // clamped
+  EXPECT_NEAR(gk::bilinear_clamped(x, y, v, -1.0, -1.0), 1, 1e-12);
+}
+
+TEST(ChiProvider, FemTableGivesItsChiBackAndPaperIsEq25) {
+  gk::ThermalConfig cfg;
+  EXPECT_NEAR(gk::make_chi_provider(cfg)->chi(120, true, 0.01), gk::bob::chi(120), 1e-15);
+  cfg.chi = "fem";
+  cfg.chi_table = synthetic_table("gk_chi_synthetic.h5", chi_power);
+  const auto p = gk::make_chi_provider(cfg);
+  EXPECT_EQ(p->name(), "fem");
+  EXPECT_NEAR(p->chi(100, true, 0.01), chi_power(100), 1e-12);
+  EXPECT_NEAR(p->chi(10, false, 0.001), chi_power(10), 1e-12);
+  // between grid points: the excess resistance 2/(pi chi^2) is interpolated in ln alpha
+  const double mid = std::sqrt(10.0 * 100.0);
+  const double excess = 0.5 * (2 / (M_PI * std::pow(chi_power(10), 2)) + 2 / (M_PI * std::pow(chi_power(100), 2)));
+  EXPECT_NEAR(p->chi(mid, true, 0.003), std::sqrt(2 / (M_PI * excess)), 1e-12);
+  EXPECT_NEAR(p->chi(1e6, true, 1.0), chi_power(1000), 1e-12);  // clamped to the table
+  EXPECT_TRUE(std::isinf(p->chi(1000, false, 0.01)));           // FEM > BOB: no cylinders
+}
+
+TEST(ChiProvider, BadSettingsAreNamedErrors) {
+  gk::ThermalConfig cfg;
+  cfg.chi = "fem";
+  EXPECT_THROW(gk::make_chi_provider(cfg), gk::InputError);  // no table
+  cfg.chi_table = "/nonexistent/chi.h5";
+  EXPECT_THROW(gk::make_chi_provider(cfg), gk::InputError);
+  cfg.chi = "magic";
+  EXPECT_THROW(gk::make_chi_provider(cfg), gk::InputError);
 }

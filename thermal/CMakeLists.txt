@@ -14,7 +14,8 @@ add_library(gk_thermal
   src/fem_unit_mesh.cpp
   src/fem_unit_solve.cpp
   src/fem_unit_output.cpp
-  src/fem_chi_table.cpp)
+  src/fem_chi_table.cpp
+  src/chi_provider.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)

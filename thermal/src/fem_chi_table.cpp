@@ -172,4 +172,31 @@ void write_chi_table(const std::string& path, const ChiGrid& grid, const std::ve
   out.commit();
 }
 
+std::string chi_units_tsv(const std::vector<ConvergedUnit>& units) {
+  std::string t = "# scenario\talpha\tgeometry\tH_FEM\tH_BOB\tchi\tchi_sensitivity\tlast_change\tconverged\telements\tdofs\tseconds\n";
+  for (const auto& u : units)
+    t += fmt::format("{}\t{:g}\t{:g}\t{:.8e}\t{:.8e}\t{}\t{}\t{:.3e}\t{}\t{}\t{}\t{:.2f}\n",
+                     u.geometry.contacting() ? "contact" : "gap", u.geometry.alpha,
+                     u.geometry.contacting() ? u.geometry.contact_radius : u.geometry.gap, u.h_fem, u.h_bob,
+                     std::isfinite(u.chi) ? fmt::format("{:.6f}", u.chi) : "nan",
+                     std::isfinite(u.chi_sensitivity) ? fmt::format("{:.4g}", u.chi_sensitivity) : "nan",
+                     u.last_change, u.converged ? 1 : 0, u.levels.back().elements, u.levels.back().dofs, u.seconds);
+  return t;
+}
+
+std::string chi_fit_tsv(const std::vector<PowerFit>& fits) {
+  std::string t;
+  for (const PowerFit& f : fits) {
+    t += fmt::format("# rule {}: chi = a alpha^b, a = {:.6f} +- {:.6f}, b = {:.6f} +- {:.6f}\n", f.rule, f.a,
+                     f.a_err, f.b, f.b_err);
+    t += "# alpha\tchi_mean\tchi_contact_mean\tkept_contact\tchi_gap_mean\tkept_gap\tfit\tresidual\n";
+    for (size_t k = 0; k < f.alpha.size(); ++k)
+      t += fmt::format("{:g}\t{:.6f}\t{:.6f}\t{}\t{:.6f}\t{}\t{:.6f}\t{:+.6f}\n", f.alpha[k], f.chi_mean[k],
+                       f.chi_contact[k], f.kept_contact[k], f.chi_gap[k], f.kept_gap[k], f.at(f.alpha[k]),
+                       f.residual[k]);
+    t += "\n\n";  // gnuplot index separator
+  }
+  return t;
+}
+
 }  // namespace gk::fem

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gk/bob_formulas.hpp"
+#include "gk/chi_provider.hpp"
 #include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 
@@ -13,7 +14,7 @@ namespace {
 class ModifiedBobModel : public ConductanceModel {
  public:
   ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor)
-      : cfg_(cfg), factor_(contact_radius_factor),
+      : cfg_(cfg), factor_(contact_radius_factor), chi_(make_chi_provider(cfg)),
         gamma_(bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
 
   std::string name() const override { return "modified-bob"; }
@@ -48,8 +49,10 @@ class ModifiedBobModel : public ConductanceModel {
                            : bob::gap_factor(alpha, h, c.r_eff);
       const double h_bob = M_PI * k_gas * c.r_eff * f;  // eq. 2-1 / 2-2
       double resistance = 1.0 / h_bob;
-      if (use_cylinders(alpha)) {
-        const double chi = bob::chi(alpha);
+      const double chi = use_cylinders(alpha)
+                             ? chi_->chi(alpha, c.is_contact(), (c.is_contact() ? r_cont : h) / c.r_eff)
+                             : INFINITY;
+      if (std::isfinite(chi)) {  // infinite: no cylinders (off, or the FEM table says none fit)
         const double r_min = c.is_wall() ? c.r_i : std::min(c.r_i, c.r_j);
         resistance += bob::cylinder_resistance(c.r_i, k_s, chi * r_min);
         if (!c.is_wall()) resistance += bob::cylinder_resistance(c.r_j, k_s, chi * r_min);
@@ -63,7 +66,7 @@ class ModifiedBobModel : public ConductanceModel {
     stats.mean_chi = n_cyl ? sum_chi / n_cyl : 0;
     stats.units_with_cylinders = n_cyl;
     stats.contact_radius_factor = factor_;
-    stats.note = "cylinders=" + cfg_.cylinders + (cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
+    stats.note = "cylinders=" + cfg_.cylinders + ", chi=" + chi_->name() + (cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
                  ", contact_radius=" + cfg_.contact_radius;
     return g;
   }
@@ -77,6 +80,7 @@ class ModifiedBobModel : public ConductanceModel {
 
   const ThermalConfig& cfg_;
   double factor_;
+  std::unique_ptr<ChiProvider> chi_;
   double gamma_;
 };
 

@@ -36,7 +36,7 @@ const std::map<std::string, std::set<std::string>> kSchema = {
     {"material", {"name", "k_s", "molar_mass", "youngs_modulus", "poisson_ratio", "density"}},
     {"gas", {"name", "pressure", "temperature", "conductivity"}},
     {"model", {"name", "cylinders", "original_bob_above_alpha", "smoluchowski", "contact_radius",
-               "gap_cutoff"}},
+               "gap_cutoff", "chi", "chi_table"}},
     {"solver", {"name", "tolerance", "auto_amg_above"}},
     {"sweep", {"pressures"}},
     {"output", {"units"}},
@@ -184,6 +184,8 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.smoluchowski = get<bool>(t, "model", "smoluchowski", c.smoluchowski, file);
   c.contact_radius = get<std::string>(t, "model", "contact_radius", c.contact_radius, file);
   c.gap_cutoff = get<double>(t, "model", "gap_cutoff", c.gap_cutoff, file);
+  c.chi = get<std::string>(t, "model", "chi", c.chi, file);  // checked by make_chi_provider
+  c.chi_table = get<std::string>(t, "model", "chi_table", c.chi_table, file);
   c.solver = get<std::string>(t, "solver", "name", c.solver, file);
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     auto* table = app.add_subcommand("chi-table", "FEM units over the paper's grid; fit chi = a alpha^b (Fig. 3)");
     gk::fem::ChiGrid grid;
     std::string table_out;
-    table->add_option("--out", table_out, "table HDF5 file")->required();
+    table->add_option("--out", table_out, "table HDF5 file (OUT.units.tsv and OUT.fit.tsv go next to it)")->required();
     table->add_option("--alphas", grid.alphas, "alphas, comma separated")->delimiter(',');
     table->add_option("--contact-radii", grid.contact_radii, "r_cont / r_c, comma separated")->delimiter(',');
     table->add_option("--gaps", grid.gaps, "h / r_c, comma separated")->delimiter(',');
@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
       for (const char* rule : {"paper", "conditioned"}) fits.push_back(gk::fem::fit_chi(units, rule));
       const double seconds = gk::seconds_since(t0);
       gk::fem::write_chi_table(table_out, grid, units, fits, gk::command_line(argc, argv), seconds);
+      const std::string stem = table_out.substr(0, table_out.find_last_of('.'));
+      gk::write_text_atomic(stem + ".units.tsv", gk::fem::chi_units_tsv(units));
+      gk::write_text_atomic(stem + ".fit.tsv", gk::fem::chi_fit_tsv(fits));
       for (const auto& f : fits)
         fmt::print("fit ({:11s}): chi = ({:.4f} +- {:.4f}) alpha^({:.4f} +- {:.4f}); chi(10) = {:.3f}, chi(120) = {:.3f}\n",
                    f.rule, f.a, f.a_err, f.b, f.b_err, f.at(10), f.at(120));

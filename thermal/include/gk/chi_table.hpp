@@ -48,4 +48,9 @@ std::vector<ConvergedUnit> compute_chi_table(const ChiGrid& grid, const Progress
 void write_chi_table(const std::string& path, const ChiGrid& grid, const std::vector<ConvergedUnit>& units,
                      const std::vector<PowerFit>& fits, const std::string& command_line, double seconds);
 
+// Text versions for gnuplot: one row per unit; per rule a block of per-alpha means (blocks
+// separated by two blank lines, gnuplot's `index`). Absent chi is written "nan".
+std::string chi_units_tsv(const std::vector<ConvergedUnit>& units);
+std::string chi_fit_tsv(const std::vector<PowerFit>& fits);
+
 }  // namespace gk::fem

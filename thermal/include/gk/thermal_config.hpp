@@ -37,6 +37,8 @@ struct ThermalConfig {
   bool smoluchowski = true;
   std::string contact_radius = "hertz-rescaled"; // | "overlap"
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
+  std::string chi = "paper";                     // cylinder radius ratio: paper (eq. 2-5) | fem
+  std::string chi_table;                         // chi-table HDF5 file, for chi = fem
   std::string solver = "auto";                   // cholmod | amg | pcg | auto
   double amg_tolerance = 1e-12;                  // relative residual
   long auto_amg_above = 50000;                   // unknowns: auto picks amg above this
