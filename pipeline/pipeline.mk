@@ -35,7 +35,7 @@ $(STAMPS)/%.sha: FORCE
 # Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
-.PHONY: demo bench paper figures report regress-update demo-files paper-files figures-files report-files
+.PHONY: demo bench paper figures report regress-update demo-files paper-files figures-files report-files chi chi-files
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
@@ -186,9 +186,8 @@ paper: build
 FIG := $(PAPER)/figures
 D40_MAPS := $(foreach s,$(SNAPS),$(PAPER)/D40_H60/s$(s)/map.csv)
 LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(g)/s5/map.csv)
-FIGURES := $(addprefix $(FIG)/,fig3e_chi_alpha.png fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
+FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
   fig7_keff_phi_s6.png fig6_fig8_maps_D40.png fig9_scatter.png fig11_artificial.png fig4_validation.png)
-$(FIG)/fig3e_chi_alpha.png: $(PAPER)/tables/vibration.tsv
 $(FIG)/fig7a_alpha_pressure.png: $(PAPER)/tables/alpha.tsv
 $(FIG)/fig5_phi_s6_vibration.png: $(PAPER)/tables/vibration.tsv
 $(FIG)/fig7_keff_phi_s6.png: $(PAPER)/tables/vibration.tsv
@@ -201,7 +200,22 @@ $(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SR
 	@$(PROV) $@ $(PAPER)/tables/validation.tsv
 $(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
 	scripts/plot.sh scripts/$*.gp $@ $(PAPER)
-figures-files: $(FIGURES)
+# Fig. 3 from FEM contact units (thermal chi-table over the paper's grid, ~2-4 min on 2 cores):
+# the table (HDF5 + .units.tsv + .fit.tsv) does not depend on any packing.
+CHI_DIR := $(RUNS)/chi
+CHI_TABLE := $(CHI_DIR)/chi_table.h5
+$(CHI_TABLE): $(THERMAL_SRC) | $(THERMAL)
+	@mkdir -p $(@D)
+	@echo "thermal chi-table -> $@ (progress in $(CHI_DIR)/chi_table.log)"
+	@$(MPIRUN_ENV) $(THERMAL) chi-table --out $@ > $(CHI_DIR)/chi_table.log 2>&1 || { tail -n 20 $(CHI_DIR)/chi_table.log; exit 1; }
+	@grep '^fit\|^paper\|units in' $(CHI_DIR)/chi_table.log
+$(CHI_DIR)/fig3_fem_units.png: $(CHI_TABLE) scripts/fig3_fem_units.gp scripts/plot.sh
+	scripts/plot.sh scripts/fig3_fem_units.gp $@ $(CHI_DIR)/chi_table.units.tsv
+chi-files: $(CHI_DIR)/fig3_fem_units.png
+# make chi: just the FEM chi table and Fig. 3 (no packings needed).
+chi: build
+	@$(MAKE) --no-print-directory chi-files
+figures-files: $(FIGURES) $(CHI_DIR)/fig3_fem_units.png
 figures: build
 	@$(MAKE) --no-print-directory figures-files PAPER_SCALE=$(PAPER_SCALE)
 
@@ -218,5 +232,6 @@ report: build
 
 bench: build
 	$(BIN)/bench/thermal_bench
+	$(BIN)/bench/fem_unit_bench
 	$(BIN)/bench/structure/structure_bench
 	$(BIN)/bench/packer/liggghts_heat_bench

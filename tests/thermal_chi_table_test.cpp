@@ -41,7 +41,7 @@ TEST(ChiFit, RecoversAPowerLaw) {
     units.push_back(synthetic(al, true, 1.3 * std::pow(al, -0.2), 1));
     units.push_back(synthetic(al, false, 1.3 * std::pow(al, -0.2), 1));
   }
-  const PowerFit f = fit_chi(units, "paper");
+  const PowerFit f = fit_chi(units, "paper", INFINITY);
   EXPECT_NEAR(f.a, 1.3, 1e-12);
   EXPECT_NEAR(f.b, -0.2, 1e-12);
   EXPECT_NEAR(f.b_err, 0, 1e-12);
@@ -57,7 +57,7 @@ TEST(ChiFit, RulesDropNegativeIllConditionedAndHighAlpha) {
   units.push_back(synthetic(100, false, -0.3, 50));   // negative: dropped by both rules
   units.push_back(synthetic(100, false, 5.0, 50));    // ill-conditioned: dropped by "conditioned"
   units.push_back(synthetic(1e5, true, 9.0, 1));      // above alpha = 1000: never fitted
-  const PowerFit paper = fit_chi(units, "paper"), cond = fit_chi(units, "conditioned");
+  const PowerFit paper = fit_chi(units, "paper", INFINITY), cond = fit_chi(units, "conditioned", kMaxChiSensitivity);
   EXPECT_EQ(paper.alpha.size(), 4u);
   EXPECT_NEAR(cond.a, 1.0, 1e-12);
   EXPECT_NEAR(cond.b, -0.2, 1e-12);

@@ -15,18 +15,18 @@
 
 namespace gk::fem {
 
-bool keep_for_fit(const ConvergedUnit& u, const std::string& rule) {
-  if (!(u.geometry.alpha <= kFitMaxAlpha) || !std::isfinite(u.chi) || !(u.chi > 0)) return false;
-  if (rule == "paper") return true;
-  if (rule == "conditioned") return u.chi_sensitivity <= kMaxChiSensitivity;
-  throw std::invalid_argument("unknown chi fit rule '" + rule + "'");
+bool keep_for_fit(const ConvergedUnit& u, double max_sensitivity) {
+  return u.geometry.alpha <= kFitMaxAlpha && std::isfinite(u.chi) && u.chi > 0 &&
+         u.chi_sensitivity <= max_sensitivity;
 }
 
 double PowerFit::at(double alpha) const { return a * std::pow(alpha, b); }
 
-PowerFit fit_chi(const std::vector<ConvergedUnit>& units, const std::string& rule) {
+PowerFit fit_chi(const std::vector<ConvergedUnit>& units, const std::string& rule, double max_sensitivity,
+                 bool with_gaps) {
   PowerFit f;
   f.rule = rule;
+  f.max_sensitivity = max_sensitivity;
   std::vector<double> alphas;
   for (const auto& u : units)
     if (std::find(alphas.begin(), alphas.end(), u.geometry.alpha) == alphas.end()) alphas.push_back(u.geometry.alpha);
@@ -35,7 +35,8 @@ PowerFit fit_chi(const std::vector<ConvergedUnit>& units, const std::string& rul
     double sc = 0, sg = 0;
     int nc = 0, ng = 0;
     for (const auto& u : units) {
-      if (u.geometry.alpha != al || !keep_for_fit(u, rule)) continue;
+      if (u.geometry.alpha != al || !keep_for_fit(u, max_sensitivity)) continue;
+      if (!with_gaps && !u.geometry.contacting()) continue;
       if (u.geometry.contacting()) sc += u.chi, ++nc;
       else sg += u.chi, ++ng;
     }
@@ -158,7 +159,7 @@ void write_chi_table(const std::string& path, const ChiGrid& grid, const std::ve
       h5::set_attr(g.id(), "a_err", f.a_err);
       h5::set_attr(g.id(), "b_err", f.b_err);
       h5::set_attr(g.id(), "max_alpha", kFitMaxAlpha);
-      h5::set_attr(g.id(), "max_chi_sensitivity", f.rule == "conditioned" ? kMaxChiSensitivity : INFINITY);
+      h5::set_attr(g.id(), "max_chi_sensitivity", f.max_sensitivity);
       h5::write(g.id(), "alpha", f.alpha);
       h5::write(g.id(), "chi_mean", f.chi_mean);
       h5::write(g.id(), "chi_contact_mean", f.chi_contact);
@@ -173,7 +174,7 @@ void write_chi_table(const std::string& path, const ChiGrid& grid, const std::ve
 }
 
 std::string chi_units_tsv(const std::vector<ConvergedUnit>& units) {
-  std::string t = "# scenario\talpha\tgeometry\tH_FEM\tH_BOB\tchi\tchi_sensitivity\tlast_change\tconverged\telements\tdofs\tseconds\n";
+  std::string t = "scenario\talpha\tgeometry\tH_FEM\tH_BOB\tchi\tchi_sensitivity\tlast_change\tconverged\telements\tdofs\tseconds\n";
   for (const auto& u : units)
     t += fmt::format("{}\t{:g}\t{:g}\t{:.8e}\t{:.8e}\t{}\t{}\t{:.3e}\t{}\t{}\t{}\t{:.2f}\n",
                      u.geometry.contacting() ? "contact" : "gap", u.geometry.alpha,
@@ -185,18 +186,23 @@ std::string chi_units_tsv(const std::vector<ConvergedUnit>& units) {
 }
 
 std::string chi_fit_tsv(const std::vector<PowerFit>& fits) {
-  std::string t;
-  for (const PowerFit& f : fits) {
-    t += fmt::format("# rule {}: chi = a alpha^b, a = {:.6f} +- {:.6f}, b = {:.6f} +- {:.6f}\n", f.rule, f.a,
-                     f.a_err, f.b, f.b_err);
-    t += "# alpha\tchi_mean\tchi_contact_mean\tkept_contact\tchi_gap_mean\tkept_gap\tfit\tresidual\n";
+  std::string t = "rule\tmax_sensitivity\ta\ta_err\tb\tb_err\talpha\tchi_mean\tchi_contact_mean\tkept_contact\tchi_gap_mean\tkept_gap\tfit\tresidual\n";
+  for (const PowerFit& f : fits)
     for (size_t k = 0; k < f.alpha.size(); ++k)
-      t += fmt::format("{:g}\t{:.6f}\t{:.6f}\t{}\t{:.6f}\t{}\t{:.6f}\t{:+.6f}\n", f.alpha[k], f.chi_mean[k],
-                       f.chi_contact[k], f.kept_contact[k], f.chi_gap[k], f.kept_gap[k], f.at(f.alpha[k]),
-                       f.residual[k]);
-    t += "\n\n";  // gnuplot index separator
-  }
+      t += fmt::format("{}\t{:g}\t{:.6f}\t{:.6f}\t{:.6f}\t{:.6f}\t{:g}\t{:.6f}\t{}\t{}\t{}\t{}\t{:.6f}\t{:+.6f}\n", f.rule,
+                       f.max_sensitivity, f.a, f.a_err, f.b, f.b_err, f.alpha[k], f.chi_mean[k],
+                       f.kept_contact[k] ? fmt::format("{:.6f}", f.chi_contact[k]) : "nan", f.kept_contact[k],
+                       f.kept_gap[k] ? fmt::format("{:.6f}", f.chi_gap[k]) : "nan", f.kept_gap[k],
+                       f.at(f.alpha[k]), f.residual[k]);
   return t;
+}
+
+std::vector<PowerFit> standard_fits(const std::vector<ConvergedUnit>& units) {
+  std::vector<PowerFit> fits = {fit_chi(units, "paper", INFINITY), fit_chi(units, "conditioned", kMaxChiSensitivity)};
+  for (double s : {2.0, 5.0, 20.0, 50.0, 100.0})
+    fits.push_back(fit_chi(units, fmt::format("sensitivity<={:g}", s), s));
+  fits.push_back(fit_chi(units, "contact-only", kMaxChiSensitivity, false));
+  return fits;
 }
 
 }  // namespace gk::fem

@@ -86,15 +86,14 @@ int main(int argc, char** argv) {
                        total, u.geometry.describe(), u.h_fem, std::isfinite(u.chi) ? u.chi : 0.0,
                        u.converged ? "" : "NOT CONVERGED ", u.seconds, eta);
           });
-      std::vector<gk::fem::PowerFit> fits;
-      for (const char* rule : {"paper", "conditioned"}) fits.push_back(gk::fem::fit_chi(units, rule));
+      const std::vector<gk::fem::PowerFit> fits = gk::fem::standard_fits(units);
       const double seconds = gk::seconds_since(t0);
       gk::fem::write_chi_table(table_out, grid, units, fits, gk::command_line(argc, argv), seconds);
       const std::string stem = table_out.substr(0, table_out.find_last_of('.'));
       gk::write_text_atomic(stem + ".units.tsv", gk::fem::chi_units_tsv(units));
       gk::write_text_atomic(stem + ".fit.tsv", gk::fem::chi_fit_tsv(fits));
       for (const auto& f : fits)
-        fmt::print("fit ({:11s}): chi = ({:.4f} +- {:.4f}) alpha^({:.4f} +- {:.4f}); chi(10) = {:.3f}, chi(120) = {:.3f}\n",
+        fmt::print("fit ({:17s}): chi = ({:.4f} +- {:.4f}) alpha^({:.4f} +- {:.4f}); chi(10) = {:.3f}, chi(120) = {:.3f}\n",
                    f.rule, f.a, f.a_err, f.b, f.b_err, f.at(10), f.at(120));
       fmt::print("paper (eq. 2-5): chi = 1.3121 alpha^-0.19; chi(10) = 0.847, chi(120) = 0.528\n");
       fmt::print("{} units in {:.1f} s -> {}\n", units.size(), seconds, table_out);

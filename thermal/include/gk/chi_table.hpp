@@ -19,17 +19,19 @@ struct ChiGrid {
   int max_refinements = 4;
 };
 
-// Which units enter the per-alpha means.
-//  "paper":        the paper's rule: every unit with alpha <= 1000, negative chi dropped.
-//  "conditioned":  also drop units where eq. 2-4 is ill-conditioned: chi_sensitivity above
-//                  kMaxChiSensitivity (|1 - H_FEM / H_BOB| < 5 %), where the 0.1 % mesh
-//                  tolerance alone moves chi by more than 1 %.
+// Which units enter the per-alpha means: alpha <= kFitMaxAlpha (the paper fits 4 ... 1000),
+// chi positive (the paper drops the negative chi of wide gaps) and chi_sensitivity at most
+// `max_sensitivity`. The rules written to the table:
+//  "paper":        max_sensitivity = infinity (the paper's rule as stated);
+//  "conditioned":  max_sensitivity = kMaxChiSensitivity = 10, i.e. |1 - H_FEM / H_BOB| >= 5 %:
+//                  the 0.1 % convergence tolerance of H_FEM then moves chi by at most 1 %.
 constexpr double kFitMaxAlpha = 1000;
 constexpr double kMaxChiSensitivity = 10;
-bool keep_for_fit(const ConvergedUnit& u, const std::string& rule);
+bool keep_for_fit(const ConvergedUnit& u, double max_sensitivity);
 
 struct PowerFit {
   std::string rule;
+  double max_sensitivity = 0;
   std::vector<double> alpha, chi_mean, chi_contact, chi_gap;  // per alpha (NaN-free: absent = 0)
   std::vector<int32_t> kept_contact, kept_gap;
   std::vector<double> residual;  // ln chi_mean - ln (a alpha^b)
@@ -38,8 +40,10 @@ struct PowerFit {
 };
 
 // Least squares of ln chi = ln a + b ln alpha over alphas with at least one kept unit; the
-// per-alpha value is the mean of the two scenario means (either alone when the other has none).
-PowerFit fit_chi(const std::vector<ConvergedUnit>& units, const std::string& rule);
+// per-alpha value is the mean of the two scenario means (either alone when the other has none;
+// gaps left out entirely when `with_gaps` is false).
+PowerFit fit_chi(const std::vector<ConvergedUnit>& units, const std::string& rule, double max_sensitivity,
+                 bool with_gaps = true);
 
 using Progress = std::function<void(size_t done, size_t total, const ConvergedUnit& last, double elapsed_s)>;
 std::vector<ConvergedUnit> compute_chi_table(const ChiGrid& grid, const Progress& progress = nullptr);
@@ -48,8 +52,12 @@ std::vector<ConvergedUnit> compute_chi_table(const ChiGrid& grid, const Progress
 void write_chi_table(const std::string& path, const ChiGrid& grid, const std::vector<ConvergedUnit>& units,
                      const std::vector<PowerFit>& fits, const std::string& command_line, double seconds);
 
-// Text versions for gnuplot: one row per unit; per rule a block of per-alpha means (blocks
-// separated by two blank lines, gnuplot's `index`). Absent chi is written "nan".
+// The fits written by chi-table: "paper", "conditioned", a scan of max_sensitivity (how the fit
+// depends on which separated units are kept) and "contact-only".
+std::vector<PowerFit> standard_fits(const std::vector<ConvergedUnit>& units);
+
+// Text versions for gnuplot (tab separated, one header line): one row per unit; one row per
+// (rule, alpha) of the fits. Absent values are written "nan".
 std::string chi_units_tsv(const std::vector<ConvergedUnit>& units);
 std::string chi_fit_tsv(const std::vector<PowerFit>& fits);
 
