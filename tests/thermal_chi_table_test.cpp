@@ -100,6 +100,10 @@ TEST(ChiTableCli, UnitBadInputIsANamedErrorWithExitTwo) {
   EXPECT_NE(r.output.find("(fix: the paper's range"), std::string::npos) << r.output;
   r = run(t + " chi-table --out /tmp/x.h5 --gaps 3");
   EXPECT_EQ(r.code, 2) << r.output;
+  r = run(t + " chi-table --out /nonexistent-dir/x.h5");  // before any unit is solved
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("does not exist (fix: create it first)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("[chi-table]"), std::string::npos);
 }
 
 TEST(ChiTableCli, UnitPrintsHFemHBobChiAndWritesJson) {

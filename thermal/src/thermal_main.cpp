@@ -25,6 +25,13 @@ bool same_file(const std::string& a, const std::string& b) {
   return fs::exists(b, ec) && fs::equivalent(a, b, ec);
 }
 
+// Outputs are written at the end: a missing directory must stop the run before the work.
+void require_parent_dir(const std::string& path, const std::string& option) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw gk::InputError(path, option, "directory " + parent.string() + " does not exist", "create it first");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +85,7 @@ int main(int argc, char** argv) {
     if (*table) {
       if (!(grid.tolerance > 0 && grid.tolerance < 1))
         throw gk::InputError("thermal chi-table", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
+      require_parent_dir(table_out, "--out");
       const auto t0 = std::chrono::steady_clock::now();
       const auto units = gk::fem::compute_chi_table(
           grid, [](size_t done, size_t total, const gk::fem::ConvergedUnit& u, double elapsed) {
@@ -102,6 +110,7 @@ int main(int argc, char** argv) {
 
     if (*unit) {
       gk::fem::validate(ug, "thermal unit");
+      if (!unit_json_path.empty()) require_parent_dir(unit_json_path, "--json");
       if (!(tolerance > 0 && tolerance < 1))
         throw gk::InputError("thermal unit", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
       if (max_refinements < 1 || max_refinements > 6)
