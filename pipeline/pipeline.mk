@@ -222,8 +222,8 @@ figures: build
 # make report: runs/report/REPORT.md (or runs/report-small) with tables, figures and one line
 # per claim of sections 4.2-4.3 and the conclusion.
 REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/report)
-$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) data/validation/measured.tsv scripts/report.sh
-	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE)
+$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh
+	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE) $(CHI_DIR)/chi_table.fit.tsv
 	@$(PROV) $@ $(PAPER_TABLES)
 report-files: $(REPORT_DIR)/REPORT.md
 report: build

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# report.sh PAPER_DIR REPORT_DIR SCALE: writes REPORT_DIR/REPORT.md from the study tables: the
+# report.sh PAPER_DIR REPORT_DIR SCALE [CHI_FIT_TSV]: writes REPORT_DIR/REPORT.md from the study tables: the
 # tables, the figures, and one line per claim of the paper's sections 4.2-4.3, the conclusion
 # and the issue's list, saying whether our numbers reproduce it. Every number is computed here
 # from runs/.../tables/*.tsv; nothing is typed in.
 set -euo pipefail
-paper=${1:?paper dir}; outdir=${2:?report dir}; scale=${3:?scale}
+paper=${1:?paper dir}; outdir=${2:?report dir}; scale=${3:?scale}; chi_fit=${4:-}
 t=$paper/tables
+[ -z "$chi_fit" ] || [ -f "$chi_fit" ] || { echo "report.sh: $chi_fit missing (make chi)" >&2; exit 2; }
 for f in vibration alpha artificial validation zehner_schlunder; do
   [ -f "$t/$f.tsv" ] || { echo "report.sh: $t/$f.tsv missing (make paper PAPER_SCALE=$scale)" >&2; exit 2; }
 done
@@ -191,6 +192,27 @@ echo
 echo "| case | φ | k_eff ZS / (W/mK) |"
 echo "|---|---|---|"
 awk -F'\t' '!/^#/ && $1 != "case" && ($4 == 0.60 || $4 == 0.64) {printf "| %s | %s | %.4f |\n", $1, $4, $5}' "$t/zehner_schlunder.tsv"
+if [ -n "$chi_fit" ]; then
+echo
+echo "## χ(α) from FEM contact units (sec. 2.2, Fig. 3)"
+echo
+echo "From \`$chi_fit\` (\`make chi\`: \`thermal chi-table\` over the paper's grid). χ = a α^b fitted to the"
+echo "per-α means (α ≤ 1000) under each rule for which units are kept; the paper's eq. 2-5 is"
+echo "χ = 1.3121 α^-0.19 (0.847 at α = 10, 0.528 at α = 120), the literature uses 0.71 and 0.5."
+echo
+echo "| rule | a | b | χ(10) | vs paper | vs 0.71 | χ(120) | vs paper | vs 0.5 | max \|residual\| (ln χ) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+  { r = $c["rule"]; if (!(r in a)) { order[++n] = r; a[r] = $c["a"]; ae[r] = $c["a_err"]; b[r] = $c["b"]; be[r] = $c["b_err"] }
+    x = $c["residual"]; if (x < 0) x = -x; if (x > res[r]) res[r] = x }
+  END { for (k = 1; k <= n; k++) { r = order[k]; c10 = a[r] * 10 ^ b[r]; c120 = a[r] * 120 ^ b[r]
+          printf "| %s | %.3f ± %.3f | %.3f ± %.3f | %.3f | %+.1f %% | %+.1f %% | %.3f | %+.1f %% | %+.1f %% | %.3f |\n", r, a[r], ae[r], b[r], be[r],
+                 c10, (c10 / 0.847 - 1) * 100, (c10 / 0.71 - 1) * 100, c120, (c120 / 0.528 - 1) * 100, (c120 / 0.5 - 1) * 100, res[r] } }' "$chi_fit"
+echo
+echo "Rule \"conditioned\" (ours) leaves out units where |1 − H_FEM/H_BOB| < 5 %: there eq. 2-4 amplifies"
+echo "the 0.1 % mesh tolerance of H_FEM more than tenfold. \"paper\" keeps every positive χ, as the"
+echo "paper's text says; the difference between the two rows is those wide-gap units alone."
+fi
 echo
 echo "## Figures"
 echo
@@ -200,6 +222,10 @@ for f in "$paper"/figures/*.png; do
   echo "![$n]($rel/figures/$n.png)"
   echo
 done
+if [ -n "$chi_fit" ] && [ -f "$(dirname "$chi_fit")/fig3_fem_units.png" ]; then
+  echo "![fig3_fem_units]($(realpath --relative-to="$outdir" "$(dirname "$chi_fit")")/fig3_fem_units.png)"
+  echo
+fi
 } > "$tmp"
 mv "$tmp" "$outdir/REPORT.md"
 trap - EXIT

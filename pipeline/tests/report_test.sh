@@ -44,6 +44,14 @@ expect "ordered structure has the higher k_eff at the largest φ (Fig. 11):** **
 expect "steel rises with load (sec. 3, Fig. 4):** **yes** / **yes** — k_eff (2-13) from the smallest to the largest load: glass +1.1 %, steel +16.2 %"
 expect "Ordering decreases the anisotropy θ_z (sec. 4.3, conclusion):** **yes**"
 
+# chi section from a fit table: chi = 1.2 alpha^-0.2 exactly under one rule
+printf 'rule\tmax_sensitivity\ta\ta_err\tb\tb_err\talpha\tchi_mean\tchi_contact_mean\tkept_contact\tchi_gap_mean\tkept_gap\tfit\tresidual\n' > "$work/chi.fit.tsv"
+printf 'conditioned\t10\t1.2\t0.01\t-0.2\t0.001\t10\t0.757\t0.757\t5\t0.757\t6\t0.757\t-0.03\n' >> "$work/chi.fit.tsv"
+scripts/report.sh "$work/paper" "$work/report" small "$work/chi.fit.tsv" > /dev/null
+# 1.2 * 10^-0.2 = 0.757 (-10.6 % vs 0.847, +6.6 % vs 0.71); 1.2 * 120^-0.2 = 0.461 (-12.8 %, -7.9 %)
+expect "| conditioned | 1.200 ± 0.010 | -0.200 ± 0.001 | 0.757 | -10.6 % | +6.6 % | 0.461 | -12.8 % | -7.9 % | 0.030 |"
+if scripts/report.sh "$work/paper" "$work/report" small "$work/none.tsv" 2> /dev/null; then echo "FAIL: missing chi fit accepted"; fail=1; else echo "ok   missing chi fit refused"; fi
+
 # Flip single numbers: D30's last snapshot at 10 Pa below its first; alpha at 1e5 Pa = 40.
 awk -F'\t' 'BEGIN { OFS = "\t" } $1 == "D30_H75" && $2 == "vibrated_5s" && $12 == 10 { $16 = 0.01 } { print }' "$t/vibration.tsv" > "$t/v.tmp" && mv "$t/v.tmp" "$t/vibration.tsv"
 awk -F'\t' 'BEGIN { OFS = "\t" } $12 == 100000 { $13 = 40 } { print }' "$t/alpha.tsv" > "$t/a.tmp" && mv "$t/a.tmp" "$t/alpha.tsv"
@@ -51,7 +59,7 @@ scripts/report.sh "$work/paper" "$work/report" small > /dev/null
 expect "k_eff rises with vibration at every pressure (sec. 4.2):** **no**"
 expect "Fig. 7a):** **no**"
 # A missing table is a clear error.
-rm "$t/alpha.tsv"
+cp "$work/report/REPORT.md" "$work/REPORT.flipped.md"; rm "$t/alpha.tsv"
 if scripts/report.sh "$work/paper" "$work/report" small 2> "$work/err.txt"; then echo "FAIL: report without alpha.tsv succeeded"; fail=1
 else grep -q "alpha.tsv missing" "$work/err.txt" && echo "ok   missing table named" || { echo "FAIL: error does not name alpha.tsv"; fail=1; }; fi
 exit $fail
