@@ -22,6 +22,6 @@ target_link_libraries(thermal_fem_unit_test PRIVATE gk_thermal GTest::gtest_main
 gtest_discover_tests(thermal_fem_unit_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(thermal_chi_table_test thermal_chi_table_test.cpp)
-target_link_libraries(thermal_chi_table_test PRIVATE gk_thermal GTest::gtest_main)
+target_link_libraries(thermal_chi_table_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
 add_dependencies(thermal_chi_table_test thermal)
 gtest_discover_tests(thermal_chi_table_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

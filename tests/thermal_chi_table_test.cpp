@@ -14,6 +14,8 @@
 #include "gk/chi_table.hpp"
 #include "gk/error.hpp"
 #include "gk/h5.hpp"
+#include "gk/lattice.hpp"
+#include "gk/thermal_solve.hpp"
 
 using namespace gk::fem;
 namespace fs = std::filesystem;
@@ -119,7 +121,7 @@ TEST(ChiTableCli, UnitPrintsHFemHBobChiAndWritesJson) {
 namespace {
 // A full synthetic table: units whose FEM conductance is BOB in series with two cylinders of
 // chi = chi_of(alpha) (so the table must give that chi back), one gap unit with H_FEM > H_BOB.
-std::string synthetic_table(const std::string& name, double (*chi_of)(double)) {
+std::string synthetic_table(const std::string& name, double (*chi_of)(double), bool fem_above_bob = false) {
   std::vector<ConvergedUnit> units;
   for (double al : {10.0, 100.0, 1000.0})
     for (int contact = 0; contact < 2; ++contact)
@@ -131,7 +133,7 @@ std::string synthetic_table(const std::string& name, double (*chi_of)(double)) {
         u.h_bob = unit_bob_conductance(u.geometry);
         const double chi = chi_of(al);
         u.h_fem = 1 / (1 / u.h_bob + 2 * gk::bob::cylinder_resistance(1, 1, chi));
-        if (!contact && al == 1000 && x == 0.01) u.h_fem = 1.1 * u.h_bob;  // no cylinder fits
+        if ((!contact && al == 1000 && x == 0.01) || fem_above_bob) u.h_fem = 1.1 * u.h_bob;  // no cylinder fits
         u.chi = gk::bob::chi_from_conductances(u.h_fem, u.h_bob, 1, 1);
         units.push_back(u);
       }
@@ -140,6 +142,7 @@ std::string synthetic_table(const std::string& name, double (*chi_of)(double)) {
   return path;
 }
 double chi_power(double alpha) { return 1.2 * std::pow(alpha, -0.2); }
+double chi_constant(double) { return 0.6; }
 }  // namespace
 
 TEST(ChiProvider, BilinearIsExactOnPlanesAndClamps) {
@@ -177,4 +180,33 @@ TEST(ChiProvider, BadSettingsAreNamedErrors) {
   EXPECT_THROW(gk::make_chi_provider(cfg), gk::InputError);
   cfg.chi = "magic";
   EXPECT_THROW(gk::make_chi_provider(cfg), gk::InputError);
+}
+
+TEST(ChiProvider, ThermalSolveUsesTheTablePerUnit) {
+  // A column of touching spheres in helium (the units' alpha and r_cont/r_ij vary with the
+  // Smoluchowski correction and the plates): a table of chi = 0.6 everywhere gives mean chi
+  // 0.6; a table where FEM beats BOB everywhere gives exactly cylinders = off.
+  gk::LatticeSpec spec;
+  spec.kind = gk::LatticeKind::SC;
+  spec.radius = 1e-3;
+  spec.gap = -2e-6;  // overlapping: contacts
+  spec.plate_gap = -1e-6;
+  spec.nx = spec.ny = 2;
+  spec.nz = 4;
+  const gk::Snapshot snap = gk::make_lattice(spec);
+  auto solve = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> all = {"model.contact_radius=overlap", "model.cylinders=on"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    gk::ThermalProblem p(snap, gk::load_thermal_config("", all, gk::default_database_dir()), "lattice");
+    return p.solve({1e4}).front();
+  };
+  const auto paper = solve({});
+  const auto constant = solve({"model.chi=fem", "model.chi_table=" + synthetic_table("gk_chi_const.h5", chi_constant)});
+  EXPECT_NEAR(constant.model.mean_chi, 0.6, 1e-9);
+  EXPECT_NE(constant.model.note.find("chi=fem"), std::string::npos);
+  EXPECT_GT(std::abs(constant.k_eff_flux / paper.k_eff_flux - 1), 1e-3);
+  const auto none = solve({"model.chi=fem", "model.chi_table=" + synthetic_table("gk_chi_none.h5", chi_constant, true)});
+  const auto off = solve({"model.cylinders=off"});
+  EXPECT_NEAR(none.k_eff_flux / off.k_eff_flux, 1.0, 1e-12);
+  EXPECT_EQ(none.model.units_with_cylinders, 0u);
 }
