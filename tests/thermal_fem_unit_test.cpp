@@ -14,7 +14,7 @@ double homogeneous_cylinder(double gap) { return M_PI / (2 + gap); }
 }  // namespace
 
 TEST(FemUnit, HomogeneousCylinderAtAlphaOne) {
-  for (double gap : {1e-3, 0.2}) {
+  for (double gap : {1e-3, 0.5}) {
     UnitGeometry g;
     g.alpha = 1;
     g.gap = gap;
@@ -39,6 +39,19 @@ TEST(FemUnit, ValidatesGeometry) {
   g.contact_radius = 0;
   g.alpha = 0.5;
   EXPECT_THROW(validate(g, "t"), gk::InputError);
+  g.alpha = 10;
+  EXPECT_NO_THROW(validate(g, "t"));
+  // below 1e-6 r_c the gap nears OpenCASCADE's 1e-7 point tolerance; above 0.5 r_ij the
+  // network has no gap units
+  for (double gap : {1e-7, 0.7}) {
+    g.gap = gap;
+    EXPECT_THROW(validate(g, "t"), gk::InputError) << gap;
+  }
+  g.gap = 0;
+  for (double rc : {1e-4, 0.3}) {
+    g.contact_radius = rc;
+    EXPECT_THROW(validate(g, "t"), gk::InputError) << rc;
+  }
 }
 
 namespace {

@@ -40,6 +40,10 @@ constexpr double kCuspDepth = 0.3;  // depth of the structured wall cusps below 
 // ~kCuspTrim^3 / 12 = 7e-7 r_c^2 beside the isothermal face becomes gas.
 constexpr double kCuspTrim = 0.02;
 constexpr double kCuspRowStep = 0.25;  // row height / depth in the cusps
+// OpenCASCADE merges points closer than 1e-7: the gap and the smallest element stay well above.
+constexpr double kMinElement = 2e-6;
+constexpr double kMinGap = 1e-6, kMaxGap = 0.5;  // 0.5: the network's gap cutoff (eps r_ij)
+constexpr double kMinContactRadius = 5e-4, kMaxContactRadius = 0.2;
 
 // gmsh has one global state: initialise once per process, one model at a time.
 std::mutex& gmsh_mutex() {
@@ -78,13 +82,15 @@ void validate(const UnitGeometry& g, const std::string& source) {
   if (c == s)
     throw InputError(source, "--contact-radius/--gap", "give exactly one positive value",
                      "a contacting unit takes --contact-radius X, a separated one --gap H");
-  if (c && !(g.contact_radius <= 0.2))
+  if (c && !(g.contact_radius >= kMinContactRadius && g.contact_radius <= kMaxContactRadius))
     throw InputError(source, "--contact-radius",
-                     fmt::format("r_cont/r_c = {:g} is outside (0, 0.2]", g.contact_radius),
+                     fmt::format("r_cont/r_c = {:g} is outside [{:g}, {:g}]", g.contact_radius,
+                                 kMinContactRadius, kMaxContactRadius),
                      "the paper's range is 0.002 ... 0.0477");
-  if (s && !(g.gap <= 1))
-    throw InputError(source, "--gap", fmt::format("h/r_c = {:g} is outside (0, 1]", g.gap),
-                     "the paper's range is 2e-6 ... 0.2");
+  if (s && !(g.gap >= kMinGap && g.gap <= kMaxGap))
+    throw InputError(source, "--gap",
+                     fmt::format("h/r_c = {:g} is outside [{:g}, {:g}]", g.gap, kMinGap, kMaxGap),
+                     "the paper's range is 2e-6 ... 0.2; the network counts gaps up to 0.5 r_ij");
 }
 
 double neck_scale(const UnitGeometry& g) {
@@ -92,10 +98,9 @@ double neck_scale(const UnitGeometry& g) {
   return std::min(0.16, std::sqrt(g.gap));
 }
 
-UnitMeshFile mesh_unit(const UnitGeometry& g, const MeshOptions& opt, const std::string& path) {
-  validate(g, "mesh_unit");
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  ensure_gmsh();
+namespace {
+
+UnitMeshFile build_and_mesh(const UnitGeometry& g, const MeshOptions& opt, const std::string& path) {
   gmsh::clear();
   gmsh::model::add("unit");
   namespace occ = gmsh::model::occ;
@@ -158,7 +163,7 @@ UnitMeshFile mesh_unit(const UnitGeometry& g, const MeshOptions& opt, const std:
   occ::synchronize();
 
   // Structured strip: graded from the neck outwards on both arcs.
-  const double s0 = opt.neck_size_factor * neck_scale(g);
+  const double s0 = std::max(kMinElement, opt.neck_size_factor * neck_scale(g));
   const double ratio = 1 + opt.growth;  // neighbour size ratio matching the bulk size field
   const double strip_len = std::asin(kStripEnd) - (contact ? std::asin(g.contact_radius) : 0.0);
   const int n_strip = graded_elements(strip_len, s0, ratio);
@@ -232,6 +237,20 @@ UnitMeshFile mesh_unit(const UnitGeometry& g, const MeshOptions& opt, const std:
   gmsh::write(path);
   gmsh::clear();
   return out;
+}
+
+}  // namespace
+
+UnitMeshFile mesh_unit(const UnitGeometry& g, const MeshOptions& opt, const std::string& path) {
+  validate(g, "mesh_unit");
+  std::lock_guard<std::mutex> lock(gmsh_mutex());
+  ensure_gmsh();
+  try {
+    return build_and_mesh(g, opt, path);
+  } catch (const std::string& e) {  // gmsh's API throws its error messages as strings
+    gmsh::clear();
+    throw std::runtime_error("gmsh could not mesh the unit " + g.describe() + ": " + e);
+  }
 }
 
 }  // namespace gk::fem
