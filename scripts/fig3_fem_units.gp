@@ -64,6 +64,7 @@ plot fits using (strcol('rule') eq 'conditioned' ? column('alpha') : NaN):(colum
      fits using (strcol('rule') eq 'paper' ? column('alpha') : NaN):(column('chi_gap_mean')) w p pt 4 ps 1.5 t "separated (mean, every positive chi)", \
      ours(x) w l lw 2 t "our fit (conditioned)", paper_rule(x) w l dt 3 t "our fit (paper rule)", eq25(x) w l dt 2 lw 2 t "eq. 2-5 (paper)", \
      '-' w p pt 9 ps 2 t "literature (10: 0.71, 120: 0.5)"
+alpha	chi
 10	0.71
 120	0.5
 e
