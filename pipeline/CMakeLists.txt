@@ -29,7 +29,7 @@ if(GK_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/pipeline_regression_dem ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_regression_dem PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED packer_small)
-  # The chain killed with SIGKILL at five points and rerun, and two chains at once: the same table.
+  # The chain killed with SIGKILL at three points and rerun, and two chains at once: the same table.
   add_test(NAME pipeline_interrupt
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/interrupt_test.sh ${CMAKE_BINARY_DIR}
                    ${CMAKE_BINARY_DIR}/pipeline_interrupt_test

@@ -30,3 +30,12 @@ add_executable(overlap_test overlap_test.cpp)
 target_link_libraries(overlap_test PRIVATE gk_packer GTest::gtest_main)
 add_dependencies(overlap_test packer thermal structure)
 gtest_discover_tests(overlap_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(thermal_fem_unit_test thermal_fem_unit_test.cpp)
+target_link_libraries(thermal_fem_unit_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(thermal_fem_unit_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+add_executable(thermal_chi_table_test thermal_chi_table_test.cpp)
+target_link_libraries(thermal_chi_table_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
+add_dependencies(thermal_chi_table_test thermal)
+gtest_discover_tests(thermal_chi_table_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

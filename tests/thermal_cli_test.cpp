@@ -1,5 +1,7 @@
 // Bad inputs to `thermal solve`: each gives a named error, exit code 2 and no output file.
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <hdf5.h>
 
 #include <array>
@@ -170,7 +172,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"unknown boundary key", [] { return good_packing("b2") + " --set boundary.layer=1"; }, "boundary.layer: unknown key"},
       {"layers leave no unknown", [thin] { return thin() + " --set boundary.kind=grain-layers"; }, "boundary.kind: grain-layers hold all 8 grains (4 bottom, 4 top): no grain is left unknown"},
       {"unknown contact radius", [] { return good_packing("b3") + " --set model.contact_radius=circle"; }, "model.contact_radius: must be overlap, hertz-rescaled or lens"},
-      {"unknown chi rule", [] { return good_packing("b4") + " --set model.chi=fem"; }, "model.chi: unknown rule 'fem'"},
+      {"unknown chi rule", [] { return good_packing("b4") + " --set model.chi=magic"; }, "model.chi: unknown rule 'magic'"},
       {"chi out of range", [] { return good_packing("b5") + " --set model.chi=-0.7"; }, "model.chi: a constant chi must lie in (0, 2]"},
       {"chi of the wrong type", [] { return good_packing("b6") + " --set model.chi=true"; }, "model.chi: has the wrong type"},
       {"constant chi without cylinders", [] { return good_packing("b7") + " --set model.chi=0.71 --set model.cylinders=off"; }, "model.chi: a constant chi sets the cylinders' radius, but model.cylinders = off"},

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gk/bob_formulas.hpp"
+#include "gk/chi_provider.hpp"
 #include "gk/error.hpp"
 #include "gk/thermal_config.hpp"
 
@@ -13,6 +14,18 @@ TEST(Chi, PaperValues) {  // eq. 2-5, sec. 2.2
   EXPECT_NEAR(chi(120), 0.528, 5e-4);
   EXPECT_NEAR(chi(10), 0.847, 5e-4);
   EXPECT_NEAR(chi(1), 1.3121, 1e-12);
+}
+
+TEST(Chi, FromConductancesInvertsTheCylinders) {  // eq. 2-4 is eq. 2-3 solved for chi
+  // Build H_FEM from H_BOB and two cylinders of r_eff = 0.6 r (k_s = 2, r = 3): chi = 0.6 back.
+  const double k_s = 2, r = 3, h_bob = 5.0;
+  const double h_fem = 1 / (1 / h_bob + 2 * cylinder_resistance(r, k_s, 0.6 * r));
+  EXPECT_NEAR(chi_from_conductances(h_fem, h_bob, k_s, r), 0.6, 1e-12);
+  // BOB below the resolved conductance: no cylinder fits, the value is negative.
+  EXPECT_LT(chi_from_conductances(h_bob * 1.01, h_bob, k_s, r), 0);
+  EXPECT_TRUE(std::isinf(chi_from_conductances(h_bob, h_bob, k_s, r)));
+  // 1 % error in H_FEM where H_FEM = 0.9 H_BOB moves chi by 0.5 / 0.1 = 5 %.
+  EXPECT_NEAR(chi_sensitivity(0.9, 1.0), 5.0, 1e-12);
 }
 
 TEST(Gas, TableOneCorrelations) {
@@ -148,11 +161,14 @@ TEST(ContactBranch, VacuumIsTheLimitOfVanishingGas) {  // eq. 2-2, beta -> infin
 TEST(Chi, RuleParsing) {  // model.chi
   const gk::ChiRule paper = gk::parse_chi_rule("f.toml", std::string("paper"), std::nullopt);
   EXPECT_EQ(paper.kind, gk::ChiRule::Kind::Paper);
-  EXPECT_DOUBLE_EQ(paper.at(120), chi(120));
+  gk::ThermalConfig cfg;
+  cfg.chi = paper;
+  EXPECT_DOUBLE_EQ(gk::make_chi_provider(cfg)->chi(120, true, 0.01), chi(120));
   const gk::ChiRule constant = gk::parse_chi_rule("f.toml", std::nullopt, 0.71);
   EXPECT_EQ(constant.kind, gk::ChiRule::Kind::Constant);
-  EXPECT_EQ(constant.at(10), 0.71);
-  EXPECT_EQ(constant.at(1e6), 0.71);
+  cfg.chi = constant;
+  EXPECT_EQ(gk::make_chi_provider(cfg)->chi(10, true, 0.01), 0.71);
+  EXPECT_EQ(gk::make_chi_provider(cfg)->chi(1e6, false, 0.1), 0.71);
   EXPECT_EQ(constant.describe(), "0.71");
   for (double bad : {0.0, -0.5, 2.5, std::nan("")}) {
     try {
@@ -163,7 +179,10 @@ TEST(Chi, RuleParsing) {  // model.chi
       EXPECT_NE(std::string(e.what()).find("f.toml: model.chi: a constant chi must lie in (0, 2]"), std::string::npos);
     }
   }
-  EXPECT_THROW(gk::parse_chi_rule("f.toml", std::string("fem"), std::nullopt), gk::InputError);
+  EXPECT_EQ(gk::parse_chi_rule("f.toml", std::string("fem"), std::nullopt).kind, gk::ChiRule::Kind::Fem);
+  EXPECT_THROW(gk::parse_chi_rule("f.toml", std::string("femm"), std::nullopt), gk::InputError);
+  // fem without its table is refused when the config is read
+  EXPECT_THROW(gk::load_thermal_config("", {"model.chi=fem"}, gk::default_database_dir()), gk::InputError);
   EXPECT_THROW(gk::parse_chi_rule("f.toml", std::nullopt, std::nullopt), gk::InputError);  // e.g. a boolean
   // through the config: the default is the paper's rule, a number or "paper" may be given
   EXPECT_EQ(gk::load_thermal_config("", {}, gk::default_database_dir()).chi.kind, gk::ChiRule::Kind::Paper);
@@ -197,7 +216,8 @@ TEST(Config, ComparisonConventionsAndTheirBadCombinations) {
   EXPECT_EQ(refused_field({"boundary.kind=walls"}), "boundary.kind");
   EXPECT_EQ(refused_field({"boundary.side=top"}), "boundary.side");
   EXPECT_EQ(refused_field({"model.contact_radius=circle"}), "model.contact_radius");
-  EXPECT_EQ(refused_field({"model.chi=fem"}), "model.chi");
+  EXPECT_EQ(refused_field({"model.chi=magic"}), "model.chi");
+  EXPECT_EQ(refused_field({"model.chi=fem"}), "model.chi_table");  // fem needs its table
   EXPECT_EQ(refused_field({"gas.name=vacuum", "gas.conductivity=0.1"}), "gas.conductivity");
   EXPECT_EQ(refused_field({"gas.name=vacuum", "sweep.pressures=[10, 100]"}), "sweep.pressures");
   EXPECT_EQ(refused_field({"gas.name=vacuum", "model.cylinders=on"}), "model.chi");  // chi(inf) = 0

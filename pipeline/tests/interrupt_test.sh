@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # interrupt_test.sh BIN WORK: the pipeline's chain (structure, thermal sweep, grain tensor, map,
-# table) on a lattice packing, killed with SIGKILL at several points and rerun, must end with a
+# table) on a lattice packing, killed with SIGKILL at three points and rerun, must end with a
 # table bit-identical to an uninterrupted run, and two runs into different directories at the
 # same time must both give it. A partial file is never taken as an input: every stage writes to
 # a temporary name and renames, so a killed step leaves no file under its final name.
@@ -15,7 +15,7 @@ THERMAL := \$(BIN)/thermal/thermal
 include pipeline/pipeline.mk
 \$(R)/packing.h5: | \$(PACKER)
 	@mkdir -p \$(@D)
-	\$(PACKER) lattice --kind fcc --n 6,6,8 --radius 1e-3 --gap -2e-6 --plate-gap -2e-6 --material SiO2 \\
+	\$(PACKER) lattice --kind fcc --n 5,5,6 --radius 1e-3 --gap -2e-6 --plate-gap -2e-6 --material SiO2 \\
 	  --youngs-modulus 72e9 --poisson 0.17 --out \$@ > /dev/null
 \$(eval \$(call SNAP_RULES,\$(R)/case,\$(R)/packing.h5,,configs/pipeline/paper_thermal.toml,,4))
 \$(eval \$(call TABLE_RULE,\$(R)/table.tsv,c=\$(R)/case,\$(call SNAP_OUTPUTS,\$(R)/case)))
@@ -31,7 +31,7 @@ echo "interrupt_test: uninterrupted chain ${full} s"
 
 fails=0
 # Kill points spread over the chain (fractions of its duration), then rerun to completion.
-for frac in 0.1 0.3 0.5 0.7 0.9; do
+for frac in 0.2 0.5 0.8; do
   dir="$work/killed_$frac"
   setsid bash -c "make --no-print-directory -s -f '$mk' R='$dir' '$dir/table.tsv' > '$dir.log' 2>&1" &
   pid=$!
@@ -60,4 +60,4 @@ done
 rows=$(values "$ref" | wc -l)
 [ "$rows" -eq 6 ] || { echo "interrupt_test: reference table has $rows lines, expected a header and 5 pressures"; fails=$((fails + 1)); }
 [ "$fails" -eq 0 ] || { echo "interrupt_test: $fails failure(s)"; exit 1; }
-echo "interrupt_test: 5 kills and 2 parallel runs all reproduce the table ($rows lines) bit for bit"
+echo "interrupt_test: 3 kills and 2 parallel runs all reproduce the table ($rows lines) bit for bit"

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "gk/bob_formulas.hpp"
+#include "gk/chi_provider.hpp"
 #include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 class ModifiedBobModel : public ConductanceModel {
  public:
   ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor)
-      : cfg_(cfg), factor_(contact_radius_factor), vacuum_(cfg.gas.is_vacuum()),
+      : cfg_(cfg), factor_(contact_radius_factor), vacuum_(cfg.gas.is_vacuum()), chi_(make_chi_provider(cfg)),
         gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
 
   std::string name() const override { return "modified-bob"; }
@@ -46,8 +47,11 @@ class ModifiedBobModel : public ConductanceModel {
         resistance = 1.0 / (M_PI * k_gas * c.r_eff * f);  // eq. 2-1 / 2-2
         sum_alpha += alpha;
       }
-      if (use_cylinders(alpha)) {
-        const double chi = cfg_.chi.at(alpha);
+      // The unit's geometry in units of r_ij, for chi = fem.
+      const double chi = use_cylinders(alpha)
+                             ? chi_->chi(alpha, c.is_contact(), (c.is_contact() ? r_cont : c.gap()) / c.r_eff)
+                             : INFINITY;
+      if (std::isfinite(chi)) {  // infinite: no cylinders (off, or the FEM table says none fit)
         const double r_min = c.is_wall() ? c.r_i : std::min(c.r_i, c.r_j);
         resistance += bob::cylinder_resistance(c.r_i, k_s, chi * r_min);
         if (!c.is_wall()) resistance += bob::cylinder_resistance(c.r_j, k_s, chi * r_min);
@@ -107,6 +111,7 @@ class ModifiedBobModel : public ConductanceModel {
   const ThermalConfig& cfg_;
   double factor_;
   bool vacuum_;
+  std::unique_ptr<ChiProvider> chi_;
   double gamma_;
 };
 

@@ -38,7 +38,7 @@ const std::map<std::string, std::set<std::string>> kSchema = {
     {"material", {"name", "k_s", "molar_mass", "youngs_modulus", "poisson_ratio", "density"}},
     {"gas", {"name", "pressure", "temperature", "conductivity"}},
     {"model", {"name", "cylinders", "original_bob_above_alpha", "smoluchowski", "contact_radius",
-               "gap_cutoff", "chi"}},
+               "gap_cutoff", "chi", "chi_table"}},
     {"boundary", {"kind"}},
     {"solver", {"name", "tolerance", "auto_amg_above"}},
     {"sweep", {"pressures"}},
@@ -179,27 +179,23 @@ void check_combinations(const ThermalConfig& c, const std::string& file) {
                        "so cylinders = on would block every contact",
                        "give a constant, e.g. model.chi = 0.71, or model.cylinders = auto");
   }
-  if (constant_chi && c.model != "modified-bob")
+  if (c.chi.kind != ChiRule::Kind::Paper && c.model != "modified-bob")
     throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + c.model + " has none",
                      "drop model.chi or use model.name = modified-bob");
   if (constant_chi && c.cylinders == "off")
     throw InputError(file, "model.chi", "a constant chi sets the cylinders' radius, but model.cylinders = off",
                      "drop model.chi or set model.cylinders = auto or on");
+  if (c.chi.kind == ChiRule::Kind::Fem && c.chi_table.empty())
+    throw InputError(file, "model.chi_table", "model.chi = \"fem\" needs the table of `thermal chi-table`",
+                     "set model.chi_table = \"FILE.h5\" (make chi writes runs/chi/chi_table.h5)");
 }
 
 }  // namespace
 
-double ChiRule::at(double alpha) const {
-  switch (kind) {
-    case Kind::Paper: return bob::chi(alpha);
-    case Kind::Constant: return constant;
-  }
-  return constant;
-}
-
 std::string ChiRule::describe() const {
   switch (kind) {
     case Kind::Paper: return "paper (eq. 2-5)";
+    case Kind::Fem: return "fem";
     case Kind::Constant: {
       std::ostringstream s;
       s << constant;
@@ -213,6 +209,10 @@ ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>
                        const std::optional<double>& number) {
   ChiRule r;
   if (word && *word == "paper") return r;
+  if (word && *word == "fem") {
+    r.kind = ChiRule::Kind::Fem;
+    return r;
+  }
   if (number) {
     // chi = r_eff / r_min: a cylinder of no width, or much wider than the grain, is no cylinder
     if (!std::isfinite(*number) || !(*number > 0) || *number > 2)
@@ -223,7 +223,7 @@ ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>
     return r;
   }
   throw InputError(file, "model.chi", word ? "unknown rule '" + *word + "'" : "has the wrong type",
-                   "use \"paper\" (eq. 2-5) or a number, e.g. 0.71");
+                   "use \"paper\" (eq. 2-5), \"fem\" (model.chi_table from thermal chi-table) or a number, e.g. 0.71");
 }
 
 std::string boundary_name(BoundaryKind kind) {
@@ -252,6 +252,7 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.gap_cutoff = get<double>(t, "model", "gap_cutoff", c.gap_cutoff, file);
   c.chi = load_chi_rule(t, file);
   c.boundary = parse_boundary_kind(file, get<std::string>(t, "boundary", "kind", "plates", file));
+  c.chi_table = get<std::string>(t, "model", "chi_table", c.chi_table, file);
   c.solver = get<std::string>(t, "solver", "name", c.solver, file);
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);

@@ -31,16 +31,16 @@ struct Gas {
   static constexpr const char* kVacuumName = "vacuum";
 };
 
-// model.chi: how the cylinders' radius ratio chi = r_eff / min(r_i, r_j) is chosen.
-// Add a rule by one enumerator, one branch in parse_chi_rule and one in ChiRule::at.
+// model.chi: how the cylinders' radius ratio chi = r_eff / min(r_i, r_j) is chosen. The value
+// as configured; the per-unit chi comes from the ChiProvider it names (gk/chi_provider.hpp).
+// Add a rule by one enumerator, one branch in parse_chi_rule and one provider.
 struct ChiRule {
-  enum class Kind { Paper, Constant };
+  enum class Kind { Paper, Constant, Fem };
   Kind kind = Kind::Paper;
   double constant = 0;               // Kind::Constant
-  double at(double alpha) const;     // chi for a unit of conductivity ratio alpha
-  std::string describe() const;      // "paper (eq. 2-5)" | "0.71"
+  std::string describe() const;      // "paper (eq. 2-5)" | "0.71" | "fem"
 };
-// `value` as written in the TOML ("paper" or a number); throws InputError naming file and key.
+// `value` as written in the TOML ("paper", "fem" or a number); throws InputError naming file and key.
 ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>& word,
                        const std::optional<double>& number);
 
@@ -65,6 +65,7 @@ struct ThermalConfig {
   ChiRule chi;                                   // model.chi
   BoundaryKind boundary = BoundaryKind::Plates;  // boundary.kind
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
+  std::string chi_table;                         // chi-table HDF5 file, for chi = fem
   std::string solver = "auto";                   // cholmod | amg | pcg | auto
   double amg_tolerance = 1e-12;                  // relative residual
   long auto_amg_above = 50000;                   // unknowns: auto picks amg above this
