@@ -22,7 +22,7 @@ THERMAL := $(BIN)/thermal/thermal
 .PHONY: deps build test clean sanitize
 
 deps:
-	@missing=""; for p in $(DEBS); do \
+	@exec 9> /tmp/granular-keff-deps.lock; flock 9; missing=""; for p in $(DEBS); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -32,9 +32,12 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y --no-install-recommends $$missing; \
 	else echo "deps: all Debian packages present"; fi
 
+# One build at a time per build directory: two `make demo` runs started together share it.
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
-	cmake --build $(BUILD) -j$(JOBS)
+	@mkdir -p $(BUILD)
+	flock $(BUILD)/.build.lock sh -c 'cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS) && \
+	  cmake --build $(BUILD) -j$(JOBS)'
+
 
 # AddressSanitizer + UBSan (any UB report fails the test). Leak checking is off: Open MPI,
 # hwloc and LIGGGHTS leave allocations at exit in dlopen'd components LSan cannot attribute.
