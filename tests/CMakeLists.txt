@@ -39,3 +39,8 @@ add_executable(thermal_chi_table_test thermal_chi_table_test.cpp)
 target_link_libraries(thermal_chi_table_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
 add_dependencies(thermal_chi_table_test thermal)
 gtest_discover_tests(thermal_chi_table_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+add_executable(cli_options_test cli_options_test.cpp)
+target_link_libraries(cli_options_test PRIVATE GTest::gtest_main)
+add_dependencies(cli_options_test packer thermal structure gkpipe)
+gtest_discover_tests(cli_options_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

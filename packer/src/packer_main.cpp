@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     };
     auto add_dem = [&](CLI::App* c) {
       c->add_option("--material", material, "material name recorded with the packing");
-      c->add_option("--youngs-modulus", youngs, "Young's modulus used in the DEM, Pa")->check(CLI::NonNegativeNumber);
+      c->add_option("--youngs-modulus", youngs, "Young's modulus used in the DEM, Pa")->check(gk::number_at_least(0, false, "Pa"));
       c->add_option("--poisson", poisson, "Poisson ratio used in the DEM")->check(CLI::Range(0.0, 0.5));
     };
 
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     double radius = 1e-3, gap = 0, plate_gap = 0, cyl = 0;
     std::vector<int> n{4, 4, 4};
     lat->add_option("--kind", kind, "sc | bcc | fcc | hcp")->check(CLI::IsMember({"sc", "bcc", "fcc", "hcp"}));
-    lat->add_option("--radius", radius, "grain radius, m")->check(CLI::PositiveNumber);
+    lat->add_option("--radius", radius, "grain radius, m")->check(gk::number_at_least(0, true, "m"));
     lat->add_option("--n", n, "cells (or HCP sites/layers) along x y z")->expected(3)->delimiter(',');
     lat->add_option("--gap", gap, "surface gap between nearest neighbours, m (negative = overlap)");
     lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)");
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
     imp->add_option("input", in_file, "dump or table file")->required()->check(CLI::ExistingFile);
     imp->add_option("--format", format, "dump | xyzr | auto (by extension: .dump/.liggghts = dump)")
         ->check(CLI::IsMember({"auto", "dump", "xyzr"}));
-    imp->add_option("--scale", scale, "multiply coordinates and radii (1e-3 for mm)")->check(CLI::PositiveNumber);
+    imp->add_option("--scale", scale, "multiply coordinates and radii (1e-3 for mm)")->check(gk::number_at_least(0, true, "(a factor)"));
     auto* o_cyl = imp->add_option("--cylinder", cyl_r, "cylinder container of this radius, m");
     imp->add_option("--center", center, "cylinder axis position x,y (m)")->expected(2)->delimiter(',');
     auto* o_box = imp->add_option("--box", box, "box container xmin,xmax,ymin,ymax (m)")->expected(4)->delimiter(',');
@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
     heat->add_option("--snapshot", ha.snapshot, "snapshot index (-1 = last) or label");
     heat->add_option("--out", ha.out, "reference output (.h5); X.in and X.liggghts/ are written beside it")->required();
     heat->add_option("--conductivity", ha.options.conductivity, "k of grains and plates, W/mK (default: k_s of the material)")
-        ->check(CLI::PositiveNumber);
+        ->check(gk::number_at_least(0, true, "W/mK"));
     heat->add_option("--material", ha.material, "material table for k_s and density (default: the snapshot's)");
     heat->add_option("--materials", ha.materials, "materials file")->check(CLI::ExistingFile);
     heat->add_option("--tolerance", ha.options.balance_tolerance, "stop at |H_in - H_out| / H_in below this");

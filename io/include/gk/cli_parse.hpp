@@ -4,10 +4,26 @@
 // like every other bad input; --help exits 0.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
 
 namespace gk {
+
+// Option checks with messages a user can act on (CLI11's own print the whole double range).
+// A number with a unit suffix ("1mm", "1bar") is not a number: values are in SI units.
+inline CLI::Validator number_at_least(double lo, bool strict, const char* unit) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return "'" + text + "' is not a number (values are in " + unit + ", without a unit suffix)";
+        if (strict ? !(v > lo) : !(v >= lo))
+          return "'" + text + "' must be " + (strict ? "> " : ">= ") + CLI::detail::to_string(lo) + " " + unit;
+        return "";
+      },
+      strict ? "POSITIVE" : "NONNEGATIVE");
+}
 
 // The exit code when parsing ended the command (help or an error), nothing when it may go on.
 inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
