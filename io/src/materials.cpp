@@ -76,8 +76,8 @@ MaterialDatabase read_material_database(const std::string& path) {
   try {
     t = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path, "", std::string("cannot read materials: ") + std::string(e.description()) + " at line " +
-                                   std::to_string(e.source().begin.line),
+    throw InputError(path, "line " + std::to_string(e.source().begin.line),
+                     std::string("cannot read materials: ") + std::string(e.description()),
                      "point to configs/materials.toml or fix its TOML syntax");
   }
   MaterialDatabase db;
@@ -102,7 +102,7 @@ MaterialDatabase read_material_database(const std::string& path) {
         throw InputError(path, n + "." + k, "unknown key",
                          "use description, k_s, molar_mass, youngs_modulus, poisson_ratio, density, restitution, friction");
       const auto v = value.value<double>();
-      if (!v) throw InputError(path, n + "." + k, "is not a number");
+      if (!v) throw InputError(path, n + "." + k, "is not a number", "write a plain number, e.g. k_s = 1.4");
       check_material_value(path, n + "." + k, k, *v);
       r.*(known->field) = *v;
     }

@@ -25,6 +25,20 @@ std::string snapshot_group_name(size_t i) {
   return buf;
 }
 
+// The optional dem/ attributes by name: one list serves writing (const) and reading.
+template <class Dem>
+auto optional_dem_facts(Dem& d) {
+  using Ptr = decltype(&d.plate_force);
+  return std::array<std::pair<const char*, Ptr>, 8>{{{"soft_youngs_modulus", &d.soft_youngs_modulus},
+                                                     {"stiff_youngs_modulus", &d.stiff_youngs_modulus},
+                                                     {"real_youngs_modulus", &d.real_youngs_modulus},
+                                                     {"plate_force", &d.plate_force},
+                                                     {"plate_pressure", &d.plate_pressure},
+                                                     {"target_pressure", &d.target_pressure},
+                                                     {"max_overlap", &d.max_overlap},
+                                                     {"mean_overlap", &d.mean_overlap}}};
+}
+
 bool finite3(const Vec3& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
@@ -88,6 +102,17 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
     throw InputError(file, field("container/hot_plate"),
                      "hot and cold plates must be 'top' and 'bottom' (one each)");
 
+  if (!finite(s.sim_time)) throw InputError(file, where + "/sim_time", "is not finite");
+  {
+    const DemInfo& d = s.dem;
+    if (!finite(d.youngs_modulus) || d.youngs_modulus < 0)
+      throw InputError(file, field("dem/youngs_modulus"), "must be finite and >= 0 (Pa; 0 = unknown)");
+    if (!(d.poisson_ratio >= 0 && d.poisson_ratio < 0.5))
+      throw InputError(file, field("dem/poisson_ratio"), "must lie in [0, 0.5)");
+    for (const auto& [name, value] : optional_dem_facts(d))
+      if (!finite(*value) || *value < 0)
+        throw InputError(file, field(std::string("dem/") + name), "must be finite and >= 0 (0 = not recorded)");
+  }
   const size_t n = s.radius.size();
   if (n == 0) throw InputError(file, field("radius"), "snapshot holds no grains");
   if (s.position.size() != n)
@@ -142,20 +167,6 @@ double container_packing_fraction(const Snapshot& s) {
 // ---- writing --------------------------------------------------------------------------
 
 namespace {
-
-// The optional dem/ attributes by name: one list serves writing (const) and reading.
-template <class Dem>
-auto optional_dem_facts(Dem& d) {
-  using Ptr = decltype(&d.plate_force);
-  return std::array<std::pair<const char*, Ptr>, 8>{{{"soft_youngs_modulus", &d.soft_youngs_modulus},
-                                                     {"stiff_youngs_modulus", &d.stiff_youngs_modulus},
-                                                     {"real_youngs_modulus", &d.real_youngs_modulus},
-                                                     {"plate_force", &d.plate_force},
-                                                     {"plate_pressure", &d.plate_pressure},
-                                                     {"target_pressure", &d.target_pressure},
-                                                     {"max_overlap", &d.max_overlap},
-                                                     {"mean_overlap", &d.mean_overlap}}};
-}
 
 void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   const std::string name = snapshot_group_name(index);
@@ -316,8 +327,9 @@ h5::Handle open_packing(const std::string& path) {
   h5::Handle file = h5::open_input(path, kFormat, "granular-keff packing file",
                                     "write it with 'packer' or convert with 'packer import'");
   auto ver = h5::get_int(file.id(), "format_version");
-  if (!ver || *ver > kFormatVersion)
-    throw InputError(path, "/format_version", "unsupported format version");
+  if (!ver || *ver < 1 || *ver > kFormatVersion)
+    throw InputError(path, "/format_version", "missing or unsupported format version",
+                     "this build reads version 1; write the file with this build's `packer`");
   if (!h5::exists(file.id(), "snapshots"))
     throw InputError(path, "/snapshots", "missing group");
   return file;
@@ -348,28 +360,53 @@ Provenance read_provenance_group(hid_t file) {
 }
 }  // namespace
 
+namespace {
+// Every reading error names a fix: the specific one where there is one, else this.
+constexpr const char* kReadFix = "write the packing with `packer` (or `packer import`); see docs/packing-format.md";
+
+template <class F>
+auto with_fix(F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw e.or_fix(kReadFix);
+  }
+}
+
+Snapshot read_snapshot_impl(const std::string& path, const std::string& which);
+}  // namespace
+
 Provenance read_provenance(const std::string& path) {
-  h5::Handle file = open_packing(path);
-  return read_provenance_group(file.id());
+  return with_fix([&] {
+    h5::Handle file = open_packing(path);
+    return read_provenance_group(file.id());
+  });
 }
 
 PackingFile read_packing(const std::string& path) {
-  h5::Handle file = open_packing(path);
-  PackingFile f;
-  f.provenance = read_provenance_group(file.id());
-  for (const auto& name : snapshot_names(file.id(), path))
-    f.snapshots.push_back(read_one(file.id(), name, path));
-  return f;
+  return with_fix([&] {
+    h5::Handle file = open_packing(path);
+    PackingFile f;
+    f.provenance = read_provenance_group(file.id());
+    for (const auto& name : snapshot_names(file.id(), path)) f.snapshots.push_back(read_one(file.id(), name, path));
+    return f;
+  });
 }
 
 Snapshot read_snapshot(const std::string& path, const std::string& which) {
+  return with_fix([&] { return read_snapshot_impl(path, which); });
+}
+
+namespace {
+Snapshot read_snapshot_impl(const std::string& path, const std::string& which) {
   h5::Handle file = open_packing(path);
   auto names = snapshot_names(file.id(), path);
   if (which.empty() || which == "-1") return read_one(file.id(), names.back(), path);
   // by index
   bool numeric = !which.empty() && std::all_of(which.begin(), which.end(), ::isdigit);
   if (numeric) {
-    size_t i = std::stoul(which);
+    // Digits only, so the only failure is a number too long for size_t: no such snapshot.
+    size_t i = which.size() > 18 ? names.size() : std::stoul(which);
     if (i >= names.size())
       throw InputError(path, "/snapshots", "no snapshot " + which + " (file has " +
                                                std::to_string(names.size()) + ")");
@@ -382,5 +419,6 @@ Snapshot read_snapshot(const std::string& path, const std::string& which) {
   throw InputError(path, "/snapshots", "no snapshot labelled '" + which + "'",
                    "give an index (0, 1, ..., -1 for the last) or an existing label");
 }
+}  // namespace
 
 }  // namespace gk

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -20,10 +21,6 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
   for (size_t i = 0; i < v.size(); ++i)
     for (int k = 0; k < 3; ++k) out[3 * i + k] = v[i][k];
   return out;
-}
-
-std::vector<uint8_t> as_bytes(const std::vector<int32_t>& v) {
-  return std::vector<uint8_t>(v.begin(), v.end());
 }
 
 // Attribute names of the globals, in output order, with their values.
@@ -49,10 +46,59 @@ std::vector<std::pair<const char*, double*>> option_fields(StructureOptions& o) 
           {"image_depth_diameters", &o.image_depth_diameters}};
 }
 
+constexpr const char* kFix = "give the output of `structure analyse`, or analyse again";
+
 std::string require_string(hid_t loc, const std::string& file, const std::string& name) {
   auto v = h5::get_string(loc, name);
-  if (!v) throw InputError(file, name, "missing attribute", "write the file with `structure analyse`");
+  if (!v) throw InputError(file, "/" + name, "missing attribute", kFix);
   return *v;
+}
+
+// Values a damaged file could hold that the map and correlation code would turn into NaN,
+// huge allocations or wrapped counts.
+void validate_structure(const StructureFile& sf) {
+  const std::string& path = sf.path;
+  const GrainStructure& g = sf.result.grains;
+  const StructureOptions& o = sf.result.options;
+  auto bad = [&](const std::string& field, const std::string& problem) { throw InputError(path, field, problem, kFix); };
+  if (!std::isfinite(sf.sim_time)) bad("/sim_time", "is not finite");
+  if (!(o.s6_threshold > -1 && o.s6_threshold <= 1)) bad("/options/s6_threshold", "must lie in (-1, 1]");
+  for (const auto& [k, v] : {std::pair{"gap_epsilon", o.gap_epsilon}, {"wall_exclusion_diameters", o.wall_exclusion_diameters},
+                             {"image_depth_diameters", o.image_depth_diameters}})
+    if (!std::isfinite(v) || v < 0) bad(std::string("/options/") + k, "must be finite and >= 0");
+  if (o.ordered_s6 < 0 || o.ordered_s6 > 64) bad("/options/ordered_s6", "must lie in [0, 64]");
+  const size_t n = sf.id.size();
+  if (n == 0) bad("/grains/id", "holds no grain");
+  if (sf.result.globals.grains != n) bad("/globals/grains", "differs from the number of rows in /grains");
+  std::vector<int64_t> ids = sf.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) bad("/grains/id", "ids repeat");
+  for (size_t i = 0; i < n; ++i) {
+    const std::string grain = " (grain id " + std::to_string(sf.id[i]) + ")";
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(sf.position[i][k])) bad("/grains/position", "NaN or infinite" + grain);
+    if (!std::isfinite(sf.radius[i]) || !(sf.radius[i] > 0)) bad("/grains/radius", "must be positive and finite" + grain);
+    // NaN marks a cell that could not be bounded; anything else must be a real positive value.
+    for (const auto& [k, v] : {std::pair{"volume", g.volume[i]}, {"phi_V", g.phi_v[i]}})
+      if (std::isinf(v) || v <= 0) bad(std::string("/grains/") + k, "must be positive, or NaN for an unbounded cell" + grain);
+    if (g.interior[i] && !(std::isfinite(g.volume[i]) && std::isfinite(g.phi_v[i])))
+      bad("/grains/volume", "an interior grain has no cell volume" + grain);
+    if (std::isinf(g.q6[i]) || g.q6[i] < 0 || g.q6[i] > 1) bad("/grains/q6", "must lie in [0, 1], or be NaN" + grain);
+    for (const auto& [k, v] : {std::pair{"faces", g.faces[i]}, {"S6", g.s6[i]}, {"contacts", g.contacts[i]},
+                               {"gap_neighbours", g.gap_neighbours[i]}})
+      if (v < 0 || v > 100000) bad(std::string("/grains/") + k, "must be a count in [0, 100000]" + grain);
+  }
+}
+
+// Flag datasets are stored as bytes; read as int32 so a value out of 0..max is refused, not wrapped.
+std::vector<uint8_t> read_flags(hid_t gi, const std::string& path, const std::string& name, int max) {
+  std::vector<uint8_t> out;
+  for (int32_t v : h5::read_int32(gi, name)) {
+    if (v < 0 || v > max)
+      throw InputError(path, "/grains/" + name, "flag " + std::to_string(v) + " outside [0, " + std::to_string(max) + "]", kFix);
+    out.push_back(static_cast<uint8_t>(v));
+  }
+  return out;
 }
 
 }  // namespace
@@ -123,8 +169,7 @@ void write_structure(const std::string& path, const Snapshot& s, const Structure
 }
 
 StructureFile read_structure(const std::string& path) {
-  h5::Handle file = h5::open_input(path, kStructureFormat, "structure file",
-                                    "give the output of `structure analyse`");
+  h5::Handle file = h5::open_input(path, kStructureFormat, "structure file", kFix);
   const hid_t f = file.id();
   StructureFile sf;
   sf.path = path;
@@ -135,12 +180,13 @@ StructureFile read_structure(const std::string& path) {
   {
     h5::Handle o = h5::open_group(f, "options");
     for (const auto& [k, v] : option_fields(sf.result.options)) *v = h5::get_double(o.id(), k).value_or(*v);
-    sf.result.options.ordered_s6 = int(h5::get_int(o.id(), "ordered_s6").value_or(10));
+    const int64_t ordered = h5::get_int(o.id(), "ordered_s6").value_or(10);
+    sf.result.options.ordered_s6 = int(std::clamp<int64_t>(ordered, -1, 65));  // range-checked below
   }
   {
     h5::Handle gl = h5::open_group(f, "globals");
     StructureGlobals& g = sf.result.globals;
-    g.grains = size_t(h5::get_int(gl.id(), "grains").value_or(0));
+    g.grains = size_t(std::max<int64_t>(h5::get_int(gl.id(), "grains").value_or(0), 0));
     g.container_packing_fraction = h5::get_double(gl.id(), "container_packing_fraction").value_or(NAN);
     g.mean_phi_v = h5::get_double(gl.id(), "mean_phi_V").value_or(NAN);
     g.mean_s6 = h5::get_double(gl.id(), "mean_S6").value_or(NAN);
@@ -148,25 +194,28 @@ StructureFile read_structure(const std::string& path) {
     g.ordered_fraction = h5::get_double(gl.id(), "ordered_fraction").value_or(NAN);
     g.mean_coordination = h5::get_double(gl.id(), "mean_coordination").value_or(NAN);
     g.mean_gap_neighbours = h5::get_double(gl.id(), "mean_gap_neighbours").value_or(NAN);
-    for (const auto& [k, v] : count_fields(g.counts)) *v = size_t(h5::get_int(gl.id(), k).value_or(0));
+    for (const auto& [k, v] : count_fields(g.counts)) {
+      const int64_t c = h5::get_int(gl.id(), k).value_or(0);
+      if (c < 0) throw InputError(path, std::string("/globals/") + k, "negative count", kFix);
+      *v = size_t(c);
+    }
   }
   h5::Handle gr = h5::open_group(f, "grains");
   const hid_t gi = gr.id();
+  if (h5::dims(gi, "id").size() != 1) throw InputError(path, "/grains/id", "must be one-dimensional (N)", kFix);
   sf.id = h5::read_int64(gi, "id");
-  const auto pos = h5::read_doubles(gi, "position");
-  sf.radius = h5::read_doubles(gi, "radius");
-  const size_t n = sf.radius.size();
-  if (pos.size() != 3 * n || sf.id.size() != n)
-    throw InputError(path, "/grains/position", "row counts of id, position and radius differ");
+  const size_t n = sf.id.size();
+  const auto pos = h5::read_rows(gi, "position", n, 3);
+  sf.radius = h5::read_rows(gi, "radius", n, 0);
   sf.position.resize(n);
   for (size_t i = 0; i < n; ++i) sf.position[i] = {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
   GrainStructure& g = sf.result.grains;
   g.volume = h5::read_doubles(gi, "volume");
   g.phi_v = h5::read_doubles(gi, "phi_V");
   g.faces = h5::read_int32(gi, "faces");
-  g.cell_flags = as_bytes(h5::read_int32(gi, "cell_flags"));
-  g.near_wall = as_bytes(h5::read_int32(gi, "near_wall"));
-  g.interior = as_bytes(h5::read_int32(gi, "interior"));
+  g.cell_flags = read_flags(gi, path, "cell_flags", 255);
+  g.near_wall = read_flags(gi, path, "near_wall", 1);
+  g.interior = read_flags(gi, path, "interior", 1);
   g.s6 = h5::read_int32(gi, "S6");
   g.q6 = h5::read_doubles(gi, "q6");
   g.contacts = h5::read_int32(gi, "contacts");
@@ -174,7 +223,8 @@ StructureFile read_structure(const std::string& path) {
   for (size_t len : {g.volume.size(), g.phi_v.size(), g.faces.size(), g.cell_flags.size(),
                      g.near_wall.size(), g.interior.size(), g.s6.size(), g.q6.size(),
                      g.contacts.size(), g.gap_neighbours.size()})
-    if (len != n) throw InputError(path, "/grains", "a per-grain field has the wrong length");
+    if (len != n) throw InputError(path, "/grains", "a per-grain field has the wrong length", kFix);
+  validate_structure(sf);
   return sf;
 }
 

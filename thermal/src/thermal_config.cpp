@@ -90,7 +90,12 @@ T get(const toml::table& t, const std::string& section, const std::string& key, 
   } else if constexpr (std::is_same_v<T, bool>) {
     if (auto v = node.value<bool>()) return *v;
   } else {
-    if (auto v = node.value<double>()) return static_cast<T>(*v);
+    if (auto v = node.value<double>()) {
+      // A huge or NaN value cast to an integer is undefined behaviour: refuse it first.
+      if (std::is_integral_v<T> && !(std::abs(*v) < 1e15))
+        throw InputError(file, section + "." + key, "is not an integer in range");
+      return static_cast<T>(*v);
+    }
   }
   throw InputError(file, section + "." + key, "has the wrong type");
 }
@@ -99,9 +104,8 @@ toml::table parse_file(const std::string& path) {
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << e.description() << " at line " << e.source().begin.line;
-    throw InputError(path, "", m.str(), "fix the TOML syntax");
+    throw InputError(path, "line " + std::to_string(e.source().begin.line), std::string(e.description()),
+                     "fix the TOML syntax");
   }
 }
 
@@ -208,8 +212,10 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   if (c.temperature > 3000)
     throw InputError(file, "gas.temperature", "above 3000 K", "temperatures are in K");
   if (c.fixed_gas_conductivity) require_positive(*c.fixed_gas_conductivity, file, "gas.conductivity", "W/mK");
-  if (!(c.k_gas() > 0))
-    throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive k_g here");
+  if (!(c.k_gas() > 0) || !std::isfinite(c.k_gas()))
+    throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive or infinite k_g here");
+  require_positive(c.original_bob_above_alpha, file, "model.original_bob_above_alpha", "alpha");
+  if (c.auto_amg_above <= 0) throw InputError(file, "solver.auto_amg_above", "must be a positive number of unknowns");
   if (c.model != "modified-bob" && c.model != "liggghts-contact")
     throw InputError(file, "model.name", "unknown model '" + c.model + "'",
                      "use modified-bob or liggghts-contact");

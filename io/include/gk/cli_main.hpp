@@ -23,7 +23,7 @@ inline int guarded_main(const std::function<int()>& body) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", InputError::printable(e.what()).c_str());
     return 1;
   }
 }

@@ -26,7 +26,8 @@ class Handle {
   herr_t (*closer_)(hid_t) = nullptr;
 };
 
-// Files. open_read throws std::runtime_error when the file is missing or not HDF5.
+// Files. create_file writes the newest (checksummed) format. open_read throws
+// std::runtime_error when the file is missing or not HDF5.
 Handle create_file(const std::string& path);
 Handle open_read(const std::string& path);
 // Opens one of the project's files for reading and checks its root `format` attribute; a
@@ -35,6 +36,8 @@ Handle open_read(const std::string& path);
 Handle open_input(const std::string& path, const std::string& format, const std::string& what,
                   const std::string& fix);
 
+// Everything that reads (open_group, dims, read_*, get_*, list_children) reports a missing,
+// damaged or mistyped object as gk::InputError naming the file and the object's path.
 Handle create_group(hid_t loc, const std::string& name);
 Handle open_group(hid_t loc, const std::string& name);
 bool exists(hid_t loc, const std::string& path);   // link exists (nested paths allowed)
@@ -51,8 +54,11 @@ std::vector<hsize_t> dims(hid_t loc, const std::string& name);
 std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<int64_t> read_int64(hid_t loc, const std::string& name);
 std::vector<int32_t> read_int32(hid_t loc, const std::string& name);
+// A dataset of exactly `rows` values (cols = 0) or rows x cols, as flat doubles.
+std::vector<double> read_rows(hid_t loc, const std::string& name, size_t rows, size_t cols);
 
-// Attributes (scalar).
+// Attributes (scalar). Strings are written fixed-length (no global heap); both kinds are read.
+// A present attribute of the wrong class or shape is an InputError, never a silent default.
 void set_attr(hid_t loc, const std::string& name, double v);
 void set_attr(hid_t loc, const std::string& name, int64_t v);
 void set_attr(hid_t loc, const std::string& name, const std::string& v);
