@@ -1,5 +1,6 @@
 add_library(gk_io
-  src/atomic_file.cpp src/h5.cpp src/materials.cpp src/packing.cpp src/provenance.cpp src/xdmf.cpp
+  src/atomic_file.cpp src/h5.cpp src/materials.cpp src/packing.cpp src/provenance.cpp src/thermal_result.cpp
+  src/xdmf.cpp
   ${GK_REVISION_CPP})
 add_dependencies(gk_io gk_revision_stamp)
 set_source_files_properties(${GK_REVISION_CPP} PROPERTIES GENERATED TRUE)

@@ -317,6 +317,8 @@ void write_heat_reference(const std::string& path, const HeatReference& r, const
   AtomicOutput out(path);
   {
     h5::Handle file = h5::create_file(out.temp_path());
+    h5::set_attr(file.id(), "format", kHeatReferenceFormat);
+    h5::set_attr(file.id(), "format_version", int64_t{1});
     h5::Handle gg = h5::create_group(file.id(), "grains");
     h5::write(gg.id(), "id", r.id);
     h5::Handle g = h5::create_group(file.id(), "reference");
@@ -352,13 +354,16 @@ void write_heat_reference(const std::string& path, const HeatReference& r, const
 
 HeatReference read_heat_reference(const std::string& path) {
   HeatReference r;
-  h5::Handle file = h5::open_read(path);
-  if (!h5::exists(file.id(), "reference"))
-    throw InputError(path, "/reference", "not a heat reference file", "write one with `packer heat-reference`");
+  const std::string fix = "give the file written by `packer heat-reference`, or run it again";
+  h5::Handle file = h5::open_input(path, kHeatReferenceFormat, "heat reference file", fix);
   h5::Handle gg = h5::open_group(file.id(), "grains");
+  if (h5::dims(gg.id(), "id").size() != 1) throw InputError(path, "/grains/id", "must be one-dimensional (N)", fix);
   r.id = h5::read_int64(gg.id(), "id");
   h5::Handle g = h5::open_group(file.id(), "reference");
-  r.temperature = h5::read_doubles(g.id(), "temperature");
+  r.temperature = h5::read_rows(g.id(), "temperature", r.id.size(), 0);
+  for (size_t a = 0; a < r.temperature.size(); ++a)
+    if (!std::isfinite(r.temperature[a]))
+      throw InputError(path, "/reference/temperature", "NaN or infinite (grain id " + std::to_string(r.id[a]) + ")", fix);
   r.heat_in = h5::get_double(g.id(), "heat_in").value_or(NAN);
   r.heat_out = h5::get_double(g.id(), "heat_out").value_or(NAN);
   r.balance = h5::get_double(g.id(), "heat_balance").value_or(NAN);
@@ -370,8 +375,8 @@ HeatReference read_heat_reference(const std::string& path) {
   r.timestep = h5::get_double(g.id(), "timestep").value_or(NAN);
   r.lambda_max = h5::get_double(g.id(), "lambda_max").value_or(NAN);
   r.ranks = static_cast<int>(h5::get_int(g.id(), "mpi_ranks").value_or(1));
-  if (r.temperature.size() != r.id.size())
-    throw InputError(path, "/reference/temperature", "length differs from /grains/id");
+  for (const auto& [name, v] : {std::pair{"heat_in", r.heat_in}, {"heat_out", r.heat_out}})
+    if (!std::isfinite(v)) throw InputError(path, std::string("/reference/") + name, "missing or not finite (W)", fix);
   return r;
 }
 

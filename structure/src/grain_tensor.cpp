@@ -5,76 +5,12 @@
 #include <limits>
 
 #include "gk/error.hpp"
-#include "gk/h5.hpp"
 #include "gk/statistics.hpp"
 
 namespace gk {
 namespace {
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<Vec3> rows3(const std::vector<double>& flat) {
-  std::vector<Vec3> v(flat.size() / 3);
-  for (size_t i = 0; i < v.size(); ++i) v[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
-  return v;
-}
-
-double require_attr(hid_t loc, const std::string& file, const std::string& where,
-                    const std::string& name) {
-  auto v = h5::get_double(loc, name);
-  if (!v || !std::isfinite(*v))
-    throw InputError(file, where + "@" + name, "missing or non-finite attribute");
-  return *v;
-}
-
-template <class V>
-void require_rows(const V& v, size_t n, const std::string& file, const std::string& field) {
-  if (v.size() != n)
-    throw InputError(file, field, "has " + std::to_string(v.size()) + " rows, expected " + std::to_string(n));
-}
-
 }  // namespace
-
-ThermalResult read_thermal_result(const std::string& path) {
-  h5::Handle file = h5::open_input(path, kThermalResultFormat, "thermal result",
-                                    "give the RESULT.h5 written by `thermal`");
-  const hid_t f = file.id();
-  ThermalResult r;
-  r.path = path;
-  r.id = h5::read_int64(f, "grains/id");
-  r.position = rows3(h5::read_doubles(f, "grains/position"));
-  r.radius = h5::read_doubles(f, "grains/radius");
-  const size_t n = r.id.size();
-  require_rows(r.position, n, path, "/grains/position");
-  require_rows(r.radius, n, path, "/grains/radius");
-  if (!h5::exists(f, "solves")) throw InputError(path, "/solves", "missing: the result holds no solve");
-  h5::Handle solves = h5::open_group(f, "solves");
-  for (const std::string& name : h5::list_children(solves.id())) {
-    ThermalSolve s;
-    s.group = "/solves/" + name;
-    h5::Handle g = h5::open_group(solves.id(), name);
-    const hid_t gi = g.id();
-    s.gas_pressure = h5::get_double(gi, "gas_pressure").value_or(kNaN);
-    s.k_eff_flux = require_attr(gi, path, s.group, "k_eff_flux");
-    s.k_eff_gradient = h5::get_double(gi, "k_eff_gradient").value_or(kNaN);
-    s.gradient = require_attr(gi, path, s.group, "gradient");
-    if (s.gradient == 0) throw InputError(path, s.group + "@gradient", "is zero: no temperature gradient");
-    s.k_s = h5::get_double(gi, "k_s").value_or(kNaN);
-    s.alpha_mean = h5::get_double(gi, "alpha_mean").value_or(kNaN);
-    s.temperature = h5::read_doubles(gi, "temperature");
-    s.H_flow = h5::read_doubles(gi, "H_flow");
-    s.heat_moment = rows3(h5::read_doubles(gi, "heat_moment"));
-    const auto inc = h5::read_int32(gi, "included");
-    s.included.assign(inc.begin(), inc.end());
-    require_rows(s.temperature, n, path, s.group + "/temperature");
-    require_rows(s.H_flow, n, path, s.group + "/H_flow");
-    require_rows(s.heat_moment, n, path, s.group + "/heat_moment");
-    require_rows(s.included, n, path, s.group + "/included");
-    r.solves.push_back(std::move(s));
-  }
-  if (r.solves.empty()) throw InputError(path, "/solves", "holds no solve");
-  return r;
-}
 
 void check_same_grains(const ThermalResult& t, const std::vector<int64_t>& id,
                        const std::string& structure_path) {

@@ -1,5 +1,5 @@
 #pragma once
-// Test helper: a RESULT.h5 in the thermal stage's format, written by hand.
+// Test helper: a RESULT.h5 written through io's thermal-result primitives, without a solve.
 #include <string>
 #include <vector>
 
@@ -11,31 +11,8 @@ namespace gk::test {
 
 inline void write_thermal_result(const std::string& path, const Snapshot& s,
                                  const std::vector<ThermalSolve>& solves) {
-  h5::Handle f = h5::create_file(path);
-  h5::set_attr(f.id(), "format", kThermalResultFormat);
-  h5::Handle g = h5::create_group(f.id(), "grains");
-  std::vector<double> pos;
-  for (const auto& p : s.position) pos.insert(pos.end(), p.begin(), p.end());
-  h5::write(g.id(), "id", s.id);
-  h5::write(g.id(), "position", pos, 3);
-  h5::write(g.id(), "radius", s.radius);
-  h5::Handle all = h5::create_group(f.id(), "solves");
-  for (size_t k = 0; k < solves.size(); ++k) {
-    const ThermalSolve& t = solves[k];
-    char name[24];
-    std::snprintf(name, sizeof name, "%03zu", k);
-    h5::Handle sg = h5::create_group(all.id(), name);
-    for (const auto& [a, v] : {std::pair{"gas_pressure", t.gas_pressure}, {"k_eff_flux", t.k_eff_flux},
-                               {"k_eff_gradient", t.k_eff_gradient}, {"gradient", t.gradient},
-                               {"k_s", t.k_s}, {"alpha_mean", t.alpha_mean}})
-      h5::set_attr(sg.id(), a, v);
-    std::vector<double> hm;
-    for (const auto& m : t.heat_moment) hm.insert(hm.end(), m.begin(), m.end());
-    h5::write(sg.id(), "temperature", t.temperature);
-    h5::write(sg.id(), "H_flow", t.H_flow);
-    h5::write(sg.id(), "heat_moment", hm, 3);
-    h5::write(sg.id(), "included", t.included);
-  }
+  h5::Handle f = create_thermal_result(path, s, solves.size());
+  for (size_t k = 0; k < solves.size(); ++k) write_thermal_solve(f.id(), k, solves[k]);
 }
 
 // A perfect SC column network between plates at z_bottom (cold, 0 K) and z_top (hot, 1 K):

@@ -9,6 +9,7 @@
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
 #include "gk/provenance.hpp"
+#include "gk/thermal_result.hpp"
 #include "gk/xdmf.hpp"
 
 namespace gk {
@@ -20,22 +21,18 @@ std::string thermal_tool_versions() {
 
 namespace {
 
-std::string solve_name(size_t k) { return fmt::format("{:03d}", k); }
-
 void write_solve(hid_t file, const ThermalProblem& p, const SolveResult& r, size_t k, bool units) {
-  h5::Handle g = h5::create_group(file, "solves/" + solve_name(k));
-  h5::set_attr(g.id(), "gas_pressure", r.pressure);
-  h5::set_attr(g.id(), "k_eff_flux", r.k_eff_flux);
-  h5::set_attr(g.id(), "k_eff_gradient", r.k_eff_gradient);
-  h5::set_attr(g.id(), "gradient", r.gradient);
+  // The fields structure reads back go through io's layout; the rest are this stage's own.
+  const ThermalSolve fields{"", r.pressure, r.k_eff_flux, r.k_eff_gradient, r.gradient,
+                            p.config().material.k_s, r.model.mean_alpha, r.temperature,
+                            r.heat_flow, r.heat_moment, r.included};
+  h5::Handle g = write_thermal_solve(file, k, fields);
   h5::set_attr(g.id(), "delta_t", r.delta_t);
   h5::set_attr(g.id(), "heat_in", r.heat_in);
   h5::set_attr(g.id(), "heat_out", r.heat_out);
   h5::set_attr(g.id(), "heat_balance", r.heat_balance);
   h5::set_attr(g.id(), "residual", r.residual);
-  h5::set_attr(g.id(), "k_s", p.config().material.k_s);
   h5::set_attr(g.id(), "k_gas", p.config().k_gas());
-  h5::set_attr(g.id(), "alpha_mean", r.model.mean_alpha);
   h5::set_attr(g.id(), "chi_mean", r.model.mean_chi);
   h5::set_attr(g.id(), "units_with_cylinders", static_cast<int64_t>(r.model.units_with_cylinders));
   h5::set_attr(g.id(), "contact_radius_factor", r.model.contact_radius_factor);
@@ -47,16 +44,6 @@ void write_solve(hid_t file, const ThermalProblem& p, const SolveResult& r, size
   h5::set_attr(g.id(), "wall_gaps", static_cast<int64_t>(r.units.wall_gap));
   h5::set_attr(g.id(), "excluded_grains", static_cast<int64_t>(r.excluded_grains));
   h5::set_attr(g.id(), "excluded_clusters", static_cast<int64_t>(r.excluded_clusters));
-  h5::write(g.id(), "temperature", r.temperature);
-  h5::write_unit(g.id(), "temperature", "K above the cold plate");
-  h5::write(g.id(), "H_flow", r.heat_flow);
-  h5::write_unit(g.id(), "H_flow", "W");
-  std::vector<double> m(r.heat_moment.size() * 3);
-  for (size_t i = 0; i < r.heat_moment.size(); ++i)
-    for (int c = 0; c < 3; ++c) m[3 * i + c] = r.heat_moment[i][c];
-  h5::write(g.id(), "heat_moment", m, 3);
-  h5::write_unit(g.id(), "heat_moment", "W m");
-  h5::write(g.id(), "included", r.included);
   if (units) {
     const auto& us = p.units();
     const auto& ids = p.snapshot().id;
@@ -89,9 +76,7 @@ void write_thermal_result(const std::string& path, const ThermalProblem& p,
                           const std::vector<SolveResult>& results, const ResultProvenance& prov) {
   AtomicOutput out(path);
   {
-    h5::Handle file = h5::create_file(out.temp_path());
-    h5::set_attr(file.id(), "format", "granular-keff/thermal-result");
-    h5::set_attr(file.id(), "format_version", int64_t{1});
+    h5::Handle file = create_thermal_result(out.temp_path(), p.snapshot(), results.size());
     {
       h5::Handle pg = h5::create_group(file.id(), "provenance");
       h5::set_attr(pg.id(), "config_text", p.config().resolved_text);
@@ -107,23 +92,11 @@ void write_thermal_result(const std::string& path, const ThermalProblem& p,
       h5::set_attr(pg.id(), "git_revision", git_revision());
       h5::set_attr(pg.id(), "created", now_utc_iso());
     }
-    {
-      const Snapshot& s = p.snapshot();
-      h5::Handle gg = h5::create_group(file.id(), "grains");
-      h5::write(gg.id(), "id", s.id);
-      std::vector<double> pos(s.size() * 3);
-      for (size_t i = 0; i < s.size(); ++i)
-        for (int c = 0; c < 3; ++c) pos[3 * i + c] = s.position[i][c];
-      h5::write(gg.id(), "position", pos, 3);
-      h5::write(gg.id(), "radius", s.radius);
-    }
-    h5::Handle sg = h5::create_group(file.id(), "solves");
-    h5::set_attr(sg.id(), "count", static_cast<int64_t>(results.size()));
     for (size_t k = 0; k < results.size(); ++k) write_solve(file.id(), p, results[k], k, p.config().write_units);
   }
   std::vector<XdmfGrid> grids;
   for (size_t k = 0; k < results.size(); ++k) {
-    const std::string base = "/solves/" + solve_name(k);
+    const std::string base = thermal_solve_group(k);
     XdmfGrid g{fmt::format("P={:g}Pa", results[k].pressure), p.snapshot().size(), "/grains/position",
                static_cast<double>(k), {}};
     g.fields = {{"radius", "/grains/radius"},

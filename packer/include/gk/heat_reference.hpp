@@ -53,7 +53,10 @@ struct HeatReference {
 HeatReference run_heat_reference(const Snapshot& s, const HeatReferenceOptions& o, const std::string& work_dir,
                                  MPI_Comm comm);
 
-// HDF5: /grains/id, /reference/temperature (K above the cold plate), attrs of /reference.
+inline constexpr const char* kHeatReferenceFormat = "granular-keff/heat-reference";
+
+// HDF5: root attrs format, format_version; /grains/id, /reference/temperature (K above the
+// cold plate), attrs of /reference. Read through h5::open_input like every project file.
 void write_heat_reference(const std::string& path, const HeatReference& r, const std::string& packing_file,
                           const std::string& snapshot_label, const HeatReferenceOptions& o);
 HeatReference read_heat_reference(const std::string& path);

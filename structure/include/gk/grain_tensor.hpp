@@ -7,29 +7,10 @@
 
 #include "gk/packing.hpp"
 #include "gk/structure.hpp"
+#include "gk/thermal_result.hpp"  // ThermalResult, read_thermal_result (io owns the format)
 
 namespace gk {
 
-inline constexpr const char* kThermalResultFormat = "granular-keff/thermal-result";
-
-struct ThermalSolve {
-  std::string group;  // e.g. "/solves/000"
-  double gas_pressure = 0, k_eff_flux = 0, k_eff_gradient = 0, gradient = 0, k_s = 0,
-         alpha_mean = 0;
-  std::vector<double> temperature, H_flow;
-  std::vector<Vec3> heat_moment;   // sum_c x_c H_c, W m
-  std::vector<uint8_t> included;   // 0: no path to a plate
-};
-
-struct ThermalResult {
-  std::string path;
-  std::vector<int64_t> id;
-  std::vector<Vec3> position;
-  std::vector<double> radius;
-  std::vector<ThermalSolve> solves;
-};
-
-ThermalResult read_thermal_result(const std::string& path);
 // InputError unless the result's grains are those of the structure file (same order).
 void check_same_grains(const ThermalResult& t, const std::vector<int64_t>& id,
                        const std::string& structure_path);
