@@ -16,3 +16,17 @@ add_executable(thermal_cli_test thermal_cli_test.cpp)
 target_link_libraries(thermal_cli_test PRIVATE gk_packer GTest::gtest_main)
 add_dependencies(thermal_cli_test thermal packer)
 gtest_discover_tests(thermal_cli_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+# Mutation harness (issue 10): >= 2000 mutated files through the readers, >= 200 through the
+# CLIs; prints the count per outcome and fails on any crash, hang, unnamed error or bad output.
+add_executable(fuzz_inputs fuzz_inputs.cpp)
+target_link_libraries(fuzz_inputs PRIVATE gk_structure gk_thermal gk_packer gk_packer_run nlohmann_json::nlohmann_json)
+add_dependencies(fuzz_inputs thermal structure packer gkpipe)
+add_test(NAME fuzz_inputs
+  COMMAND fuzz_inputs --bin ${CMAKE_BINARY_DIR} --source ${CMAKE_SOURCE_DIR}
+          --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz_work --seed 20261215 --readers 2400 --clis 240)
+set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 300)
+
+add_executable(file_format_test file_format_test.cpp)
+target_link_libraries(file_format_test PRIVATE gk_packer gk_packer_run GTest::gtest_main)
+gtest_discover_tests(file_format_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
