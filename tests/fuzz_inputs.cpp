@@ -850,6 +850,18 @@ std::vector<CliCase> cli_cases() {
          return std::vector<std::string>{structure, "correlate", b.structure, c.inputs[0], "--out", o + "/t.h5"};
        },
        exists},
+      {"structure map (structure)", "structure",
+       [=](const Case& c, const Base& b, const std::string& o) {
+         return std::vector<std::string>{structure, "map", c.inputs[0], "--result", b.result, "--field", "phi_V",
+                                         "--field", "k_zz", "--out", o + "/m.h5", "--csv", o + "/m.csv"};
+       },
+       [](const std::string& o) { return fs::exists(o + "/m.h5") && fs::exists(o + "/m.csv"); }},
+      {"structure map (result)", "result",
+       [=](const Case& c, const Base& b, const std::string& o) {
+         return std::vector<std::string>{structure, "map", b.structure, "--result", c.inputs[0], "--field", "k_zz",
+                                         "--field", "temperature", "--out", o + "/m.h5"};
+       },
+       [](const std::string& o) { return fs::exists(o + "/m.h5"); }},
       {"packer import (xyzr)", "xyzr",
        [=](const Case& c, const Base&, const std::string& o) {
          return std::vector<std::string>{packer, "import", c.inputs[0], "--format", "xyzr", "--out", o + "/p.h5"};
