@@ -652,6 +652,7 @@ void reader_worker(int fd, long first, long last, long only, uint64_t seed, cons
     fs::create_directories(dir);
     Case c = make_case(kind, b, dir, r);
     c.what = "case " + std::to_string(i) + ": " + c.what;
+    spit(work + "/current_case", kind + ": " + c.what);  // for the parent, should this case kill us
     std::vector<uint64_t> before;
     for (const auto& p : c.inputs) before.push_back(file_hash(p));
     int o = read_case(kind, c);
@@ -697,8 +698,8 @@ std::vector<int> run_reader_cases(long n, long only, uint64_t seed, const Base& 
     if (started < 0) break;  // the worker finished its range
     const bool hang = WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM;
     outcome[static_cast<size_t>(started)] = WIFSIGNALED(status) ? (hang ? kBadHang : kBadSignal) : kOutcomes;
-    std::fprintf(stderr, "  reader case %ld killed its worker (%s)\n", started,
-                 WIFSIGNALED(status) ? strsignal(WTERMSIG(status)) : "exit");
+    std::fprintf(stderr, "  reader case %ld killed its worker (%s): %s\n", started,
+                 WIFSIGNALED(status) ? strsignal(WTERMSIG(status)) : "exit", slurp(work + "/current_case").c_str());
     next = started + 1;
   }
   return outcome;
