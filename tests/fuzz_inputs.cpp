@@ -502,6 +502,7 @@ enum Outcome {
   kBadExit,           // a CLI exit code other than 0 and 2 (or 2 without a named message)
   kBadChangedInput,
   kBadLeftover,       // a temporary output left behind
+  kOkNotComputed,     // CLI exit 0 whose JSON has null ("not computed", e.g. a Pearson r of constant data)
   kOutcomes
 };
 
@@ -512,12 +513,12 @@ const char* outcome_name(int o) {
       {kBadInvalid, "BAD: invalid or non-finite result"}, {kBadLeak, "BAD: HDF5 objects left open"},
       {kBadUnprintable, "BAD: unprintable message"}, {kBadSignal, "BAD: signal"}, {kBadHang, "BAD: hang (10 s)"},
       {kBadExit, "BAD: exit status"}, {kBadChangedInput, "BAD: input changed"},
-      {kBadLeftover, "BAD: temporary left behind"}};
+      {kBadLeftover, "BAD: temporary left behind"}, {kOkNotComputed, "valid, a value not computed (JSON null)"}};
   auto it = names.find(o);
   return it == names.end() ? "BAD: child died (sanitizer report?)" : it->second;
 }
 
-bool is_bad(int o) { return o != kOk && o != kNamed && o != kNamedNoFix; }
+bool is_bad(int o) { return o != kOk && o != kNamed && o != kNamedNoFix && o != kOkNotComputed; }
 
 int classify_error(const gk::InputError& e, const std::vector<std::string>& inputs) {
   if (!printable(e.what())) return kBadUnprintable;
@@ -745,27 +746,25 @@ Run run_cli(const std::vector<std::string>& argv, const std::string& dir) {
   return run;
 }
 
-// Every number in a JSON value is finite (null stands for NaN in the stages' summaries).
-bool json_finite(const nlohmann::json& j) {
-  if (j.is_null()) return false;
-  if (j.is_number_float()) return std::isfinite(j.get<double>());
-  if (j.is_structured()) {
-    for (const auto& x : j) {
-      if (!json_finite(x)) return false;
-    }
-  }
-  return true;
+// Counts the nulls in a JSON value (the stages' spelling of "not computed").
+size_t json_nulls(const nlohmann::json& j) {
+  if (j.is_null()) return 1;
+  size_t n = 0;
+  if (j.is_structured())
+    for (const auto& x : j) n += json_nulls(x);
+  return n;
 }
 
-// The last line of stdout that parses as a JSON object.
-bool last_json_finite(const std::string& out) {
+// The last line of stdout that is a JSON object: kOk, kOkNotComputed (has nulls) or kBadInvalid.
+int last_json(const std::string& out) {
   const auto lines = split_lines(out);
   for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
     if (it->empty() || (*it)[0] != '{') continue;
-    const auto j = nlohmann::json::parse(*it, nullptr, false);
-    return !j.is_discarded() && json_finite(j);
+    const auto j = nlohmann::json::parse(*it, nullptr, false);  // JSON has no NaN or inf literal
+    if (j.is_discarded()) return kBadInvalid;
+    return json_nulls(j) ? kOkNotComputed : kOk;
   }
-  return false;
+  return kBadInvalid;
 }
 
 struct CliCase {
@@ -796,8 +795,10 @@ int cli_case(const CliCase& k, const Case& c, const Base& b, const std::string& 
   message = run.err;
   if (run.status == -1000) return kBadHang;
   if (run.status < 0) return kBadSignal;
-  if (run.status == 0)
-    return k.outputs_valid(out_dir) && (!k.stdout_json || last_json_finite(run.out)) ? kOk : kBadInvalid;
+  if (run.status == 0) {
+    if (!k.outputs_valid(out_dir)) return kBadInvalid;
+    return k.stdout_json ? last_json(run.out) : kOk;
+  }
   if (run.status != 2) return kBadExit;
   if (!printable(run.err.substr(0, run.err.size() - 1))) return kBadUnprintable;
   // "error: FILE: field: problem (fix: ...)" with FILE one of the inputs.

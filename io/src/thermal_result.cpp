@@ -58,8 +58,7 @@ ThermalSolve read_solve(hid_t solves, const std::string& name, const std::string
   h5::Handle g = h5::open_group(solves, name);
   const hid_t gi = g.id();
   s.gas_pressure = optional_attr(gi, path, s.group, "gas_pressure");
-  if (std::isfinite(s.gas_pressure) && !(s.gas_pressure > 0))
-    throw InputError(path, s.group + "/gas_pressure", "must be positive (Pa)", kFix);
+  if (s.gas_pressure < 0) throw InputError(path, s.group + "/gas_pressure", "must be >= 0 (Pa; 0 = vacuum)", kFix);
   s.k_eff_flux = require_attr(gi, path, s.group, "k_eff_flux");
   s.k_eff_gradient = optional_attr(gi, path, s.group, "k_eff_gradient");
   s.gradient = require_attr(gi, path, s.group, "gradient");
@@ -109,10 +108,13 @@ h5::Handle create_thermal_result(const std::string& path, const Snapshot& s, siz
 
 h5::Handle write_thermal_solve(hid_t file, size_t k, const ThermalSolve& t) {
   h5::Handle g = h5::create_group(file, thermal_solve_group(k));
-  for (const auto& [a, v] : {std::pair{"gas_pressure", t.gas_pressure}, {"k_eff_flux", t.k_eff_flux},
-                             {"k_eff_gradient", t.k_eff_gradient}, {"gradient", t.gradient},
+  h5::set_attr(g.id(), "k_eff_flux", t.k_eff_flux);
+  h5::set_attr(g.id(), "gradient", t.gradient);
+  // Optional values are left out when not computed (k_eff_gradient with too few bins, alpha in
+  // a vacuum): no NaN or inf in the file; the reader reads an absent one as NaN.
+  for (const auto& [a, v] : {std::pair{"gas_pressure", t.gas_pressure}, {"k_eff_gradient", t.k_eff_gradient},
                              {"k_s", t.k_s}, {"alpha_mean", t.alpha_mean}})
-    h5::set_attr(g.id(), a, v);
+    if (std::isfinite(v)) h5::set_attr(g.id(), a, v);
   h5::write(g.id(), "temperature", t.temperature);
   h5::write_unit(g.id(), "temperature", "K above the cold plate");
   h5::write(g.id(), "H_flow", t.H_flow);

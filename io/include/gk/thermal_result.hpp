@@ -5,8 +5,8 @@
 // /            attrs format = "granular-keff/thermal-result", format_version = 1
 // /grains      id int64 [N], position float64 [N,3], radius float64 [N]
 // /solves      attr count; /solves/000, /001, ... one group per gas pressure with attrs
-//              gas_pressure, k_eff_flux, k_eff_gradient, gradient, k_s, alpha_mean (and what
-//              the writer adds) and datasets temperature, H_flow [N], heat_moment [N,3], included [N]
+//              k_eff_flux, gradient, optional gas_pressure, k_eff_gradient, k_s, alpha_mean
+//              (absent when not computed; read as NaN) and what the writer adds and datasets temperature, H_flow [N], heat_moment [N,3], included [N]
 #include <cstdint>
 #include <string>
 #include <vector>
