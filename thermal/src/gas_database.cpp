@@ -96,7 +96,7 @@ Gas read_gas(const std::string& db_file, const std::string& name, const std::str
   try {
     t = toml::parse_file(db_file);
   } catch (const toml::parse_error& e) {
-    throw InputError(db_file, "", fmt::format("cannot read gases: {} at line {}", e.description(), e.source().begin.line),
+    throw InputError(db_file, fmt::format("line {}", e.source().begin.line), fmt::format("cannot read gases: {}", e.description()),
                      "point --database to a directory with gases.toml or fix its TOML syntax");
   }
   std::string known;
