@@ -61,7 +61,7 @@ ThermalSolve read_solve(hid_t solves, const std::string& name, const std::string
   if (s.gas_pressure < 0) throw InputError(path, s.group + "/gas_pressure", "must be >= 0 (Pa; 0 = vacuum)", kFix);
   s.k_eff_flux = require_attr(gi, path, s.group, "k_eff_flux");
   s.k_eff_gradient = optional_attr(gi, path, s.group, "k_eff_gradient");
-  s.gradient = require_attr(gi, path, s.group, "gradient");
+  s.gradient = optional_attr(gi, path, s.group, "gradient");  // absent: bed too thin for eq. 2-14
   if (s.gradient == 0) throw InputError(path, s.group + "/gradient", "is zero: no temperature gradient", kFix);
   s.k_s = optional_attr(gi, path, s.group, "k_s");
   s.alpha_mean = optional_attr(gi, path, s.group, "alpha_mean");
@@ -109,10 +109,10 @@ h5::Handle create_thermal_result(const std::string& path, const Snapshot& s, siz
 h5::Handle write_thermal_solve(hid_t file, size_t k, const ThermalSolve& t) {
   h5::Handle g = h5::create_group(file, thermal_solve_group(k));
   h5::set_attr(g.id(), "k_eff_flux", t.k_eff_flux);
-  h5::set_attr(g.id(), "gradient", t.gradient);
-  // Optional values are left out when not computed (k_eff_gradient with too few bins, alpha in
-  // a vacuum): no NaN or inf in the file; the reader reads an absent one as NaN.
-  for (const auto& [a, v] : {std::pair{"gas_pressure", t.gas_pressure}, {"k_eff_gradient", t.k_eff_gradient},
+  // Optional values are left out when not computed (gradient and k_eff_gradient with too few
+  // bins, alpha in a vacuum): no NaN or inf in the file; the reader reads an absent one as NaN.
+  for (const auto& [a, v] : {std::pair{"gradient", t.gradient}, {"gas_pressure", t.gas_pressure},
+                             {"k_eff_gradient", t.k_eff_gradient},
                              {"k_s", t.k_s}, {"alpha_mean", t.alpha_mean}})
     if (std::isfinite(v)) h5::set_attr(g.id(), a, v);
   h5::write(g.id(), "temperature", t.temperature);

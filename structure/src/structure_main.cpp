@@ -38,6 +38,16 @@ const gk::ThermalSolve& pick_solve(const gk::ThermalResult& r, int index) {
   return r.solves[size_t(index)];
 }
 
+// k* of eq. 4-2 divides by the fitted gradient: a bed too thin for the eq. 2-14 fit has none.
+gk::GrainTensor tensor_of(const gk::ThermalResult& r, const gk::ThermalSolve& s, const std::vector<double>& volume) {
+  if (!std::isfinite(s.gradient))
+    throw gk::InputError(r.path, s.group + "/gradient",
+                         "has no fitted temperature gradient (the bed is too thin for eq. 2-14), so the grain "
+                         "tensor k* of eq. 4-2 is undefined",
+                         "use a packing at least four grain diameters tall");
+  return gk::grain_tensor(s, volume);
+}
+
 struct AnalyseArgs {
   std::string packing, out, snapshot, json;
   gk::StructureOptions opt;
@@ -108,7 +118,7 @@ int run_map(const MapArgs& a, const std::string& cmdline) {
     tr = gk::read_thermal_result(a.result);
     gk::check_same_grains(tr, sf.id, a.structure);
     solve = &pick_solve(tr, a.solve);
-    tensor = gk::grain_tensor(*solve, sf.result.grains.volume);
+    tensor = tensor_of(tr, *solve, sf.result.grains.volume);
   }
   if (!(a.bin >= 0) || !std::isfinite(a.bin))
     throw gk::InputError("", "--bin", fmt::format("must be a positive cell size in m (got {:g})", a.bin),
@@ -173,7 +183,7 @@ int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
     std::cout << fmt::format("grain tensor of {} with {} -> {}\n", a.result, a.structure, a.out);
     std::cout << "  solve  P_gas[Pa]   k_eff_flux  <k_zz>_V    <k_zz>_V,int  r(S6,kzz) r(S6,thz) r(phiV,kzz)  interior\n";
     for (const auto& s : tr.solves) {
-      const gk::GrainTensor t = gk::grain_tensor(s, g.volume);
+      const gk::GrainTensor t = tensor_of(tr, s, g.volume);
       const gk::GrainCorrelation c = gk::correlate(g, s, t);
       const std::string name = s.group.substr(s.group.rfind('/') + 1);
       gk::h5::Handle sg = gk::h5::create_group(solves.id(), name);
@@ -191,8 +201,8 @@ int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
           {"pearson_phiV_kzz", c.pearson_phi_kzz}, {"pearson_S6_Hflow", c.pearson_s6_hflow},
           {"pearson_phiV_Hflow", c.pearson_phi_hflow}};
       nlohmann::json js{{"solve", name}, {"interior_grains", c.grains}};
-      for (const auto& [k, v] : attrs) {
-        gk::h5::set_attr(sg.id(), k, v);
+      for (const auto& [k, v] : attrs) {  // a coefficient that is not defined is left out, never NaN
+        if (std::isfinite(v)) gk::h5::set_attr(sg.id(), k, v);
         js[k] = finite_or_null(v);
       }
       gk::h5::set_attr(sg.id(), "interior_grains", int64_t(c.grains));

@@ -26,14 +26,14 @@ const std::set<std::string> kCommonKeys = {"description", "correlation", "molecu
 double number_at(const toml::table& e, const std::string& key, const std::string& file, const std::string& field) {
   const auto v = e[key].value<double>();
   if (!e.contains(key)) throw InputError(file, field, "missing", "give " + key);
-  if (!v || !std::isfinite(*v)) throw InputError(file, field, "is not a finite number");
+  if (!v || !std::isfinite(*v)) throw InputError(file, field, "is not a finite number", "write a plain number (SI units, no suffix)");
   return *v;
 }
 
 double positive_at(const toml::table& e, const std::string& key, const std::string& file, const std::string& field,
                    const std::string& unit) {
   const double v = number_at(e, key, file, field);
-  if (!(v > 0)) throw InputError(file, field, fmt::format("must be a positive number ({}), got {:g}", unit, v));
+  if (!(v > 0)) throw InputError(file, field, fmt::format("must be a positive number ({}), got {:g}", unit, v), "give a number > 0 in " + unit);
   return v;
 }
 
@@ -63,7 +63,8 @@ Gas parse_gas(const std::string& name, const toml::table& e, const std::string& 
     if (!arr || arr->empty()) throw InputError(file, name + ".coeffs", "missing or empty", "give a list of numbers");
     for (size_t i = 0; i < arr->size(); ++i) {
       const auto c = (*arr)[i].value<double>();
-      if (!c || !std::isfinite(*c)) throw InputError(file, fmt::format("{}.coeffs[{}]", name, i), "is not a finite number");
+      if (!c || !std::isfinite(*c)) throw InputError(file, fmt::format("{}.coeffs[{}]", name, i), "is not a finite number",
+                                                  "write a plain number");
       g.coeffs.push_back(*c);
     }
   } else {
@@ -77,7 +78,8 @@ Gas parse_gas(const std::string& name, const toml::table& e, const std::string& 
   g.t_min = positive_at(e, "t_min_K", file, name + ".t_min_K", "K");
   g.t_max = positive_at(e, "t_max_K", file, name + ".t_max_K", "K");
   if (!(g.t_min < g.t_max))
-    throw InputError(file, name + ".t_max_K", fmt::format("must exceed t_min_K ({:g} K)", g.t_min));
+    throw InputError(file, name + ".t_max_K", fmt::format("must exceed t_min_K ({:g} K)", g.t_min),
+                     "give the correlation's range in K, t_min_K < t_max_K");
   for (double t : {g.t_min, g.t_max})
     if (!(g.conductivity(t) > 0))
       throw InputError(file, name, fmt::format("the correlation gives k_g = {:g} W/mK at {:g} K", g.conductivity(t), t),

@@ -66,10 +66,10 @@ void check_keys(const toml::table& t, const std::string& file) {
 void apply_override(toml::table& t, const std::string& kv) {
   auto eq = kv.find('=');
   if (eq == std::string::npos)
-    throw InputError("--set", kv, "expected section.key=value");
+    throw InputError("--set", kv, "expected section.key=value", "e.g. --set gas.pressure=1e3");
   std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
   auto dot = key.find('.');
-  if (dot == std::string::npos) throw InputError("--set", key, "expected section.key");
+  if (dot == std::string::npos) throw InputError("--set", key, "expected section.key", "e.g. --set gas.pressure=1e3");
   const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
   toml::table parsed;
   try {
@@ -79,7 +79,7 @@ void apply_override(toml::table& t, const std::string& kv) {
   }
   if (!t.contains(section)) t.insert(section, toml::table{});
   auto* sec = t[section].as_table();
-  if (!sec) throw InputError("--set", section, "not a section");
+  if (!sec) throw InputError("--set", section, "not a section", "sections are material, gas, model, boundary, solver, sweep, output, packing");
   sec->insert_or_assign(name, *parsed["v"].node());
 }
 
@@ -96,11 +96,11 @@ T get(const toml::table& t, const std::string& section, const std::string& key, 
     if (auto v = node.value<double>()) {
       // A huge or NaN value cast to an integer is undefined behaviour: refuse it first.
       if (std::is_integral_v<T> && !(std::abs(*v) < 1e15))
-        throw InputError(file, section + "." + key, "is not an integer in range");
+        throw InputError(file, section + "." + key, "is not an integer in range", "see configs/thermal/default.toml for the key");
       return static_cast<T>(*v);
     }
   }
-  throw InputError(file, section + "." + key, "has the wrong type");
+  throw InputError(file, section + "." + key, "has the wrong type", "see configs/thermal/default.toml for the key's type and unit");
 }
 
 toml::table parse_file(const std::string& path) {
@@ -115,7 +115,8 @@ toml::table parse_file(const std::string& path) {
 void require_positive(double v, const std::string& file, const std::string& field,
                       const std::string& unit, const std::string& fix = "") {
   if (!std::isfinite(v) || !(v > 0))
-    throw InputError(file, field, "must be a positive number (" + unit + ")", fix);
+    throw InputError(file, field, "must be a positive number (" + unit + ")",
+                     fix.empty() ? "give a number > 0 in " + unit + ", without a unit suffix" : fix);
 }
 
 Material load_material(const toml::table& cfg, const std::string& file, const std::string& db) {
@@ -273,10 +274,10 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   if (auto* arr = t["sweep"]["pressures"].as_array()) {
     for (auto&& p : *arr) {
       auto v = p.value<double>();
-      if (!v) throw InputError(file, "sweep.pressures", "must be a list of numbers (Pa)");
+      if (!v) throw InputError(file, "sweep.pressures", "must be a list of numbers (Pa)", "e.g. pressures = [10, 1e3, 1e5]");
       c.sweep_pressures.push_back(*v);
     }
-    if (c.sweep_pressures.empty()) throw InputError(file, "sweep.pressures", "is empty");
+    if (c.sweep_pressures.empty()) throw InputError(file, "sweep.pressures", "is empty", "list at least one pressure in Pa, or drop the key");
   }
 
   // Validation: values and units that cannot be right.
@@ -286,20 +287,20 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   if (!c.gas.is_vacuum()) check_gas_temperature(c.gas, c.temperature, file, "gas.temperature");
   if (c.fixed_gas_conductivity) require_positive(*c.fixed_gas_conductivity, file, "gas.conductivity", "W/mK");
   if (!c.gas.is_vacuum() && (!(c.k_gas() > 0) || !std::isfinite(c.k_gas())))
-    throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive or infinite k_g here");
+    throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive or infinite k_g here", "check the gas entry's coefficients in gases.toml or give gas.conductivity");
   require_positive(c.original_bob_above_alpha, file, "model.original_bob_above_alpha", "alpha");
-  if (c.auto_amg_above <= 0) throw InputError(file, "solver.auto_amg_above", "must be a positive number of unknowns");
+  if (c.auto_amg_above <= 0) throw InputError(file, "solver.auto_amg_above", "must be a positive number of unknowns", "the default is 50000");
   if (c.model != "modified-bob" && c.model != "liggghts-contact")
     throw InputError(file, "model.name", "unknown model '" + c.model + "'",
                      "use modified-bob or liggghts-contact");
   if (c.cylinders != "auto" && c.cylinders != "on" && c.cylinders != "off")
-    throw InputError(file, "model.cylinders", "must be auto, on or off");
+    throw InputError(file, "model.cylinders", "must be auto, on or off", "auto switches them off above original_bob_above_alpha");
   if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled" && c.contact_radius != "lens")
-    throw InputError(file, "model.contact_radius", "must be overlap, hertz-rescaled or lens");
+    throw InputError(file, "model.contact_radius", "must be overlap, hertz-rescaled or lens", "hertz-rescaled is the default");
   if (!(c.gap_cutoff >= 0) || c.gap_cutoff > 10)
-    throw InputError(file, "model.gap_cutoff", "must lie in [0, 10] (units of r_ij)");
+    throw InputError(file, "model.gap_cutoff", "must lie in [0, 10] (units of r_ij)", "the paper's is 0.5");
   if (c.solver != "auto" && c.solver != "cholmod" && c.solver != "amg" && c.solver != "pcg")
-    throw InputError(file, "solver.name", "must be cholmod, amg, pcg or auto");
+    throw InputError(file, "solver.name", "must be cholmod, amg, pcg or auto", "auto picks cholmod up to solver.auto_amg_above unknowns");
   require_positive(c.amg_tolerance, file, "solver.tolerance", "relative residual");
   check_combinations(c, file);
 
