@@ -82,7 +82,8 @@ $(eval $(call PACK_RULE,$(DEMO)/packing.h5,configs/packer/small.toml))
 $(eval $(call SNAP_RULES,$(DEMO),$(DEMO)/packing.h5,,$(DEMO_THERMAL),,4))
 $(eval $(call TABLE_RULE,$(DEMO)/table.tsv,demo=$(DEMO),$(call SNAP_OUTPUTS,$(DEMO))))
 $(DEMO)/keff_pressure.png: $(DEMO)/table.tsv scripts/demo_keff.gp scripts/plot.sh
-	scripts/plot.sh scripts/demo_keff.gp $@ $(DEMO)/table.tsv
+	PLOT_RUN="make demo: configs/packer/small.toml, configs/pipeline/demo_thermal.toml; git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  scripts/plot.sh scripts/demo_keff.gp $@ $(DEMO)/table.tsv
 demo-files: $(DEMO)/table.tsv $(DEMO)/keff_pressure.png
 
 demo: build
@@ -198,8 +199,11 @@ $(FIG)/fig4_validation.png: $(PAPER)/tables/validation.tsv data/validation/measu
 $(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SRC) scripts/zs_table.sh $(DB) | $(GKPIPE)
 	scripts/zs_table.sh $(GKPIPE) $(PAPER)/tables/validation.tsv $@
 	@$(PROV) $@ $(PAPER)/tables/validation.tsv
+PAPER_RUN_small := 500 SiO2 grains of 2.3 mm per geometry (configs/pipeline/small, containers x 0.464)
+PAPER_RUN_full := 5000 SiO2 grains of 2.3 mm per geometry (configs/packer/D*_H*.toml, Table 2)
 $(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
-	scripts/plot.sh scripts/$*.gp $@ $(PAPER)
+	PLOT_RUN="make paper PAPER_SCALE=$(PAPER_SCALE): $(PAPER_RUN_$(PAPER_SCALE)); git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  scripts/plot.sh scripts/$*.gp $@ $(PAPER)
 # Fig. 3 from FEM contact units (thermal chi-table over the paper's grid, ~2-4 min on 2 cores):
 # the table (HDF5 + .units.tsv + .fit.tsv) does not depend on any packing.
 CHI_DIR := $(RUNS)/chi

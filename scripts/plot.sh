@@ -9,7 +9,9 @@ tmp="$out.tmp.$$.png"
 trap 'rm -f "$tmp"' EXIT
 # k_s of SiO2 (the paper's medium) from the materials database, for the k/k_s axes.
 ks=$(awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$1=="k_s"{print $3}' configs/materials.toml)
-gnuplot -e "out='$tmp'; data='$data'; scriptdir='$(dirname "$0")'; ks=$ks" "$gp"
+# PLOT_RUN (optional): what was run, printed at the foot of every figure (common.gp).
+run=${PLOT_RUN:-}
+gnuplot -e "out='$tmp'; data='$data'; scriptdir='$(dirname "$0")'; ks=$ks; run='${run//\'/}'" "$gp"
 [ -s "$tmp" ] || { echo "plot.sh: gnuplot wrote nothing for $out" >&2; exit 1; }
 mv "$tmp" "$out"
 inputs=("$gp")
