@@ -12,7 +12,7 @@ DEBS := cmake g++ make pkg-config git \
   libhdf5-dev libsuitesparse-dev libopenblas-dev libmetis-dev \
   libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libnanoflann-dev \
-  liggghts libliggghts-dev gnuplot-nox
+  liggghts libliggghts-dev gnuplot-nox python3
 
 BIN := $(BUILD)
 PACKER := $(BIN)/packer/packer

@@ -34,4 +34,9 @@ if(GK_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_test.sh ${CMAKE_BINARY_DIR}/pipeline_report_test
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_report PROPERTIES TIMEOUT 120)
+  # The verdict rules and statistics of scripts/claims.py against hand values.
+  add_test(NAME pipeline_claims
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/claims_test.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_claims PROPERTIES TIMEOUT 60)
 endif()

@@ -11,7 +11,7 @@ for f in vibration alpha artificial validation zehner_schlunder; do
 done
 mkdir -p "$outdir"
 tmp="$outdir/REPORT.md.tmp.$$"
-trap 'rm -f "$tmp"' EXIT
+trap 'rm -f "$tmp" "$tmp.vtable" "$tmp.vclaims"' EXIT
 rel=$(realpath --relative-to="$outdir" "$paper")
 
 # awk prelude: read a pipeline TSV into arrays by column name.
@@ -30,13 +30,6 @@ function load(file, pre,   line, n, i, f, row) {
 function v(pre, r, name) { if (!((pre, name) in col)) { print "report.sh: no column " name > "/dev/stderr"; exit 2 } return cell[pre, r, col[pre, name]] }
 function pct(a, b) { return (b - a) / a * 100 }
 function yn(c) { return c ? "**yes**" : "**no**" }
-function pearson(n, x, y,   i, mx, my, sxx, syy, sxy) {
-  if (n < 3) return "nan"
-  for (i = 1; i <= n; i++) { mx += x[i]; my += y[i] }
-  mx /= n; my /= n
-  for (i = 1; i <= n; i++) { sxx += (x[i]-mx)^2; syy += (y[i]-my)^2; sxy += (x[i]-mx)*(y[i]-my) }
-  return (sxx > 0 && syy > 0) ? sxy / sqrt(sxx * syy) : "nan"
-}
 '
 
 {
@@ -52,97 +45,22 @@ if [ "$scale" = small ]; then
   echo "> layers; a \"no\" below may be a size effect. Run \`make report\` (full) for the real test."
 fi
 echo
-awk -F'\t' "$read_tsv"'
+# Statistics and verdicts of the vibration study: scripts/claims.py (tested, intervals, NaN = not computed).
+python3 "$(dirname "$0")/claims.py" "$t/vibration.tsv" "$tmp.vtable" "$tmp.vclaims" || exit 2
+awk -F'\t' -v vtable="$tmp.vtable" -v vclaims="$tmp.vclaims" "$read_tsv"'
 BEGIN {
   load(ARGV[1], "V"); load(ARGV[2], "A"); load(ARGV[3], "R"); load(ARGV[4], "L"); ARGV[1] = ""; ARGV[2] = ""; ARGV[3] = ""; ARGV[4] = ""
   ng = split("D30_H75 D40_H60 D50_H25", G, " ")
   np = split("10 100 1000 10000 100000", P, " ")
 
-  print "## Tables\n"
-  print "### Packings and k_eff (SiO2 in helium; k_eff by eq. 2-14, W/mK)\n"
-  print "| case | snapshot | vibration / s | mean φ_V | mean S6 | k_eff 10 Pa | 10² Pa | 10³ Pa | 10⁴ Pa | 10⁵ Pa | α at 10 / 10⁵ Pa | r(S6,k_zz) 10⁵ Pa | r(S6,θ_z) 10⁵ Pa | r(φ_V,k_zz) 10⁵ Pa | ⟨k_zz⟩_V / k_eff(2-14) 10⁵ Pa |"
-  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  for (r = 1; r <= nrows["V"]; r++) {
-    c = v("V", r, "case"); lab = v("V", r, "label"); p = v("V", r, "pressure_Pa") + 0
-    key = c SUBSEP lab
-    if (!(key in seen)) { seen[key] = ++nk[c]; order[c, nk[c]] = lab }
-    k = seen[key]
-    keff[c, k, p] = v("V", r, "k_eff_gradient"); kflux[c, k, p] = v("V", r, "k_eff_flux")
-    alpha[c, k, p] = v("V", r, "alpha_mean")
-    phi[c, k] = v("V", r, "mean_phi_V"); s6[c, k] = v("V", r, "mean_S6"); vib[c, k] = v("V", r, "vibration_s")
-    th[c, k, p] = v("V", r, "mean_theta_z"); kzz[c, k, p] = v("V", r, "kzz_volume_mean")
-    rsk[c, k, p] = v("V", r, "pearson_S6_kzz"); rst[c, k, p] = v("V", r, "pearson_S6_theta_z"); rpk[c, k, p] = v("V", r, "pearson_phiV_kzz")
-    if (("V", "pearson_S6_Hflow") in col) { rsh[c, k, p] = v("V", r, "pearson_S6_Hflow"); have_rsh = 1 }
-  }
-  for (g = 1; g <= ng; g++) for (k = 1; k <= nk[G[g]]; k++) {
-    c = G[g]
-    printf "| %s | %s | %g | %.4f | %.3f |", c, order[c, k], vib[c, k], phi[c, k], s6[c, k]
-    for (i = 1; i <= np; i++) printf " %.4g |", keff[c, k, P[i]]
-    printf " %.0f / %.1f | %.3f | %.3f | %.3f | %.3f |\n", alpha[c, k, 10], alpha[c, k, 100000], rsk[c, k, 100000], rst[c, k, 100000], rpk[c, k, 100000], kzz[c, k, 100000] / keff[c, k, 100000]
-  }
-
+  while ((getline line < vtable) > 0) print line
   print "\n## Claims\n"
   # alpha(P)
   for (r = 1; r <= nrows["A"]; r++) { ap[v("A", r, "pressure_Pa") + 0] = v("A", r, "alpha_mean") + 0 }
   ok = (ap[1] > 3e3 && ap[1] < 3e4 && ap[100000] > 5 && ap[100000] < 20)
   printf "- **α(P) from about 10⁴ at 1 Pa to about 10 at 10⁵ Pa (Fig. 7a):** %s — α = %.3g at 1 Pa, %.3g at 10 Pa, %.3g at 10⁵ Pa (2.3 mm SiO2, SC lattice unit mean; criterion 3·10³–3·10⁴ and 5–20).\n", yn(ok), ap[1], ap[10], ap[100000]
-  # phi_V and S6 rise with vibration
-  line = ""; okp = 1; oks = 1; nmp = 0; nms = 0
-  for (g = 1; g <= ng; g++) {
-    c = G[g]; n = nk[c]; mp = 1; ms = 1
-    for (k = 2; k <= n; k++) { if (phi[c, k] < phi[c, k-1]) mp = 0; if (s6[c, k] < s6[c, k-1]) ms = 0 }
-    okp = okp && phi[c, n] > phi[c, 1]; oks = oks && s6[c, n] > s6[c, 1]; nmp += mp; nms += ms
-    line = line sprintf("%s φ_V %.4f→%.4f (%+.2f %%, monotonic %s), S6 %.3f→%.3f (%+.1f %%, monotonic %s); ", c, phi[c, 1], phi[c, n], pct(phi[c, 1], phi[c, n]), mp ? "yes" : "no", s6[c, 1], s6[c, n], pct(s6[c, 1], s6[c, n]), ms ? "yes" : "no")
-  }
-  printf "- **Mean φ_V rises with vibration (Fig. 5):** first → last %s, monotonic in %d of %d geometries. **Mean S6 rises with vibration:** first → last %s, monotonic in %d of %d (the paper: monotonic in all) — %s\n", yn(okp), nmp, ng, yn(oks), nms, ng, line
-  # k_eff rises with vibration at every pressure
-  allok = 1; line = ""
-  for (g = 1; g <= ng; g++) {
-    c = G[g]; n = nk[c]; line = line c ":"
-    for (i = 1; i <= np; i++) { d = pct(keff[c, 1, P[i]], keff[c, n, P[i]]); if (d <= 0) allok = 0; line = line sprintf(" %g Pa %+.1f %%", P[i], d) }
-    line = line "; "
-  }
-  printf "- **k_eff rises with vibration at every pressure (sec. 4.2):** %s — k_eff (2-14), last vs first snapshot: %s\n", yn(allok), line
-  # Pearson signs and D50 vs D30
-  for (q = 1; q <= 2; q++) {
-    pp = (q == 1) ? 100 : 100000
-    sk = 1; stz = 1; line = ""
-    for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsk[c, n, pp] > 0)) sk = 0; if (!(rst[c, n, pp] < 0)) stz = 0
-      line = line sprintf("%s r(S6,k_zz) = %.3f, r(S6,θ_z) = %.3f, r(φ_V,k_zz) = %.3f; ", c, rsk[c, n, pp], rst[c, n, pp], rpk[c, n, pp]) }
-    c1 = G[1]; c3 = G[3]
-    stronger = (rsk[c3, nk[c3], pp] > rsk[c1, nk[c1], pp]) && (rst[c3, nk[c3], pp] < rst[c1, nk[c1], pp])
-    highest = 1
-    for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rpk[c, n, pp] > rsk[c, n, pp] && rpk[c, n, pp] > -rst[c, n, pp])) highest = 0 }
-    printf "- **Pearson(S6, k_zz) > 0 and Pearson(S6, θ_z) < 0 at %g Pa (α ≈ %.0f; Fig. %s):** %s / %s; **stronger for D50 than D30:** %s; **(φ_V, k_zz) the highest:** %s — last snapshot, interior grains: %s\n", pp, alpha[G[2], nk[G[2]], pp], (q == 1 ? "9, α = 100" : "10"), yn(sk), yn(stz), yn(stronger), yn(highest), line
-  }
-  # lower alpha strengthens the grain-scale correlations (Fig. 10)
-  en = 1; line = ""
-  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsk[c, n, 100000] > rsk[c, n, 10])) en = 0
-    line = line sprintf("%s r(S6,k_zz) %.3f at 10 Pa → %.3f at 10⁵ Pa; ", c, rsk[c, n, 10], rsk[c, n, 100000]) }
-  printf "- **Lower α enhances the (S6, k_zz) correlation (Fig. 10):** %s — %s\n", yn(en), line
-  # ordering lowers anisotropy: mean theta_z falls with vibration
-  ok = 1; line = ""
-  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(th[c, n, 100000] < th[c, 1, 100000])) ok = 0
-    line = line sprintf("%s %.4f→%.4f rad; ", c, th[c, 1, 100000], th[c, n, 100000]) }
-  printf "- **Ordering decreases the anisotropy θ_z (sec. 4.3, conclusion):** %s — mean θ_z over grains at 10⁵ Pa, first → last snapshot: %s\n", yn(ok), line
-  # Fig 7: k_eff vs phi_V collective at large alpha; vs S6 converging at small alpha
-  for (q = 1; q <= 2; q++) {
-    pp = (q == 1) ? 10 : 100000; m = 0
-    for (g = 1; g <= ng; g++) for (k = 1; k <= nk[G[g]]; k++) { m++; xs[m] = phi[G[g], k]; xq[m] = s6[G[g], k]; yk[m] = keff[G[g], k, pp] }
-    rp[q] = pearson(m, xs, yk); rq[q] = pearson(m, xq, yk)
-  }
-  printf "- **Prominence shifts from packing fraction (large α) to order (small α) (Fig. 7b–e):** %s — pooled over all %d samples, r(k_eff, φ_V) = %.3f at 10 Pa and %.3f at 10⁵ Pa; r(k_eff, S6) = %.3f at 10 Pa and %.3f at 10⁵ Pa (the claim needs r(φ_V) to lose and r(S6) to gain weight as α falls).\n", yn(rp[1] - rq[1] > rp[2] - rq[2]), m, rp[1], rp[2], rq[1], rq[2]
-  # consistency <k_zz>_V vs k_eff
-  line = ""
-  for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; line = line sprintf("%s %.3f; ", c, kzz[c, n, 100000] / keff[c, n, 100000]) }
-  printf "- **⟨k_zz⟩_V is close to k_eff (model-notes consistency):** ratio ⟨k_zz⟩_V / k_eff(2-14) at 10⁵ Pa, last snapshot: %s\n", line
-  if (have_rsh) {
-    ok = 1; line = ""
-    for (g = 1; g <= ng; g++) { c = G[g]; n = nk[c]; if (!(rsh[c, n, 100000] * rsh[c, n, 100000] < rsk[c, n, 100000] * rsk[c, n, 100000] && rsh[c, n, 100000] * rsh[c, n, 100000] < 0.04)) ok = 0
-      line = line sprintf("%s r(S6,H_flow) = %.3f vs r(S6,k_zz) = %.3f; ", c, rsh[c, n, 100000], rsk[c, n, 100000]) }
-    printf "- **H_flow has no clear relation with the local structure (Fig. 8, conclusion):** %s — last snapshot, interior grains, 10⁵ Pa (criterion |r(S6,H_flow)| < 0.2 and < |r(S6,k_zz)|): %s; its rise with the global order is the k_eff line above.\n", yn(ok), line
-  } else
-    print "- **H_flow has no clear relation with the local structure (Fig. 8, conclusion):** not evaluated — the tables have no pearson_S6_Hflow column (re-run structure correlate)."
+  # the claims of the vibration study, with intervals (scripts/claims.py)
+  while ((getline line < vclaims) > 0) print line
 
   # artificial media
   for (r = 1; r <= nrows["R"]; r++) { c = v("R", r, "case"); na[c]++; ax[c, na[c]] = v("R", r, "phi_container") + 0; ay[c, na[c]] = v("R", r, "k_eff_gradient") + 0 }
@@ -202,5 +120,6 @@ for f in "$paper"/figures/*.png; do
 done
 } > "$tmp"
 mv "$tmp" "$outdir/REPORT.md"
+rm -f "$tmp.vtable" "$tmp.vclaims"
 trap - EXIT
 echo "wrote $outdir/REPORT.md"

@@ -39,7 +39,9 @@ const std::vector<std::string>& table_columns() {
       "ordered_fraction", "mean_coordination", "radius_factor", "pressure_Pa", "alpha_mean",
       "chi_mean", "k_eff_flux", "k_eff_gradient", "heat_balance", "pair_contacts",
       "excluded_grains", "kzz_volume_mean", "kzz_volume_mean_interior", "mean_theta_z",
-      "pearson_S6_kzz", "pearson_S6_theta_z", "pearson_phiV_kzz", "pearson_S6_Hflow"};
+      "pearson_S6_kzz", "pearson_S6_theta_z", "pearson_phiV_kzz", "pearson_S6_Hflow",
+      "pearson_S6_kzz_lo", "pearson_S6_kzz_hi", "pearson_S6_theta_z_lo", "pearson_S6_theta_z_hi",
+      "pearson_phiV_kzz_lo", "pearson_phiV_kzz_hi", "pearson_S6_Hflow_lo", "pearson_S6_Hflow_hi"};
   return c;
 }
 
@@ -93,7 +95,10 @@ std::vector<std::vector<std::string>> table_rows(const std::string& case_name, c
                     num(s, "k_eff_gradient"), num(s, "heat_balance"), num(s, "pair_contacts"),
                     num(s, "excluded_grains"), num(t, "kzz_volume_mean"), num(t, "kzz_volume_mean_interior"),
                     num(t, "mean_theta_z"), num(t, "pearson_S6_kzz"), num(t, "pearson_S6_theta_z"),
-                    num(t, "pearson_phiV_kzz"), num(t, "pearson_S6_Hflow")});
+                    num(t, "pearson_phiV_kzz"), num(t, "pearson_S6_Hflow"), num(t, "pearson_S6_kzz_lo"),
+                    num(t, "pearson_S6_kzz_hi"), num(t, "pearson_S6_theta_z_lo"), num(t, "pearson_S6_theta_z_hi"),
+                    num(t, "pearson_phiV_kzz_lo"), num(t, "pearson_phiV_kzz_hi"), num(t, "pearson_S6_Hflow_lo"),
+                    num(t, "pearson_S6_Hflow_hi")});
   }
   return rows;
 }

@@ -5,15 +5,17 @@ set -euo pipefail
 work=${1:?work dir}
 rm -rf "$work"; mkdir -p "$work/paper/tables"
 t=$work/paper/tables
-hdr="case	label	vibration_s	load_Pa	grains	phi_container	mean_phi_V	mean_S6	ordered_fraction	mean_coordination	radius_factor	pressure_Pa	alpha_mean	chi_mean	k_eff_flux	k_eff_gradient	heat_balance	pair_contacts	excluded_grains	kzz_volume_mean	kzz_volume_mean_interior	mean_theta_z	pearson_S6_kzz	pearson_S6_theta_z	pearson_phiV_kzz"
-# vibration: phi_V, S6, k_eff rise with the snapshot; r(S6,kzz) > 0 growing D30 -> D50 and with pressure
+hdr="case	label	vibration_s	load_Pa	grains	phi_container	mean_phi_V	mean_S6	ordered_fraction	mean_coordination	radius_factor	pressure_Pa	alpha_mean	chi_mean	k_eff_flux	k_eff_gradient	heat_balance	pair_contacts	excluded_grains	kzz_volume_mean	kzz_volume_mean_interior	mean_theta_z	pearson_S6_kzz	pearson_S6_theta_z	pearson_phiV_kzz	pearson_S6_Hflow	pearson_S6_kzz_lo	pearson_S6_kzz_hi	pearson_S6_theta_z_lo	pearson_S6_theta_z_hi	pearson_phiV_kzz_lo	pearson_phiV_kzz_hi	pearson_S6_Hflow_lo	pearson_S6_Hflow_hi"
+# vibration: phi_V, S6, k_eff rise with the snapshot; r(S6,kzz) > 0 growing D30 -> D50 and with pressure,
+# every coefficient with a 95 % interval of +-0.01 (phi_V: +-0.02); r(S6,H_flow) = 0.01 [-0.01, 0.03].
 awk -v hdr="$hdr" 'BEGIN { OFS = "\t"; print hdr; split("D30_H75 D40_H60 D50_H25", G, " "); split("10 100 1000 10000 100000", P, " ")
   for (g = 1; g <= 3; g++) for (k = 1; k <= 5; k++) for (i = 1; i <= 5; i++) {
     p = P[i]; keff = 0.1 * (1 + 0.05 * k) * (i + 1); r = 0.1 * g + 0.01 * i
     print G[g], (k == 1 ? "compressed" : "vibrated_" k "s"), k - 1, "nan", 500, 0.55, 0.59 + 0.005 * k, 0.5 + k, 0, 4, 1, p, 9 + 9000 / p, 0.8,
-          keff * 0.8, keff, 1e-15, 900, 0, 0.95 * keff, keff, 0.15 - 0.01 * k, r, -r, 0.6 } }' > "$t/vibration.tsv"
+          keff * 0.8, keff, 1e-15, 900, 0, 0.95 * keff, keff, 0.15 - 0.01 * k, r, -r, 0.6, 0.01,
+          r - 0.01, r + 0.01, -r - 0.01, -r + 0.01, 0.58, 0.62, -0.01, 0.03 } }' > "$t/vibration.tsv"
 awk -v hdr="$hdr" 'BEGIN { OFS = "\t"; print hdr; n = split("1 10 100 1000 10000 100000", P, " ")
-  for (i = 1; i <= n; i++) print "alpha", "sc", "nan", "nan", 64, 0.5, "nan", "nan", "nan", "nan", 1, P[i], 9 + 9000 / P[i], 0.5, 0.1, 0.1, 1e-15, 0, 0, "nan", "nan", "nan", "nan", "nan", "nan" }' > "$t/alpha.tsv"
+  for (i = 1; i <= n; i++) print "alpha", "sc", "nan", "nan", 64, 0.5, "nan", "nan", "nan", "nan", 1, P[i], 9 + 9000 / P[i], 0.5, 0.1, 0.1, 1e-15, 0, 0, "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan", "nan" }' > "$t/alpha.tsv"
 # artificial: logistic step in k(phi) at alpha = 1000, a gentle line at alpha = 10; order above disorder
 awk -v hdr="$hdr" 'BEGIN { OFS = "\t"; print hdr; split("D30_H75 D40_H60 D50_H25", G, " ")
   for (g = 1; g <= 3; g++) for (s = 1; s <= 2; s++) for (j = 0; j <= 10; j++) for (a = 1; a <= 2; a++) {
@@ -43,6 +45,46 @@ expect "artificial media at α = 1000 (Fig. 11):** **yes**; **flattened at α = 
 expect "ordered structure has the higher k_eff at the largest φ (Fig. 11):** **yes**"
 expect "steel rises with load (sec. 3, Fig. 4):** **yes** / **yes** — k_eff (2-13) from the smallest to the largest load: glass +1.1 %, steel +16.2 %"
 expect "Ordering decreases the anisotropy θ_z (sec. 4.3, conclusion):** **yes**"
+
+expect "Lower α enhances the (S6, k_zz) correlation (Fig. 10):** **yes**"
+expect "H_flow has no clear relation with the local structure (Fig. 8, conclusion):** **yes**"
+# Effect sizes: k_eff = 0.1 (1 + 0.05 k) (i + 1): last (k = 5) vs first (k = 1) is +19.05 % at every pressure.
+expect "D30_H75 (1 seed, no spread): 10 Pa +19.0 %, 100 Pa +19.0 %"
+expect "D50_H25 r(S6,k_zz) = 0.350 [0.340, 0.360], r(S6,θ_z) = -0.350 [-0.360, -0.340], r(φ_V,k_zz) = 0.600 [0.580, 0.620]"
+# Interval rules: D40's interval at 100 Pa reaching below 0 is no; D30's overlapping D50's is not stronger.
+V=$t/vibration.tsv
+col() { awk -F'\t' -v n="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == n) print i }' "$V"; }
+setcell() {  # case label pressure column value
+  awk -F'\t' -v c="$1" -v l="$2" -v p="$3" -v k="$(col "$4")" -v x="$5" 'BEGIN { OFS = "\t" }
+    NR > 1 && $1 == c && $2 == l && $12 == p { $k = x } { print }' "$V" > "$V.tmp" && mv "$V.tmp" "$V"
+}
+cp "$V" "$work/vibration.orig"
+setcell D40_H60 vibrated_5s 100 pearson_S6_kzz_lo -0.01
+setcell D30_H75 vibrated_5s 100000 pearson_S6_kzz_hi 0.36
+scripts/report.sh "$work/paper" "$work/report" small > /dev/null
+expect "at 100 Pa (α ≈ 99; Fig. 9, α = 100):** **no** / **yes**"
+expect "at 100000 Pa (α ≈ 9; Fig. 10):** **yes** / **yes**; **stronger for D50 than D30:** **no**"
+# A NaN is "not computed", never yes (the awk verdicts before claims.py counted both as yes).
+cp "$work/vibration.orig" "$V"
+setcell D30_H75 vibrated_5s 100000 pearson_S6_kzz nan
+setcell D30_H75 vibrated_5s 100000 pearson_S6_kzz_lo nan
+setcell D30_H75 vibrated_5s 100000 pearson_S6_kzz_hi nan
+setcell D50_H25 vibrated_5s 100000 pearson_S6_Hflow nan
+setcell D50_H25 vibrated_5s 100000 pearson_S6_Hflow_lo nan
+setcell D50_H25 vibrated_5s 100000 pearson_S6_Hflow_hi nan
+scripts/report.sh "$work/paper" "$work/report" small > /dev/null
+expect "at 100000 Pa (α ≈ 9; Fig. 10):** **not computed** / **yes**; **stronger for D50 than D30:** **not computed**"
+expect "H_flow has no clear relation with the local structure (Fig. 8, conclusion):** **not computed**"
+expect "D30_H75 r(S6,k_zz) = NaN"
+# Several seeds: GEOM_seedN cases; the k_eff change gets mean ± sd over seeds.
+cp "$work/vibration.orig" "$V"
+awk -F'\t' 'BEGIN { OFS = "\t" } NR == 1 { print; next } { c = $1; $1 = c "_seed1"; print
+  $1 = c "_seed2"; if ($2 == "vibrated_5s") $16 = $16 * 1.1; print }' "$V" > "$V.tmp" && mv "$V.tmp" "$V"
+scripts/report.sh "$work/paper" "$work/report" small > /dev/null
+# seed 1: +19.05 %, seed 2: 1.25 * 1.1 / 1.05 - 1 = +30.95 %: mean 25.0, sd 8.4
+expect "D30_H75 (2 seeds, mean ± sd): 10 Pa +25.0 % ± 8.4"
+expect "k_eff rises with vibration at every pressure (sec. 4.2):** **yes**"
+cp "$work/vibration.orig" "$V"
 
 # Flip single numbers: D30's last snapshot at 10 Pa below its first; alpha at 1e5 Pa = 40.
 awk -F'\t' 'BEGIN { OFS = "\t" } $1 == "D30_H75" && $2 == "vibrated_5s" && $12 == 10 { $16 = 0.01 } { print }' "$t/vibration.tsv" > "$t/v.tmp" && mv "$t/v.tmp" "$t/vibration.tsv"

@@ -109,21 +109,43 @@ GrainTensor grain_tensor(const ThermalSolve& s, const std::vector<double>& volum
   return t;
 }
 
-GrainCorrelation correlate(const GrainStructure& g, const ThermalSolve& s, const GrainTensor& t) {
+GrainCorrelation correlate(const GrainStructure& g, const ThermalSolve& s, const GrainTensor& t,
+                           const BootstrapOptions& bootstrap) {
   GrainCorrelation c;
   const std::vector<double> s6 = as_doubles(g.s6);
   std::vector<uint8_t> mask(g.interior.size());
   for (size_t i = 0; i < mask.size(); ++i) mask[i] = g.interior[i] && s.included[i];
   c.grains = masked_mean(t.k_zz, mask).count;
-  c.pearson_s6_kzz = pearson(s6, t.k_zz, mask);
-  c.pearson_s6_theta = pearson(s6, t.theta_z, mask);
-  c.pearson_phi_kzz = pearson(g.phi_v, t.k_zz, mask);
-  c.pearson_s6_hflow = pearson(s6, s.H_flow, mask);
-  c.pearson_phi_hflow = pearson(g.phi_v, s.H_flow, mask);
+  c.ci_s6_kzz = bootstrap_pearson(s6, t.k_zz, mask, bootstrap);
+  c.ci_s6_theta = bootstrap_pearson(s6, t.theta_z, mask, bootstrap);
+  c.ci_phi_kzz = bootstrap_pearson(g.phi_v, t.k_zz, mask, bootstrap);
+  c.ci_s6_hflow = bootstrap_pearson(s6, s.H_flow, mask, bootstrap);
+  c.ci_phi_hflow = bootstrap_pearson(g.phi_v, s.H_flow, mask, bootstrap);
+  c.pearson_s6_kzz = c.ci_s6_kzz.r;
+  c.pearson_s6_theta = c.ci_s6_theta.r;
+  c.pearson_phi_kzz = c.ci_phi_kzz.r;
+  c.pearson_s6_hflow = c.ci_s6_hflow.r;
+  c.pearson_phi_hflow = c.ci_phi_hflow.r;
   c.kzz_volume_mean = weighted_mean(t.k_zz, g.volume, s.included);
   c.kzz_volume_mean_interior = weighted_mean(t.k_zz, g.volume, mask);
   c.mean_theta_z = masked_mean(t.theta_z, mask).mean;
   return c;
+}
+
+std::vector<std::pair<std::string, double>> correlation_fields(const GrainCorrelation& c) {
+  std::vector<std::pair<std::string, double>> f{{"kzz_volume_mean", c.kzz_volume_mean},
+                                                {"kzz_volume_mean_interior", c.kzz_volume_mean_interior},
+                                                {"mean_theta_z", c.mean_theta_z}};
+  const std::pair<const char*, const PearsonInterval*> coefficients[] = {
+      {"pearson_S6_kzz", &c.ci_s6_kzz},   {"pearson_S6_theta_z", &c.ci_s6_theta},
+      {"pearson_phiV_kzz", &c.ci_phi_kzz}, {"pearson_S6_Hflow", &c.ci_s6_hflow},
+      {"pearson_phiV_Hflow", &c.ci_phi_hflow}};
+  for (const auto& [name, ci] : coefficients) {
+    f.emplace_back(name, ci->r);
+    f.emplace_back(std::string(name) + "_lo", ci->lo);
+    f.emplace_back(std::string(name) + "_hi", ci->hi);
+  }
+  return f;
 }
 
 std::vector<std::string> thermal_field_names() {

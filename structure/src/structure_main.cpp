@@ -180,14 +180,12 @@ int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
       gk::h5::write_unit(sg.id(), "k_z", "W/mK");
       gk::h5::write(sg.id(), "theta_z", t.theta_z);
       gk::h5::write_unit(sg.id(), "theta_z", "rad");
-      const std::vector<std::pair<const char*, double>> attrs{
-          {"gas_pressure", s.gas_pressure}, {"k_eff_flux", s.k_eff_flux},
-          {"k_eff_gradient", s.k_eff_gradient}, {"kzz_volume_mean", c.kzz_volume_mean},
-          {"kzz_volume_mean_interior", c.kzz_volume_mean_interior}, {"mean_theta_z", c.mean_theta_z},
-          {"pearson_S6_kzz", c.pearson_s6_kzz}, {"pearson_S6_theta_z", c.pearson_s6_theta},
-          {"pearson_phiV_kzz", c.pearson_phi_kzz}, {"pearson_S6_Hflow", c.pearson_s6_hflow},
-          {"pearson_phiV_Hflow", c.pearson_phi_hflow}};
-      nlohmann::json js{{"solve", name}, {"interior_grains", c.grains}};
+      std::vector<std::pair<std::string, double>> attrs{
+          {"gas_pressure", s.gas_pressure}, {"k_eff_flux", s.k_eff_flux}, {"k_eff_gradient", s.k_eff_gradient}};
+      for (auto& f : gk::correlation_fields(c)) attrs.push_back(std::move(f));
+      nlohmann::json js{{"solve", name}, {"interior_grains", c.grains},
+                        {"bootstrap", {{"resamples", gk::BootstrapOptions{}.resamples},
+                                       {"seed", gk::BootstrapOptions{}.seed}, {"level", gk::BootstrapOptions{}.level}}}};
       for (const auto& [k, v] : attrs) {
         gk::h5::set_attr(sg.id(), k, v);
         js[k] = finite_or_null(v);

@@ -289,6 +289,76 @@ TEST(Statistics, PearsonAndWeightedMeans) {
   EXPECT_DOUBLE_EQ(m.mean, 2.0);
 }
 
+TEST(Statistics, Splitmix64AndQuantileHandValues) {
+  uint64_t state = 0;
+  EXPECT_EQ(gk::splitmix64(state), 0xE220A8397B1DCDAFULL);  // published first output from seed 0
+  EXPECT_EQ(gk::splitmix64(state), 0x6E789E6AA1B965F4ULL);
+  const std::vector<double> v{1, 2, 3, 4};
+  EXPECT_DOUBLE_EQ(gk::sorted_quantile(v, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(gk::sorted_quantile(v, 0.25), 1.75);  // h = 0.75: 1 + 0.75 * (2 - 1)
+  EXPECT_DOUBLE_EQ(gk::sorted_quantile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(gk::sorted_quantile(v, 1.0), 4.0);
+  EXPECT_TRUE(std::isnan(gk::sorted_quantile({}, 0.5)));
+}
+
+TEST(Statistics, BootstrapIntervalOfPerfectlyCorrelatedSampleIsAPoint) {
+  std::vector<double> x(300), up(300), down(300);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = double(i), up[i] = 2 * x[i] + 1, down[i] = 5 - 3 * x[i];
+  const auto a = gk::bootstrap_pearson(x, up, {});
+  EXPECT_NEAR(a.r, 1.0, 1e-12);
+  EXPECT_NEAR(a.lo, 1.0, 1e-12);
+  EXPECT_NEAR(a.hi, 1.0, 1e-12);
+  EXPECT_EQ(a.used, 2000);
+  EXPECT_EQ(a.pairs, 300u);
+  const auto b = gk::bootstrap_pearson(x, down, {});
+  EXPECT_NEAR(b.lo, -1.0, 1e-12);
+  EXPECT_NEAR(b.hi, -1.0, 1e-12);
+}
+
+TEST(Statistics, BootstrapIntervalOfUncorrelatedSampleContainsZeroWithTheNormalWidth) {
+  // y = x^2 over x symmetric about 0: Pearson r = 0 exactly (dependent, but not linearly).
+  std::vector<double> x, y;
+  for (int i = -200; i <= 200; ++i) x.push_back(i), y.push_back(double(i) * i);
+  const auto c = gk::bootstrap_pearson(x, y, {});
+  EXPECT_NEAR(c.r, 0.0, 1e-12);
+  EXPECT_LT(c.lo, 0.0);
+  EXPECT_GT(c.hi, 0.0);
+  // Independent pseudo-random pairs, n = 2000: sd of r ~ 1/sqrt(n), so the 95 % interval is
+  // about 2 * 1.96 / sqrt(2000) = 0.088 wide and holds 0.
+  uint64_t st = 99;
+  std::vector<double> u(2000), w(2000);
+  for (size_t i = 0; i < u.size(); ++i) u[i] = double(gk::splitmix64(st) >> 11), w[i] = double(gk::splitmix64(st) >> 11);
+  const auto d = gk::bootstrap_pearson(u, w, {});
+  EXPECT_LT(d.lo, 0.0);
+  EXPECT_GT(d.hi, 0.0);
+  EXPECT_NEAR(d.hi - d.lo, 2 * 1.96 / std::sqrt(2000.0), 0.015);
+}
+
+TEST(Statistics, BootstrapIsSeededAndRefusesUndefinedCoefficients) {
+  std::vector<double> x(100), y(100);
+  uint64_t st = 5;
+  for (size_t i = 0; i < x.size(); ++i) x[i] = double(i), y[i] = double(i) + double(gk::splitmix64(st) % 50);
+  const auto a = gk::bootstrap_pearson(x, y, {}), b = gk::bootstrap_pearson(x, y, {});
+  EXPECT_EQ(a.lo, b.lo);  // bit-identical on a rerun
+  EXPECT_EQ(a.hi, b.hi);
+  EXPECT_LT(a.lo, a.r);
+  EXPECT_GT(a.hi, a.r);
+  const auto c = gk::bootstrap_pearson(x, y, {}, {2000, 7, 0.95});
+  EXPECT_NE(a.lo, c.lo);  // another seed, another resample
+  const auto n90 = gk::bootstrap_pearson(x, y, {}, {2000, 20261215, 0.90});
+  EXPECT_GT(n90.lo, a.lo);  // a 90 % interval lies inside the 95 % one
+  EXPECT_LT(n90.hi, a.hi);
+  // Fewer than 3 pairs, a constant field, NaN pairs and the mask.
+  EXPECT_TRUE(std::isnan(gk::bootstrap_pearson({1, 2}, {3, 5}, {}).lo));
+  const auto flat = gk::bootstrap_pearson(x, std::vector<double>(100, 2.0), {});
+  EXPECT_TRUE(std::isnan(flat.r));
+  EXPECT_TRUE(std::isnan(flat.lo));
+  EXPECT_TRUE(std::isnan(flat.hi));
+  const auto m = gk::bootstrap_pearson({1, 2, 3, NAN, 5}, {2, 4, 6, 1, 7}, {1, 1, 1, 1, 0});
+  EXPECT_EQ(m.pairs, 3u);
+  EXPECT_NEAR(m.r, 1.0, 1e-12);
+}
+
 TEST(Maps, BoxSectionsAverageOverYAndCountEveryGrain) {
   const auto s = lattice(gk::LatticeKind::SC, 4);  // cells of one diameter hold one column each
   const auto g = gk::make_map_grid(s.container, gk::mean_diameter(s.radius));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gk/packing.hpp"
+#include "gk/statistics.hpp"
 #include "gk/structure.hpp"
 
 namespace gk {
@@ -52,8 +53,14 @@ struct GrainCorrelation {
   double kzz_volume_mean = 0;           // over every included grain with a bounded cell
   double kzz_volume_mean_interior = 0;  // over interior grains
   double mean_theta_z = 0;              // interior
+  // Bootstrap 95 % intervals of the coefficients above over the same grains (BootstrapOptions).
+  PearsonInterval ci_s6_kzz, ci_s6_theta, ci_phi_kzz, ci_s6_hflow, ci_phi_hflow;
 };
-GrainCorrelation correlate(const GrainStructure& g, const ThermalSolve& s, const GrainTensor& t);
+GrainCorrelation correlate(const GrainStructure& g, const ThermalSolve& s, const GrainTensor& t,
+                           const BootstrapOptions& bootstrap = {});
+// Named values of a correlation for the result file and JSON summary: the means, every
+// coefficient and its interval (NAME_lo, NAME_hi), in a fixed order.
+std::vector<std::pair<std::string, double>> correlation_fields(const GrainCorrelation& c);
 
 // Thermal per-grain fields by name: temperature, H_flow, k_zx, k_zy, k_zz, theta_z, included.
 std::vector<double> thermal_field(const ThermalSolve& s, const GrainTensor& t, const std::string& name);
