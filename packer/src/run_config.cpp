@@ -1,5 +1,7 @@
 #include "gk/run_config.hpp"
 
+#include <fmt/core.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -28,7 +30,8 @@ const std::map<std::string, std::set<std::string>> kSchema = {
              "insertion_volume_fraction", "insertion_velocity"}},
     {"settle", {"ke_ratio", "max_time"}},
     {"compress", {"target_pressure", "sweep", "tolerance", "ke_ratio", "vel_max", "kp", "max_time"}},
-    {"vibrate", {"frequency", "amplitude", "gamma", "durations"}},
+    {"vibrate", {"frequency", "amplitude", "gamma", "durations", "until_steady", "first_duration", "max_duration",
+                 "s6_tolerance"}},
 };
 
 class Reader {
@@ -76,6 +79,12 @@ class Reader {
       out.push_back(*v);
     }
     return out;
+  }
+  bool flag(const std::string& table, const std::string& key, bool fallback) const {
+    auto n = t_[table][key];
+    if (!n) return fallback;
+    if (auto v = n.value<bool>()) return *v;
+    throw InputError(file_, table + "." + key, "must be true or false");
   }
   bool is_string(const std::string& table, const std::string& key) const {
     return t_[table][key].is_string();
@@ -250,7 +259,42 @@ void read_protocol(const Reader& r, RunConfig& c) {
   require_positive(f, r.has("vibrate", "amplitude") ? "vibrate.amplitude" : "vibrate.gamma", c.amplitude);
   if (c.amplitude > c.r_min())
     throw InputError(f, "vibrate.amplitude", "larger than a grain radius", "use Gamma = A w^2/g of order 1-5");
-  c.durations = r.numbers("vibrate", "durations");
+  c.until_steady = r.flag("vibrate", "until_steady", false);
+  if (c.until_steady) {
+    // Quasi-equilibrium rule: snapshots at first_duration x 2^k up to max_duration, stopping
+    // once the mean interior S6 changed by less than s6_tolerance over the last doubling.
+    if (r.has("vibrate", "durations"))
+      throw InputError(f, "vibrate.durations", "given together with until_steady = true",
+                       "drop durations (until_steady makes first_duration x 2^k) or set until_steady = false");
+    for (const char* k : {"first_duration", "max_duration"})
+      if (!r.has("vibrate", k))
+        throw InputError(f, std::string("vibrate.") + k, "missing (until_steady = true needs it)",
+                         "e.g. first_duration = 0.5, max_duration = 16");
+    c.first_duration = r.number("vibrate", "first_duration", 0);
+    c.max_duration = r.number("vibrate", "max_duration", 0);
+    require_positive(f, "vibrate.first_duration", c.first_duration);
+    require_positive(f, "vibrate.max_duration", c.max_duration);
+    if (c.max_duration < 2 * c.first_duration * (1 - 1e-12))
+      throw InputError(f, "vibrate.max_duration", "less than twice first_duration: no doubling to judge the change of S6 over",
+                       "use max_duration >= 2 x first_duration, e.g. 0.5 and 16");
+    // Snapshots fall on whole periods (the plate at rest): the doublings are exact only from a whole number of periods.
+    const double periods = c.first_duration * c.frequency;
+    if (!(periods >= 1) || std::abs(periods - std::round(periods)) > 1e-6 * periods)
+      throw InputError(f, "vibrate.first_duration",
+                       fmt::format("{:g} s is {:g} periods of {:g} Hz; snapshots fall on whole periods, so the doublings "
+                                   "would not be exact", c.first_duration, periods, c.frequency),
+                       fmt::format("use a whole number of periods, e.g. {:g} s", std::max(1.0, std::round(periods)) / c.frequency));
+    c.s6_tolerance = r.number("vibrate", "s6_tolerance", c.s6_tolerance);
+    if (!(c.s6_tolerance > 0 && c.s6_tolerance < 1))
+      throw InputError(f, "vibrate.s6_tolerance", "must lie in (0, 1) (a relative change)", "the issue's rule is 0.05");
+    c.durations = geometric_durations(c.first_duration, c.max_duration);
+  } else {
+    for (const char* k : {"first_duration", "max_duration", "s6_tolerance"})
+      if (r.has("vibrate", k))
+        throw InputError(f, std::string("vibrate.") + k, "only read with until_steady = true",
+                         "set until_steady = true or drop the key");
+    c.durations = r.numbers("vibrate", "durations");
+  }
   if (c.stop_after == Stage::Vibrate && c.durations.empty())
     throw InputError(f, "vibrate.durations", "no snapshot durations", "e.g. durations = [0.5, 1.0, 2.0]");
   double last = 0;
@@ -281,6 +325,12 @@ double RunConfig::mean_grain_volume() const {
 }
 double RunConfig::cross_section() const {
   return kind == Container::Kind::Cylinder ? kPi * diameter * diameter / 4 : size_x * size_y;
+}
+
+std::vector<double> geometric_durations(double first, double cap) {
+  std::vector<double> d;
+  for (double t = first; t <= cap * (1 + 1e-9); t *= 2) d.push_back(t);
+  return d;
 }
 
 double rayleigh_time(const RunConfig& c, double E) {

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "gk/atomic_file.hpp"
@@ -9,6 +10,10 @@
 #include "gk/provenance.hpp"
 
 namespace gk {
+namespace {
+// NaN has no JSON spelling: null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+}  // namespace
 
 RunOutputPaths run_output_paths(const std::string& packing_path) {
   const std::string ext = ".h5";
@@ -39,7 +44,15 @@ void write_run_outputs(const RunOutputPaths& paths, const RunConfig& c, RunResul
                               {"max_overlap_over_d", f.max_overlap}, {"mean_overlap_over_d", f.mean_overlap},
                               {"max_plate_overlap_over_d", f.max_plate_overlap}, {"packing_fraction", f.packing_fraction},
                               {"interior_packing_fraction", f.interior_packing_fraction},
-                              {"ke_ratio", f.ke_ratio}, {"youngs_modulus", f.youngs_modulus}, {"wall_seconds", f.wall_seconds}});
+                              {"ke_ratio", f.ke_ratio}, {"youngs_modulus", f.youngs_modulus}, {"wall_seconds", f.wall_seconds},
+                              {"mean_S6", finite_or_null(f.mean_s6)}, {"mean_phi_V", finite_or_null(f.mean_phi_v)},
+                              {"fraction_S6_ge_8", finite_or_null(f.fraction_s6_ge_8)},
+                              {"ordered_fraction", finite_or_null(f.ordered_fraction)},
+                              {"interior_grains", f.interior_grains}, {"S6_change", finite_or_null(f.s6_change)}});
+  if (!r.vibration_stop.empty()) {
+    j["vibration"] = {{"stop", r.vibration_stop}, {"until_steady", c.until_steady}, {"s6_tolerance", c.s6_tolerance},
+                      {"max_duration", c.until_steady ? nlohmann::json(c.max_duration) : nlohmann::json()}};
+  }
   for (const auto& t : r.times)
     j["stages"].push_back({{"stage", t.stage}, {"wall_seconds", t.wall_seconds}, {"sim_seconds", t.sim_seconds}, {"steps", t.steps}});
   // The script and sidecar first: the packing is the file whose presence means success.
@@ -49,12 +62,13 @@ void write_run_outputs(const RunOutputPaths& paths, const RunConfig& c, RunResul
 }
 
 std::string run_summary(const RunResult& r) {
-  std::string out = fmt::format("{:<20} {:>11} {:>11} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "snapshot", "P/Pa", "target/Pa",
-                                "max ov/d", "mean ov/d", "phi", "phi_in", "E/Pa");
+  std::string out = fmt::format("{:<20} {:>11} {:>11} {:>10} {:>10} {:>8} {:>8} {:>9} {:>7} {:>7} {:>8}\n", "snapshot", "P/Pa",
+                                "target/Pa", "max ov/d", "mean ov/d", "phi", "phi_in", "E/Pa", "S6", "S6>=8", "phi_V");
   for (const auto& f : r.facts)
-    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>8.4f} {:>9.3g}\n", f.label, f.pressure,
-                       f.target_pressure, f.max_overlap, f.mean_overlap, f.packing_fraction, f.interior_packing_fraction,
-                       f.youngs_modulus);
+    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>8.4f} {:>9.3g} {:>7.3f} {:>7.3f} {:>8.4f}\n",
+                       f.label, f.pressure, f.target_pressure, f.max_overlap, f.mean_overlap, f.packing_fraction,
+                       f.interior_packing_fraction, f.youngs_modulus, f.mean_s6, f.fraction_s6_ge_8, f.mean_phi_v);
+  if (!r.vibration_stop.empty()) out += "vibration stopped: " + r.vibration_stop + "\n";
   out += fmt::format("{:<28} {:>10} {:>10} {:>10}\n", "stage", "wall/s", "sim/s", "steps");
   for (const auto& t : r.times)
     out += fmt::format("{:<28} {:>10.2f} {:>10.4f} {:>10}\n", t.stage, t.wall_seconds, t.sim_seconds, t.steps);

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include "gk/liggghts_session.hpp"
 #include "gk/liggghts_stl.hpp"
 #include "gk/run_checks.hpp"
+#include "gk/run_order.hpp"
 
 namespace gk {
 
@@ -43,7 +45,7 @@ struct Probe {
 class Protocol {
  public:
   Protocol(const RunConfig& c, const std::string& dir, MPI_Comm comm)
-      : c_(c), dir_(dir), s_(comm, dir + "/liggghts.screen") {
+      : c_(c), dir_(dir), comm_(comm), s_(comm, dir + "/liggghts.screen") {
     container_ = c.kind == Container::Kind::Cylinder
                      ? Container::cylinder(0, 0, c.diameter / 2, 0, c.height)
                      : Container::box(-c.size_x / 2, c.size_x / 2, -c.size_y / 2, c.size_y / 2, 0, c.height);
@@ -245,6 +247,7 @@ class Protocol {
     f.ke_ratio = ke_ratio;
     f.youngs_modulus = s.dem.youngs_modulus;
     f.wall_seconds = wall;
+    measure_order(s, f);
     // The same facts travel with the snapshot in the HDF5 file (dem/ attributes).
     s.dem.soft_youngs_modulus = c_.soft_modulus;
     s.dem.stiff_youngs_modulus = c_.stiff_modulus;
@@ -256,6 +259,24 @@ class Protocol {
     s.dem.mean_overlap = o.mean_pair;
     r_.facts.push_back(f);
     r_.packing.snapshots.push_back(std::move(s));
+  }
+
+  // S6 and phi_V of the snapshot by the structure stage's analysis, on rank 0 (every rank holds
+  // the gathered grains), broadcast so that every rank takes the same stopping decision.
+  void measure_order(const Snapshot& s, SnapshotFacts& f) {
+    double v[5] = {0, 0, 0, 0, 0};
+    if (s_.rank() == 0) {
+      const SnapshotOrder o = snapshot_order(s);
+      v[0] = o.mean_s6, v[1] = o.mean_phi_v, v[2] = o.fraction_s6_ge_8, v[3] = o.ordered_fraction, v[4] = double(o.interior);
+      fmt::print("[order {:<12}] mean interior S6 = {:.3f}, S6 >= 8: {:.1f} %, S6 >= 10: {:.1f} %, phi_V = {:.4f} "
+                 "({} interior grains; analysed in {:.2f} s)\n",
+                 s.label, o.mean_s6, 100 * o.fraction_s6_ge_8, 100 * o.ordered_fraction, o.mean_phi_v, o.interior, o.seconds);
+      std::fflush(stdout);
+    }
+    MPI_Bcast(v, 5, MPI_DOUBLE, 0, comm_);
+    f.mean_s6 = v[0], f.mean_phi_v = v[1], f.fraction_s6_ge_8 = v[2], f.ordered_fraction = v[3];
+    f.interior_grains = size_t(v[4]);
+    f.s6_change = std::numeric_limits<double>::quiet_NaN();
   }
 
   // ---- stages ----------------------------------------------------------------------------------
@@ -425,11 +446,30 @@ class Protocol {
       state = fmt::format("{}/vibrated_{:03d}.data", dir_, k);
       s_.command("write_data " + state);
       compress_copy(label, c_.target_pressure, t_done, true);
+      if (k == 0) continue;
+      SnapshotFacts& now = r_.facts.back();
+      const SnapshotFacts& before = r_.facts[r_.facts.size() - 2];
+      now.s6_change = relative_change(before.mean_s6, now.mean_s6);
+      if (!c_.until_steady) continue;
+      const bool steady = s6_steady(before.mean_s6, now.mean_s6, c_.s6_tolerance);
+      if (s_.rank() == 0)
+        fmt::print("[vibrate rule      ] S6 {:.3f} -> {:.3f} from {} to {}: change {:.1f} % ({} {:.0f} %){}\n", before.mean_s6,
+                   now.mean_s6, before.label, label, 100 * now.s6_change, steady ? "below" : "not below",
+                   100 * c_.s6_tolerance, steady ? ": quasi-equilibrium, vibration stops" : "");
+      if (steady) {
+        r_.vibration_stop = "steady";
+        return;
+      }
     }
+    r_.vibration_stop = c_.until_steady ? "cap" : "durations";
+    if (c_.until_steady && s_.rank() == 0)
+      fmt::print("[vibrate rule      ] vibrate.max_duration = {} s reached before S6 changed by less than {:.0f} % over a doubling\n",
+                 c_.max_duration, 100 * c_.s6_tolerance);
   }
 
   const RunConfig& c_;
   std::string dir_;
+  MPI_Comm comm_;
   LiggghtsSession s_;
   Container container_;
   RunResult r_;

@@ -2,6 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(packer_run_test run_config_test.cpp run_end_to_end_test.cpp)
 target_link_libraries(packer_run_test PRIVATE gk_packer_run nlohmann_json::nlohmann_json GTest::gtest_main)
+# Unit tests without DEM: the order measurement (gk_structure) and the vibration stopping rule.
+add_executable(packer_order_test run_order_test.cpp)
+target_link_libraries(packer_order_test PRIVATE gk_packer_run gk_packer gk_structure GTest::gtest_main)
+gtest_discover_tests(packer_order_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 # One DEM run of the small config on 2 ranks, shared by the end-to-end tests (each discovered
 # test is its own process, so running it per test would multiply the cost).
 set(GK_SMALL_RUN ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5)
@@ -16,3 +20,10 @@ set_tests_properties(packer_run_small PROPERTIES FIXTURES_SETUP packer_small TIM
 gtest_discover_tests(packer_run_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" FIXTURES_REQUIRED packer_small TIMEOUT 900)
 add_dependencies(packer_run_test structure thermal)  # the end-to-end tests call both CLIs
+# The vibration stopping rule through LIGGGHTS on a 400-grain bed (1 rank; measured below a
+# minute): a DEM test of its own, not tied to the small-config fixture.
+add_executable(packer_steady_test run_steady_test.cpp)
+target_link_libraries(packer_steady_test PRIVATE gk_io nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(packer_steady_test packer)
+gtest_discover_tests(packer_steady_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)

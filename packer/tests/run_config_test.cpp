@@ -73,8 +73,34 @@ INSTANTIATE_TEST_SUITE_P(
                 "grains.number_fractions"},
         BadCase{"unknown_stage", "material = \"glass\"", "material = \"glass\"\nstop_after = \"shake\"", "run.stop_after"},
         BadCase{"unknown_kind", "kind = \"box\"", "kind = \"sphere\"", "container.kind"},
-        BadCase{"wrong_type", "count = 3000", "count = \"many\"", "grains.count"}),
+        BadCase{"wrong_type", "count = 3000", "count = \"many\"", "grains.count"},
+        BadCase{"steady_with_durations", "durations = [0.4]", "durations = [0.4]\nuntil_steady = true\nfirst_duration = 0.5\nmax_duration = 4",
+                "vibrate.durations"},
+        BadCase{"steady_without_first", "durations = [0.4]", "until_steady = true\nmax_duration = 4", "vibrate.first_duration"},
+        BadCase{"steady_without_cap", "durations = [0.4]", "until_steady = true\nfirst_duration = 0.5", "vibrate.max_duration"},
+        BadCase{"steady_cap_below_one_doubling", "durations = [0.4]", "until_steady = true\nfirst_duration = 0.5\nmax_duration = 0.9",
+                "vibrate.max_duration"},
+        BadCase{"steady_negative_first", "durations = [0.4]", "until_steady = true\nfirst_duration = -0.5\nmax_duration = 4",
+                "vibrate.first_duration"},
+        BadCase{"steady_tolerance_percent", "durations = [0.4]",
+                "until_steady = true\nfirst_duration = 0.5\nmax_duration = 4\ns6_tolerance = 5", "vibrate.s6_tolerance"},
+        BadCase{"steady_not_a_bool", "durations = [0.4]", "until_steady = \"yes\"\nfirst_duration = 0.5\nmax_duration = 4",
+                "vibrate.until_steady"},
+        BadCase{"steady_first_not_whole_periods", "durations = [0.4]", "until_steady = true\nfirst_duration = 0.05\nmax_duration = 4",
+                "vibrate.first_duration"},
+        BadCase{"tolerance_without_steady", "durations = [0.4]", "durations = [0.4]\ns6_tolerance = 0.05", "vibrate.s6_tolerance"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
+
+TEST(RunConfig, GeometricDurationsDoubleUpToTheCap) {
+  EXPECT_EQ(gk::geometric_durations(0.5, 16), (std::vector<double>{0.5, 1, 2, 4, 8, 16}));
+  EXPECT_EQ(gk::geometric_durations(0.5, 12), (std::vector<double>{0.5, 1, 2, 4, 8}));  // 16 > cap
+  EXPECT_EQ(gk::geometric_durations(1, 1), (std::vector<double>{1}));
+  const gk::RunConfig c = gk::parse_run_config(
+      replace(small_config(), "durations = [0.4]", "until_steady = true\nfirst_duration = 0.5\nmax_duration = 6"), kPath);
+  EXPECT_TRUE(c.until_steady);
+  EXPECT_EQ(c.durations, (std::vector<double>{0.5, 1, 2, 4}));  // 8 s is beyond the cap
+  EXPECT_DOUBLE_EQ(c.s6_tolerance, 0.05);  // the default: 5 % over the last doubling
+}
 
 TEST(RunConfig, SmallConfigIsValidAndDerivesTheProtocol) {
   const gk::RunConfig c = gk::parse_run_config(small_config(), kPath);

@@ -12,6 +12,7 @@
 
 #include "gk/h5.hpp"
 #include "gk/heat_reference.hpp"
+#include "dem_test_util.hpp"
 #include "gk/packing.hpp"
 #include "gk/run_checks.hpp"
 
@@ -19,17 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() {
-  const char* b = std::getenv("GK_BIN");
-  return b ? b : "build";
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using gk_test::bin;
+using gk_test::slurp;
 
 // Runs `packer run` and returns its exit code; output goes to LOG.
 int packer_run(const std::string& config, const std::string& out, int ranks) {
@@ -198,6 +190,15 @@ TEST_F(SmallRun, VibrationChangesThePacking) {
   EXPECT_GT(a["grains_interior"].get<int>(), 1000);
   EXPECT_GT(a["mean_phi_V"].get<double>(), b["mean_phi_V"].get<double>() + 0.005);
   EXPECT_GT(a["mean_S6"].get<double>(), b["mean_S6"].get<double>());
+  // The packer's own per-snapshot S6 and phi_V (X.run.json) are the structure stage's, exactly.
+  for (const auto& f : facts_["snapshots"]) {
+    const nlohmann::json& st = f["label"] == "compressed" ? b : f["label"] == "vibrated_0.40s" ? a : nlohmann::json();
+    if (st.is_null()) continue;
+    EXPECT_EQ(f["mean_S6"].get<double>(), st["mean_S6"].get<double>()) << f["label"];
+    EXPECT_EQ(f["mean_phi_V"].get<double>(), st["mean_phi_V"].get<double>()) << f["label"];
+    EXPECT_EQ(f["interior_grains"].get<int>(), st["grains_interior"].get<int>()) << f["label"];
+  }
+  EXPECT_EQ(facts_["vibration"]["stop"], "durations");
 }
 
 TEST_F(SmallRun, RerunOnTheSameRanksGivesIdenticalPositions) {

@@ -63,6 +63,12 @@ struct RunConfig {
   double frequency = 50;          // Hz
   double amplitude = 0;           // m (from gamma if not given)
   std::vector<double> durations;  // vibration durations of the snapshots, s
+  // Quasi-equilibrium rule (until_steady): durations = first_duration x 2^k <= max_duration; the
+  // run stops at the first snapshot whose mean interior S6 differs by less than s6_tolerance
+  // (relative) from the previous one, i.e. over the last doubling of the vibration time.
+  bool until_steady = false;
+  double first_duration = 0, max_duration = 0;
+  double s6_tolerance = 0.05;
 
   // derived
   double r_min() const;
@@ -78,6 +84,8 @@ RunConfig parse_run_config(const std::string& text, const std::string& path);
 
 // Rayleigh time of the smallest grain for modulus E (LIGGGHTS' formula).
 double rayleigh_time(const RunConfig& c, double youngs_modulus);
+// first x 2^k for k = 0, 1, ... while <= cap (relative slack 1e-9).
+std::vector<double> geometric_durations(double first, double cap);
 // Hertz estimate of the largest overlap (fraction of d) at pressure P: F_max ~ 4 P d^2.
 double estimated_max_overlap(const RunConfig& c, double pressure, double youngs_modulus);
 

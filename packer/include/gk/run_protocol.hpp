@@ -24,6 +24,10 @@ struct SnapshotFacts {
   double ke_ratio = 0;
   double youngs_modulus = 0;    // used for this snapshot's final state
   double wall_seconds = 0;      // compression of this snapshot
+  // Structure stage analysis of the snapshot (interior grains; gk/run_order.hpp).
+  double mean_s6 = 0, mean_phi_v = 0, fraction_s6_ge_8 = 0, ordered_fraction = 0;
+  size_t interior_grains = 0;
+  double s6_change = 0;         // relative change of mean_s6 from the previous vibrated snapshot (NaN: none)
 };
 
 struct StageTime {
@@ -40,6 +44,9 @@ struct RunResult {
   std::vector<StageTime> times;
   double wall_seconds = 0, engine_seconds = 0;
   double soft_timestep = 0, stiff_timestep = 0;
+  // Vibration schedule: "durations" (fixed list), "steady" (S6 rule met) or "cap" (max_duration
+  // reached without meeting it); empty when the run stopped before vibrating.
+  std::string vibration_stop;
 };
 
 // work_dir receives the plate meshes, data files and the LIGGGHTS screen log.

@@ -1,0 +1,37 @@
+#include "gk/run_order.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "gk/statistics.hpp"
+#include "gk/structure.hpp"
+
+namespace gk {
+
+SnapshotOrder snapshot_order(const Snapshot& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StructureResult r = analyse_structure(s, {}, "snapshot " + s.label);
+  SnapshotOrder o;
+  o.mean_s6 = r.globals.mean_s6;
+  o.mean_phi_v = r.globals.mean_phi_v;
+  o.ordered_fraction = r.globals.ordered_fraction;
+  o.interior = r.globals.counts.interior;
+  std::vector<double> ge8(r.grains.s6.size());
+  for (size_t i = 0; i < ge8.size(); ++i) ge8[i] = r.grains.s6[i] >= 8;
+  o.fraction_s6_ge_8 = masked_mean(ge8, r.grains.interior).mean;
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+double relative_change(double before, double now) {
+  if (!std::isfinite(before) || !std::isfinite(now) || !(before > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return std::abs(now - before) / before;
+}
+
+bool s6_steady(double before, double now, double tolerance) {
+  const double c = relative_change(before, now);
+  return std::isfinite(c) && c < tolerance;
+}
+
+}  // namespace gk

@@ -1,0 +1,91 @@
+// The vibration stopping rule end to end through LIGGGHTS (1 rank, ~400 grains, well under a
+// minute): snapshots at first_duration x 2^k, each with the structure stage's S6 in X.run.json,
+// and the run ends exactly where the rule says (first change below s6_tolerance, or the cap).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dem_test_util.hpp"
+#include "gk/packing.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using gk_test::bin;
+using gk_test::slurp;
+
+std::string edit(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("small.toml has no '" + from + "'");
+  return text.replace(at, from.size(), to);
+}
+
+// small.toml cut down to 400 grains in an 8 x 8 d box, vibrated 0.04, 0.08, 0.16, 0.32 s at most (2, 4, 8, 16 periods).
+fs::path tiny_config(const fs::path& dir, double tolerance) {
+  std::string t = slurp("configs/packer/small.toml");
+  t = edit(t, "count = 3000", "count = 400");
+  t = edit(t, "size_x = 0.0322", "size_x = 0.0184");
+  t = edit(t, "size_y = 0.0322", "size_y = 0.0184");
+  t = edit(t, "height = 0.050", "height = 0.030");
+  t = edit(t, "durations = [0.4]",
+           "until_steady = true\nfirst_duration = 0.04\nmax_duration = 0.32\ns6_tolerance = " + std::to_string(tolerance));
+  t = edit(t, "materials = \"../materials.toml\"", "materials = \"" + fs::absolute("configs/materials.toml").string() + "\"");
+  const fs::path cfg = dir / "tiny_steady.toml";
+  std::ofstream(cfg) << t;
+  return cfg;
+}
+
+TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrAtTheCap) {
+  const fs::path dir = fs::temp_directory_path() / "gk_packer_steady";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const double tol = 0.3;
+  const fs::path cfg = tiny_config(dir, tol);
+  const std::string out = (dir / "tiny.h5").string();
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + bin() + "/packer/packer run " +
+                          cfg.string() + " --out " + out + " > " + out + ".log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out + ".log");
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("[order vibrated_0.04s"), std::string::npos) << log;  // S6 in the progress lines
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "tiny.run.json"));
+  std::vector<nlohmann::json> vib;
+  for (const auto& f : j["snapshots"]) {
+    EXPECT_TRUE(f["mean_S6"].is_number()) << f["label"];
+    EXPECT_TRUE(f["mean_phi_V"].is_number()) << f["label"];
+    EXPECT_GT(f["interior_grains"].get<int>(), 20) << f["label"];
+    if (f["label"].get<std::string>().rfind("vibrated_", 0) == 0) vib.push_back(f);
+  }
+  const std::vector<std::string> labels{"vibrated_0.04s", "vibrated_0.08s", "vibrated_0.16s", "vibrated_0.32s"};
+  ASSERT_GE(vib.size(), 2u);
+  ASSERT_LE(vib.size(), 4u);
+  for (size_t k = 0; k < vib.size(); ++k) EXPECT_EQ(vib[k]["label"], labels[k]);  // geometric durations
+  EXPECT_TRUE(vib[0]["S6_change"].is_null());  // nothing before the first vibrated snapshot
+  for (size_t k = 1; k < vib.size(); ++k) {
+    const double a = vib[k - 1]["mean_S6"], b = vib[k]["mean_S6"];
+    const double change = vib[k]["S6_change"];
+    EXPECT_DOUBLE_EQ(change, std::abs(b - a) / a);
+    if (k + 1 < vib.size()) {
+      EXPECT_GE(change, tol) << vib[k]["label"];  // the run went on: not steady yet
+    }
+  }
+  const std::string stop = j["vibration"]["stop"];
+  const double last_change = vib.back()["S6_change"];
+  if (stop == "steady") {
+    EXPECT_LT(last_change, tol);
+  } else {
+    EXPECT_EQ(stop, "cap");
+    EXPECT_EQ(vib.size(), 4u);  // ran to max_duration
+    EXPECT_GE(last_change, tol);
+  }
+  EXPECT_EQ(gk::read_packing(out).snapshots.size(), j["snapshots"].size());
+}
+
+}  // namespace
