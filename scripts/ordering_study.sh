@@ -1,41 +1,51 @@
 #!/usr/bin/env bash
 # ordering_study.sh OUTDIR [VARIANT ...]: what drives ordering in our DEM (issue 12). Each
 # variant packs a cheap bed (1000 glass grains of 2.3 mm in a 10 x 10 d box, 1 MPa) with
-# `packer run`, vibrated for 0.5, 1, 2, 4 and 8 s (DURATIONS; a snapshot compressed to 1 MPa
-# after each); the packer measures every snapshot with the structure stage's analysis (interior
-# grains: mean S6, fractions with S6 >= 8 and >= 10, mean phi_V). Writes OUTDIR/ordering.tsv
-# (one row per snapshot) and OUTDIR/ordering.png.
-# Variants (default: all): base gamma1.5 gamma3 gamma4 f25 f100 mu0.1 e0.6 e0.97 E5e7.
-# DEM runs go one at a time under `nice -n 10`, 1 rank. Existing packings are reused (delete
-# OUTDIR/VARIANT to redo one).
+# `packer run`, vibrated for 0.5, 1, 2, 4 and 8 s (a snapshot compressed to 1 MPa after each);
+# the packer measures every snapshot with the structure stage's analysis (interior grains: mean
+# S6, fractions with S6 >= 8 and >= 10, mean phi_V). Writes OUTDIR/ordering.tsv (one row per
+# snapshot) and OUTDIR/ordering.png.
+# A variant is base or parameters joined by '+': gammaX (Gamma = A w^2 / g, default 2), fX
+# (Hz, 50), muX (friction, 0.3), eX (restitution, 0.9), EX (soft modulus in Pa, 5e6); '@T' ends
+# the vibration at T s instead of 8 (e.g. E5e7@4, gamma4+f25). Default list: base gamma3 gamma4
+# mu0.1 e0.6 f25 E5e7@4.
+# DEM runs go one at a time under `nice -n 10`, 1 rank. A variant whose config is unchanged keeps
+# its packing (delete OUTDIR/VARIANT to redo one).
 set -euo pipefail
 out=${1:?output dir}; shift
 BIN=${BIN:-build}
 PACKER=$BIN/packer/packer
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 variants=("$@")
-[ ${#variants[@]} -gt 0 ] || variants=(base gamma1.5 gamma3 gamma4 f25 f100 mu0.1 e0.6 e0.97 E5e7)
-DURATIONS=${DURATIONS:-"[0.5, 1, 2, 4, 8]"}
+[ ${#variants[@]} -gt 0 ] || variants=(base gamma3 gamma4 mu0.1 e0.6 f25 E5e7@4)
 
-# Parameters of a variant: gamma frequency/Hz friction restitution soft-modulus/Pa.
+# Parameters of a variant: gamma frequency/Hz friction restitution soft-modulus/Pa longest-vibration/s.
 params() {
-  local g=2 f=50 mu=0.3 e=0.9 E=5e6
-  case $1 in
-    base) ;;
-    gamma*) g=${1#gamma} ;;
-    f*) f=${1#f} ;;
-    mu*) mu=${1#mu} ;;
-    e*) e=${1#e} ;;
-    E*) E=${1#E} ;;
-    *) echo "ordering_study.sh: unknown variant '$1' (fix: one of base gammaX fX muX eX EX)" >&2; exit 2 ;;
-  esac
-  echo "$g $f $mu $e $E"
+  local g=2 f=50 mu=0.3 e=0.9 E=5e6 T=8 spec=$1 p
+  if [[ $spec == *@* ]]; then T=${spec##*@}; spec=${spec%@*}; fi
+  local -a parts
+  IFS=+ read -ra parts <<< "$spec"
+  for p in "${parts[@]}"; do
+    case $p in
+      base) ;;
+      gamma*) g=${p#gamma} ;;
+      f*) f=${p#f} ;;
+      mu*) mu=${p#mu} ;;
+      e*) e=${p#e} ;;
+      E*) E=${p#E} ;;
+      *) echo "ordering_study.sh: unknown variant part '$p' of '$1' (fix: base or gammaX fX muX eX EX joined by +, optional @T)" >&2
+         exit 2 ;;
+    esac
+  done
+  echo "$g $f $mu $e $E $T"
 }
+# 0.5 s doubled up to T: [0.5, 1, 2, 4, 8] for T = 8.
+durations() { awk -v T="$1" 'BEGIN { s = "[0.5"; for (t = 1; t <= T * 1.000001; t *= 2) s = s ", " t; print s "]" }'; }
 
 mkdir -p "$out"
 root=$(pwd)
 for v in "${variants[@]}"; do
-  read -r g f mu e E < <(params "$v")
+  read -r g f mu e E T < <(params "$v")
   d=$out/$v; mkdir -p "$d"
   # Friction and restitution are per material (one atom type: grain-grain and grain-wall alike,
   # in every stage), so a variant gets its own materials file.
@@ -69,7 +79,7 @@ tolerance = 0.01
 [vibrate]
 frequency = $f
 gamma = $g
-durations = $DURATIONS
+durations = $(durations "$T")
 TOML
   # An unchanged config keeps its packing (delete OUTDIR/VARIANT to redo one).
   if cmp -s "$d/config.toml.new" "$d/config.toml"; then rm "$d/config.toml.new"; else mv "$d/config.toml.new" "$d/config.toml"; fi
@@ -86,7 +96,7 @@ tsv=$out/ordering.tsv; tmp=$tsv.tmp.$$
 # the structure stage's analysis (interior grains), computed by the packer itself.
 printf 'variant\tgamma\tfrequency_Hz\tfriction\trestitution\tsoft_modulus_Pa\tlabel\tvibration_s\tmean_S6\tfraction_S6_ge_8\tfraction_S6_ge_10\tmean_phi_V\tinterior_grains\tpacker_wall_s\n' > "$tmp"
 for v in "${variants[@]}"; do
-  read -r g f mu e E < <(params "$v")
+  read -r g f mu e E T < <(params "$v")
   python3 - "$out/$v/packing.run.json" "$v" "$g" "$f" "$mu" "$e" "$E" >> "$tmp" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
