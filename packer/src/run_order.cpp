@@ -14,6 +14,7 @@ SnapshotOrder snapshot_order(const Snapshot& s) {
   const StructureResult r = analyse_structure(s, {}, "snapshot " + s.label);
   SnapshotOrder o;
   o.mean_s6 = r.globals.mean_s6;
+  o.sem_s6 = standard_error(as_doubles(r.grains.s6), r.grains.interior);
   o.mean_phi_v = r.globals.mean_phi_v;
   o.ordered_fraction = r.globals.ordered_fraction;
   o.interior = r.globals.counts.interior;
@@ -22,6 +23,15 @@ SnapshotOrder snapshot_order(const Snapshot& s) {
   o.fraction_s6_ge_8 = masked_mean(ge8, r.grains.interior).mean;
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;
+}
+
+double standard_error(const std::vector<double>& v, const std::vector<uint8_t>& mask) {
+  const MeanCount m = masked_mean(v, mask);
+  if (m.count < 2) return std::numeric_limits<double>::quiet_NaN();
+  double ss = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if ((mask.empty() || mask[i]) && std::isfinite(v[i])) ss += (v[i] - m.mean) * (v[i] - m.mean);
+  return std::sqrt(ss / double(m.count - 1) / double(m.count));
 }
 
 double relative_change(double before, double now) {

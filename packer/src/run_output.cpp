@@ -45,7 +45,8 @@ void write_run_outputs(const RunOutputPaths& paths, const RunConfig& c, RunResul
                               {"max_plate_overlap_over_d", f.max_plate_overlap}, {"packing_fraction", f.packing_fraction},
                               {"interior_packing_fraction", f.interior_packing_fraction},
                               {"ke_ratio", f.ke_ratio}, {"youngs_modulus", f.youngs_modulus}, {"wall_seconds", f.wall_seconds},
-                              {"mean_S6", finite_or_null(f.mean_s6)}, {"mean_phi_V", finite_or_null(f.mean_phi_v)},
+                              {"mean_S6", finite_or_null(f.mean_s6)}, {"mean_S6_sem", finite_or_null(f.sem_s6)},
+                              {"mean_phi_V", finite_or_null(f.mean_phi_v)},
                               {"fraction_S6_ge_8", finite_or_null(f.fraction_s6_ge_8)},
                               {"ordered_fraction", finite_or_null(f.ordered_fraction)},
                               {"interior_grains", f.interior_grains}, {"S6_change", finite_or_null(f.s6_change)}});

@@ -264,18 +264,21 @@ class Protocol {
   // S6 and phi_V of the snapshot by the structure stage's analysis, on rank 0 (every rank holds
   // the gathered grains), broadcast so that every rank takes the same stopping decision.
   void measure_order(const Snapshot& s, SnapshotFacts& f) {
-    double v[5] = {0, 0, 0, 0, 0};
+    double v[6] = {0, 0, 0, 0, 0, 0};
     if (s_.rank() == 0) {
       const SnapshotOrder o = snapshot_order(s);
       v[0] = o.mean_s6, v[1] = o.mean_phi_v, v[2] = o.fraction_s6_ge_8, v[3] = o.ordered_fraction, v[4] = double(o.interior);
-      fmt::print("[order {:<12}] mean interior S6 = {:.3f}, S6 >= 8: {:.1f} %, S6 >= 10: {:.1f} %, phi_V = {:.4f} "
+      v[5] = o.sem_s6;
+      fmt::print("[order {:<12}] mean interior S6 = {:.3f} (s.e. {:.3f}), S6 >= 8: {:.1f} %, S6 >= 10: {:.1f} %, phi_V = {:.4f} "
                  "({} interior grains; analysed in {:.2f} s)\n",
-                 s.label, o.mean_s6, 100 * o.fraction_s6_ge_8, 100 * o.ordered_fraction, o.mean_phi_v, o.interior, o.seconds);
+                 s.label, o.mean_s6, o.sem_s6, 100 * o.fraction_s6_ge_8, 100 * o.ordered_fraction, o.mean_phi_v, o.interior,
+                 o.seconds);
       std::fflush(stdout);
     }
-    MPI_Bcast(v, 5, MPI_DOUBLE, 0, comm_);
+    MPI_Bcast(v, 6, MPI_DOUBLE, 0, comm_);
     f.mean_s6 = v[0], f.mean_phi_v = v[1], f.fraction_s6_ge_8 = v[2], f.ordered_fraction = v[3];
     f.interior_grains = size_t(v[4]);
+    f.sem_s6 = v[5];
     f.s6_change = std::numeric_limits<double>::quiet_NaN();
   }
 

@@ -23,6 +23,12 @@ TEST(RunOrder, RelativeChangeAndSteadyRuleHandValues) {
   EXPECT_FALSE(gk::s6_steady(0.0, 0.0, 0.05));
 }
 
+TEST(RunOrder, StandardErrorHandValue) {
+  // {1, 2, 3, 4}: mean 2.5, sample variance 5/3, se = sqrt(5/3 / 4) = 0.6455
+  EXPECT_NEAR(gk::standard_error({1, 2, 3, 4, 100}, {1, 1, 1, 1, 0}), std::sqrt(5.0 / 12.0), 1e-15);
+  EXPECT_TRUE(std::isnan(gk::standard_error({1}, {})));
+}
+
 TEST(RunOrder, SnapshotOrderOfAnFccLatticeIsPerfectAndEqualsTheStructureStage) {
   gk::LatticeSpec spec;
   spec.kind = gk::LatticeKind::FCC;

@@ -25,7 +25,7 @@ struct SnapshotFacts {
   double youngs_modulus = 0;    // used for this snapshot's final state
   double wall_seconds = 0;      // compression of this snapshot
   // Structure stage analysis of the snapshot (interior grains; gk/run_order.hpp).
-  double mean_s6 = 0, mean_phi_v = 0, fraction_s6_ge_8 = 0, ordered_fraction = 0;
+  double mean_s6 = 0, sem_s6 = 0, mean_phi_v = 0, fraction_s6_ge_8 = 0, ordered_fraction = 0;
   size_t interior_grains = 0;
   double s6_change = 0;         // relative change of mean_s6 from the previous vibrated snapshot (NaN: none)
 };
