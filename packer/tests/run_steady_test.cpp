@@ -28,6 +28,12 @@ std::string edit(std::string text, const std::string& from, const std::string& t
   return text.replace(at, from.size(), to);
 }
 
+std::string number(double v) {
+  std::ostringstream o;
+  o << v;  // 0.3, 1e-09: TOML floats
+  return o.str();
+}
+
 // small.toml cut down to 400 grains in an 8 x 8 d box, vibrated 0.04, 0.08, 0.16, 0.32 s at most (2, 4, 8, 16 periods).
 fs::path tiny_config(const fs::path& dir, double tolerance) {
   std::string t = slurp("configs/packer/small.toml");
@@ -36,23 +42,23 @@ fs::path tiny_config(const fs::path& dir, double tolerance) {
   t = edit(t, "size_y = 0.0322", "size_y = 0.0184");
   t = edit(t, "height = 0.050", "height = 0.030");
   t = edit(t, "durations = [0.4]",
-           "until_steady = true\nfirst_duration = 0.04\nmax_duration = 0.32\ns6_tolerance = " + std::to_string(tolerance));
+           "until_steady = true\nfirst_duration = 0.04\nmax_duration = 0.32\ns6_tolerance = " + number(tolerance));
   t = edit(t, "materials = \"../materials.toml\"", "materials = \"" + fs::absolute("configs/materials.toml").string() + "\"");
   const fs::path cfg = dir / "tiny_steady.toml";
   std::ofstream(cfg) << t;
   return cfg;
 }
 
-TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrAtTheCap) {
-  const fs::path dir = fs::temp_directory_path() / "gk_packer_steady";
+// Runs the tiny config with s6_tolerance = tol and checks the rule on its sidecar; returns the stop reason.
+std::string run_and_check_rule(const std::string& name, double tol) {
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const double tol = 0.3;
   const fs::path cfg = tiny_config(dir, tol);
   const std::string out = (dir / "tiny.h5").string();
   const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + bin() + "/packer/packer run " +
                           cfg.string() + " --out " + out + " > " + out + ".log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out + ".log");
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(out + ".log");
   const std::string log = slurp(out + ".log");
   EXPECT_NE(log.find("[order vibrated_0.04s"), std::string::npos) << log;  // S6 in the progress lines
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "tiny.run.json"));
@@ -64,8 +70,9 @@ TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrA
     if (f["label"].get<std::string>().rfind("vibrated_", 0) == 0) vib.push_back(f);
   }
   const std::vector<std::string> labels{"vibrated_0.04s", "vibrated_0.08s", "vibrated_0.16s", "vibrated_0.32s"};
-  ASSERT_GE(vib.size(), 2u);
-  ASSERT_LE(vib.size(), 4u);
+  EXPECT_GE(vib.size(), 2u);
+  EXPECT_LE(vib.size(), 4u);
+  if (vib.size() < 2 || vib.size() > 4) return "";
   for (size_t k = 0; k < vib.size(); ++k) EXPECT_EQ(vib[k]["label"], labels[k]);  // geometric durations
   EXPECT_TRUE(vib[0]["S6_change"].is_null());  // nothing before the first vibrated snapshot
   for (size_t k = 1; k < vib.size(); ++k) {
@@ -86,6 +93,16 @@ TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrA
     EXPECT_GE(last_change, tol);
   }
   EXPECT_EQ(gk::read_packing(out).snapshots.size(), j["snapshots"].size());
+  return stop;
+}
+
+TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrAtTheCap) {
+  run_and_check_rule("gk_packer_steady", 0.3);
+}
+
+// With a tolerance no real change gets below, the run goes to max_duration and says so.
+TEST(PackerSteadyRule, RunsToTheCapWhenTheRuleIsNeverMet) {
+  EXPECT_EQ(run_and_check_rule("gk_packer_steady_cap", 1e-9), "cap");
 }
 
 }  // namespace
