@@ -178,12 +178,12 @@ class Study:
 
 
 def fmt(v, spec=".3f"):
-    return format(v, spec) if finite(v) else "NaN"
+    return format(v, spec) if finite(v) else "n/a"
 
 
 def fmt_ci(r, ci):
     if not finite(r):
-        return "NaN"
+        return "n/a"
     if not finite(*ci):
         return f"{r:.3f} [no interval]"
     return f"{r:.3f} [{ci[0]:.3f}, {ci[1]:.3f}]"

@@ -75,7 +75,7 @@ setcell D50_H25 vibrated_5s 100000 pearson_S6_Hflow_hi nan
 scripts/report.sh "$work/paper" "$work/report" small > /dev/null
 expect "at 100000 Pa (α ≈ 9; Fig. 10):** **not computed** / **yes**; **stronger for D50 than D30:** **not computed**"
 expect "H_flow has no clear relation with the local structure (Fig. 8, conclusion):** **not computed**"
-expect "D30_H75 r(S6,k_zz) = NaN"
+expect "D30_H75 r(S6,k_zz) = n/a"
 # Several seeds: GEOM_seedN cases; the k_eff change gets mean ± sd over seeds.
 cp "$work/vibration.orig" "$V"
 awk -F'\t' 'BEGIN { OFS = "\t" } NR == 1 { print; next } { c = $1; $1 = c "_seed1"; print
