@@ -208,7 +208,7 @@ figures: build
 # make report: runs/report/REPORT.md (or runs/report-small) with tables, figures and one line
 # per claim of sections 4.2-4.3 and the conclusion.
 REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/report)
-$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) data/validation/measured.tsv scripts/report.sh
+$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) data/validation/measured.tsv scripts/report.sh scripts/claims.py
 	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE)
 	@$(PROV) $@ $(PAPER_TABLES)
 report-files: $(REPORT_DIR)/REPORT.md
