@@ -13,7 +13,7 @@ DEBS := cmake g++ make pkg-config git \
   libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libnanoflann-dev \
   liggghts libliggghts-dev gnuplot-nox \
-  libgmsh-dev libgetfem-dev
+  libgmsh-dev libgetfem-dev python3
 
 BIN := $(BUILD)
 PACKER := $(BIN)/packer/packer
