@@ -19,11 +19,12 @@ void check_overlap_share(const OverlapLimit& limit, const std::string& file, int
   const std::string other = other_id == kBottomPlateId ? "the bottom plate"
                             : other_id == kTopPlateId  ? "the top plate"
                                                        : "grain id " + std::to_string(other_id);
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "grain id %lld overlaps %s by %.3g %% of the smaller diameter, more than the %.3g %% "
-                "the contact models represent",
-                static_cast<long long>(id), other.c_str(), 100 * share, 100 * limit.max_share);
-  throw InputError(file, "position/radius", buf,
+  char shares[64];
+  std::snprintf(shares, sizeof shares, "%.3g %% of the smaller diameter, more than the %.3g %%", 100 * share,
+                100 * limit.max_share);
+  throw InputError(file, "position/radius",
+                   "grain id " + std::to_string(id) + " overlaps " + other + " by " + shares +
+                       " the contact models represent",
                    "check the radii and units; for deliberately overlapping media (radii scaled as in Fig. 11) "
                    "pass --allow-overlap");
 }
