@@ -86,6 +86,11 @@ void check_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::str
     if (share > worst) worst = share, wi = i, wj = j;
   });
   if (worst > 0) check_overlap_share(limit, file, s.id[wi], s.id[wj], worst);
+  check_plate_overlaps(s, limit, file);
+}
+
+void check_plate_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::string& file) {
+  if (limit.allowed) return;
   for (size_t i = 0; i < s.size(); ++i) {
     const double z = s.position[i][2];
     check_overlap_share(limit, file, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));

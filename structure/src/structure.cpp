@@ -69,10 +69,8 @@ void check_linked_overlaps(const Snapshot& s, const NeighbourTable& table, const
                                  (p[2] - q[2]) * (p[2] - q[2]));
       check_overlap_share(limit, source, s.id[i], s.id[j], pair_overlap_share(s.radius[i], s.radius[j], d));
     }
-    const double z = s.position[i][2];
-    check_overlap_share(limit, source, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
-    check_overlap_share(limit, source, s.id[i], kTopPlateId, plate_overlap_share(s.radius[i], s.container.z_top - z));
   }
+  check_plate_overlaps(s, limit, source);
 }
 
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,

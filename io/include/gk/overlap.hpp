@@ -39,6 +39,8 @@ struct OverlapStats {
 };
 OverlapStats overlap_stats(const Snapshot& s);
 
+// Every grain's overlap with the two plates through check_overlap_share.
+void check_plate_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::string& file);
 // Every pair and plate overlap of the snapshot through check_overlap_share.
 void check_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::string& file);
 
