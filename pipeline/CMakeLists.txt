@@ -22,8 +22,8 @@ if(GK_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/pipeline_regression
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_regression PROPERTIES TIMEOUT 600)
-  # The packer's own test fixture regenerates small.toml by DEM on 2 ranks; its k_eff, phi_V and
-  # S6 must stay within the stated DEM tolerance of the stored packer output's expectations.
+  # The packer's own test fixture regenerates small.toml by DEM on 2 ranks; same seed and ranks give
+  # bit-identical packings, so its k_eff, phi_V and S6 are compared at 1e-9 (expected_dem.json).
   add_test(NAME pipeline_regression_dem
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/regress.sh dem ${CMAKE_BINARY_DIR}
                    ${CMAKE_BINARY_DIR}/pipeline_regression_dem ${CMAKE_BINARY_DIR}/packer_test_runs/small.h5

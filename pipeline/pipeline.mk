@@ -11,6 +11,9 @@ STRUCTURE := $(BIN)/structure/structure
 GKPIPE := $(BIN)/pipeline/gkpipe
 MPIRUN_ENV := OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 PACKER_NP ?= 1
+# FEM chi table (make chi; model.chi = "fem" reads it).
+CHI_DIR := $(RUNS)/chi
+CHI_TABLE := $(CHI_DIR)/chi_table.h5
 PACK = $(MPIRUN_ENV) $(if $(filter 1,$(PACKER_NP)),,mpirun --oversubscribe -np $(PACKER_NP)) $(PACKER) run
 GNUPLOT ?= gnuplot
 PROV := scripts/provenance.sh
@@ -32,6 +35,8 @@ $(STAMPS)/%.sha: FORCE
 	@mkdir -p $(@D); h=$$(find $(STAMP_SRC_$*) -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) 2>/dev/null | LC_ALL=C sort | xargs cat | sha256sum | cut -c1-64); \
 	if [ ! -f $@ ]; then echo "$$h" > $@ && touch -d @0 $@; \
 	elif [ "$$(cat $@)" != "$$h" ]; then echo "$$h" > $@.tmp && mv $@.tmp $@; fi
+# ordered_fraction of every structure summary: interior grains with S6 >= 8 (the ordering target).
+ORDERED_S6 := 8
 # Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
@@ -39,12 +44,12 @@ MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_fl
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
-# PACK_RULE(out.h5, config): DEM packing; log next to it.
+# PACK_RULE(out.h5, config, extra packer args): DEM packing; log next to it.
 define PACK_RULE
 $(1): $(2) configs/materials.toml $(PACKER_SRC) | $(PACKER)
 	@mkdir -p $$(@D)
-	@echo "packer run $(2) -> $(1)"
-	@$$(PACK) $(2) --out $(1) > $(1:.h5=.log) 2>&1 || { tail -n 20 $(1:.h5=.log); exit 1; }
+	@echo "packer run $(2) $(3) -> $(1)"
+	@$$(PACK) $(2) $(3) --out $(1) > $(1:.h5=.log) 2>&1 || { tail -n 20 $(1:.h5=.log); exit 1; }
 endef
 # SNAP_RULES(dir, packing, snapshot or empty for last, thermal config, extra thermal args,
 #            map solve index): structure, thermal sweep, grain tensor, maps of one snapshot.
@@ -54,7 +59,7 @@ $(1)/snapshot.json: $(2) $(GKPIPE_SRC) | $(GKPIPE)
 	$(GKPIPE) snapinfo $(2) $(if $(3),--snapshot $(3)) --out $$@
 $(1)/structure.json: $(2) $(STRUCTURE_SRC) | $(STRUCTURE)
 	@mkdir -p $(1)
-	$(STRUCTURE) analyse $(2) $(if $(3),--snapshot $(3)) --out $(1)/structure.h5 --json $$@ > $(1)/structure.log
+	$(STRUCTURE) analyse $(2) $(if $(3),--snapshot $(3)) --ordered-s6 $(ORDERED_S6) --out $(1)/structure.h5 --json $$@ > $(1)/structure.log
 $(1)/thermal.json: $(2) $(4) $(DB) $(THERMAL_SRC) | $(THERMAL)
 	@mkdir -p $(1)
 	$(THERMAL) solve $(2) $(if $(3),--snapshot $(3)) --config $(4) $(5) --out $(1)/thermal.h5 --json $$@ --quiet > $(1)/thermal.log
@@ -111,15 +116,49 @@ else
 $(error PAPER_SCALE must be full or small (got '$(PAPER_SCALE)'))
 endif
 GEOMS := D30_H75 D40_H60 D50_H25
-# Packing snapshots: 0 settled (soft, no plate), 1 compressed (no vibration), 2..5 vibrated.
-SNAPS := 1 2 3 4 5
+# Seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
+PAPER_SEEDS ?= 1 2 3
+PAPER_CASES := $(foreach g,$(GEOMS),$(foreach n,$(PAPER_SEEDS),$(g)_seed$(n)))
+case_geom = $(word 1,$(subst _seed, ,$(1)))
+case_seed = $(word 2,$(subst _seed, ,$(1)))
 PAPER_THERMAL := configs/pipeline/paper_thermal.toml
 MAP_SOLVE_PAPER := 4
-$(foreach g,$(GEOMS),$(eval $(call PACK_RULE,$(PAPER)/$(g)/packing.h5,$(PAPER_PACK_DIR)/$(g).toml)))
-$(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(eval $(call SNAP_RULES,$(PAPER)/$(g)/s$(s),$(PAPER)/$(g)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
-PAPER_SNAP_DIRS := $(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(PAPER)/$(g)/s$(s)))
+$(foreach c,$(PAPER_CASES),$(eval $(call PACK_RULE,$(PAPER)/$(c)/packing.h5,$(PAPER_PACK_DIR)/$(call case_geom,$(c)).toml,--seed $(call case_seed,$(c)))))
+# Snapshots: 0 settled (soft, no plate), 1 compressed (no vibration), 2... vibrated until S6 is
+# steady, so their number is known only after the DEM: each packing gets snapshots.mk
+# (SNAPS_<case> := 1 2 ...), included only when a paper goal is built (make remakes an included
+# file first and restarts, so `make demo` or `make test` never start the paper's DEM).
+snapshot_list = python3 -c 'import json, sys; n = len(json.load(open(sys.argv[1]))["snapshots"]); \
+  print("SNAPS_" + sys.argv[2] + " := " + " ".join(str(k) for k in range(1, n)))'
+$(PAPER)/%/snapshots.mk: $(PAPER)/%/packing.h5
+	@$(snapshot_list) $(<:.h5=.run.json) $* > $@.tmp && mv $@.tmp $@
+ifneq ($(filter paper-files figures-files report-files,$(MAKECMDGOALS)),)
+-include $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/snapshots.mk)
+endif
+$(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call SNAP_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
+PAPER_SNAP_DIRS := $(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
 PAPER_SNAP_OUT := $(foreach d,$(PAPER_SNAP_DIRS),$(call SNAP_OUTPUTS,$(d)))
-$(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach g,$(GEOMS),$(foreach s,$(SNAPS),$(g)=$(PAPER)/$(g)/s$(s))),$(PAPER_SNAP_OUT)))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(PAPER_SNAP_OUT)))
+# Means and spreads over seeds per geometry and snapshot (the figures plot these).
+$(PAPER)/tables/vibration_seeds.tsv: $(PAPER)/tables/vibration.tsv scripts/seed_means.py
+	python3 scripts/seed_means.py $< $@
+	@$(PROV) $@ $<
+
+# k_eff of the D40 packings with chi from our FEM table beside the paper's fit (issue 11): the
+# same snapshots solved again with model.chi = "fem" (one directory per snapshot, chi_fem/).
+D40_CASES := $(filter D40_H60_%,$(PAPER_CASES))
+define CHI_FEM_RULES
+$(1)/chi_fem/thermal.json: $(2) $(PAPER_THERMAL) $(DB) $(CHI_TABLE) $(THERMAL_SRC) | $(THERMAL)
+	@mkdir -p $$(@D)
+	$(THERMAL) solve $(2) --snapshot $(3) --config $(PAPER_THERMAL) --set model.chi=fem --set model.chi_table=$(CHI_TABLE) \
+	  --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
+$(1)/chi_fem/snapshot.json: $(1)/snapshot.json
+	@mkdir -p $$(@D)
+	cp $$< $$@
+endef
+$(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call CHI_FEM_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s)))))
+CHI_ROWS := $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s) $(c)_chifem=$(PAPER)/$(c)/s$(s)/chi_fem))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/chi_d40.tsv,$(CHI_ROWS),$(foreach r,$(CHI_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json thermal.json))))
 
 # alpha(P) of Fig. 7a: a tiny SC lattice of 2.3 mm SiO2 grains (contacts and gaps) in helium,
 # 1 Pa ... 1e5 Pa; alpha_mean is the mean over its units.
@@ -133,16 +172,17 @@ $(ALPHA)/thermal.json: $(ALPHA)/lattice.h5 $(PAPER_THERMAL) $(DB) $(THERMAL_SRC)
 	  --out $(ALPHA)/thermal.h5 --json $@ --quiet > $(ALPHA)/thermal.log
 $(eval $(call TABLE_RULE,$(PAPER)/tables/alpha.tsv,alpha=$(ALPHA),$(ALPHA)/thermal.json))
 
-# Artificial media (Fig. 11): centres of the least (s1) and most (s5) vibrated snapshots, all
+# Artificial media (Fig. 11): centres of the least (s1) and most (last) vibrated snapshots of the first seed, all
 # radii scaled, Smoluchowski off, fixed k_g = k_s/alpha for alpha = 1000 and 10.
 ART_FACTORS := 0.90 0.93 0.96 0.98 0.99 1.00 1.01 1.02 1.04 1.07 1.10
 ART_ALPHAS := 1000 10
-ART_STATES := disorder:1 order:5
+ART_STATES := disorder:1 order:-1
 SIO2_KS := $(shell awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$$1=="k_s"{print $$3}' configs/materials.toml)
 ART := $(PAPER)/artificial
+ART_SEED := $(word 1,$(PAPER_SEEDS))
 # ART_RULES(geom, state, snapshot, factor): the scaled packing; ART_SOLVE(dir, alpha): its solve.
 define ART_RULES
-$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)/packing.h5 $(GKPIPE_SRC) | $(GKPIPE)
+$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)_seed$(ART_SEED)/packing.h5 $(GKPIPE_SRC) | $(GKPIPE)
 	@mkdir -p $$(@D)
 	$(GKPIPE) scale-radii $$< --snapshot $(3) --factor $(4) --out $$(@D)/scaled.h5 > $$(@D)/scaled.log
 endef
@@ -176,7 +216,7 @@ $(eval $(call SNAP_RULES,$(VAL)/li4sio4_helium/s1,$(VAL)/li4sio4_helium/packing.
 VAL_ROWS := $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(v)=$(VAL)/$(v)/s$(s))) li4sio4_helium=$(VAL)/li4sio4_helium/s1
 $(eval $(call TABLE_RULE,$(PAPER)/tables/validation.tsv,$(VAL_ROWS),$(foreach r,$(VAL_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json structure.json thermal.json))))
 
-PAPER_TABLES := $(addprefix $(PAPER)/tables/,vibration.tsv alpha.tsv artificial.tsv validation.tsv)
+PAPER_TABLES := $(addprefix $(PAPER)/tables/,vibration.tsv vibration_seeds.tsv chi_d40.tsv alpha.tsv artificial.tsv validation.tsv)
 paper-files: $(PAPER_TABLES)
 paper: build
 	@start=$$(date +%s); $(MAKE) --no-print-directory paper-files PAPER_SCALE=$(PAPER_SCALE) && \
@@ -185,15 +225,19 @@ paper: build
 # ---------------------------------------------------------------------------------------------
 # make figures: gnuplot PNGs from the tables and maps.
 FIG := $(PAPER)/figures
-D40_MAPS := $(foreach s,$(SNAPS),$(PAPER)/D40_H60/s$(s)/map.csv)
-LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(g)/s5/map.csv)
+# Maps of the first seed: every D40 snapshot (Figs. 6, 8) and the last of each geometry (Fig. 9).
+MAP_CASE = $(1)_seed$(word 1,$(PAPER_SEEDS))
+D40_MAPS := $(foreach s,$(SNAPS_$(call MAP_CASE,D40_H60)),$(PAPER)/$(call MAP_CASE,D40_H60)/s$(s)/map.csv)
+LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv)
 FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
   fig7_keff_phi_s6.png fig6_fig8_maps_D40.png fig9_scatter.png fig11_artificial.png fig4_validation.png)
 $(FIG)/fig7a_alpha_pressure.png: $(PAPER)/tables/alpha.tsv
-$(FIG)/fig5_phi_s6_vibration.png: $(PAPER)/tables/vibration.tsv
-$(FIG)/fig7_keff_phi_s6.png: $(PAPER)/tables/vibration.tsv
+$(FIG)/fig5_phi_s6_vibration.png: $(PAPER)/tables/vibration_seeds.tsv
+$(FIG)/fig7_keff_phi_s6.png: $(PAPER)/tables/vibration_seeds.tsv
 $(FIG)/fig6_fig8_maps_D40.png: $(D40_MAPS)
+$(FIG)/fig6_fig8_maps_D40.png: PLOT_VARS = d40='$(call MAP_CASE,D40_H60)'; snaps='$(SNAPS_$(call MAP_CASE,D40_H60))'
 $(FIG)/fig9_scatter.png: $(LAST_MAPS) $(PAPER)/tables/vibration.tsv
+$(FIG)/fig9_scatter.png: PLOT_VARS = cases='$(foreach g,$(GEOMS),$(call MAP_CASE,$(g)))'; lastsnaps='$(foreach g,$(GEOMS),$(lastword $(SNAPS_$(call MAP_CASE,$(g)))))'
 $(FIG)/fig11_artificial.png: $(PAPER)/tables/artificial.tsv
 $(FIG)/fig4_validation.png: $(PAPER)/tables/validation.tsv data/validation/measured.tsv $(PAPER)/tables/zehner_schlunder.tsv
 $(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SRC) scripts/zs_table.sh $(DB) | $(GKPIPE)
@@ -202,12 +246,10 @@ $(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SR
 PAPER_RUN_small := 500 SiO2 grains of 2.3 mm per geometry (configs/pipeline/small, containers x 0.464)
 PAPER_RUN_full := 5000 SiO2 grains of 2.3 mm per geometry (configs/packer/D*_H*.toml, Table 2)
 $(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
-	PLOT_RUN="make paper PAPER_SCALE=$(PAPER_SCALE): $(PAPER_RUN_$(PAPER_SCALE)); git $$(git rev-parse --short HEAD 2>/dev/null)" \
-	  scripts/plot.sh scripts/$*.gp $@ $(PAPER)
+	PLOT_RUN="make paper PAPER_SCALE=$(PAPER_SCALE): $(PAPER_RUN_$(PAPER_SCALE)), seeds $(PAPER_SEEDS); git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  PLOT_VARS="$(PLOT_VARS)" scripts/plot.sh scripts/$*.gp $@ $(PAPER)
 # Fig. 3 from FEM contact units (thermal chi-table over the paper's grid, ~2-4 min on 2 cores):
 # the table (HDF5 + .units.tsv + .fit.tsv) does not depend on any packing.
-CHI_DIR := $(RUNS)/chi
-CHI_TABLE := $(CHI_DIR)/chi_table.h5
 $(CHI_TABLE): $(THERMAL_SRC) | $(THERMAL)
 	@mkdir -p $(@D)
 	@echo "thermal chi-table -> $@ (progress in $(CHI_DIR)/chi_table.log)"
@@ -226,7 +268,7 @@ figures: build
 # make report: runs/report/REPORT.md (or runs/report-small) with tables, figures and one line
 # per claim of sections 4.2-4.3 and the conclusion.
 REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/report)
-$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh scripts/claims.py
+$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh scripts/claims.py scripts/chi_compare.py
 	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE) $(CHI_DIR)/chi_table.fit.tsv
 	@$(PROV) $@ $(PAPER_TABLES)
 report-files: $(REPORT_DIR)/REPORT.md

@@ -194,7 +194,7 @@ def bold(v, why=""):
 
 
 def table(st):
-    out = ["## Tables\n", "### Packings and k_eff (SiO2 in helium; k_eff by eq. 2-14, W/mK)\n",
+    out = ["## Tables\n", seed_table(st), "### Every run: packings and k_eff (SiO2 in helium; k_eff by eq. 2-14, W/mK)\n",
            "Pearson coefficients over interior grains with their bootstrap 95 % interval.\n",
            "| case | snapshot | vibration / s | mean φ_V | mean S6 | k_eff 10 Pa | 10² Pa | 10³ Pa | 10⁴ Pa | 10⁵ Pa | α at 10 / 10⁵ Pa | r(S6,k_zz) 10⁵ Pa | r(S6,θ_z) 10⁵ Pa | r(φ_V,k_zz) 10⁵ Pa | ⟨k_zz⟩_V / k_eff(2-14) 10⁵ Pa |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -211,6 +211,91 @@ def table(st):
                            + " | ".join(fmt_ci(st.get(c, lab, P, col), st.ci(c, lab, P, col))
                                         for col in ("pearson_S6_kzz", "pearson_S6_theta_z", "pearson_phiV_kzz"))
                            + f" | {fmt(ratio)} |")
+    return "\n".join(out) + "\n"
+
+
+def pm(vs, spec):
+    """'mean ± sd' over seeds ('mean' for one seed); n/a when any value is NaN."""
+    m, sd = mean_sd(vs)
+    if not finite(m):
+        return "n/a"
+    return format(m, spec) + (f" ± {format(sd, spec)}" if finite(sd) else "")
+
+
+def seed_table(st):
+    out = ["### Means over seeds (± sample standard deviation)\n",
+           "S6 ≥ 8: share of interior grains with at least 8 ordered bonds; k_eff by eq. 2-14 in W/mK.\n",
+           "| geometry | snapshot | seeds | mean φ_V | mean S6 | S6 ≥ 8 / % | k_eff 10 Pa | k_eff 10⁵ Pa |",
+           "|---|---|---|---|---|---|---|---|"]
+    for g in GEOMS:
+        labels = []
+        for c in st.cases[g]:
+            labels += [l for l in st.snaps[c] if l not in labels]
+        for lab in labels:
+            cs = [c for c in st.cases[g] if lab in st.snaps[c]]
+            col = lambda name, p=1e5, f=1.0: [f * st.get(c, lab, p, name) for c in cs]
+            out.append(f"| {g} | {lab} | {len(cs)} | {pm(col('mean_phi_V'), '.4f')} | {pm(col('mean_S6'), '.2f')} | "
+                       f"{pm(col('ordered_fraction', f=100.0), '.1f')} | {pm(col('k_eff_gradient', 10.0), '.4g')} | "
+                       f"{pm(col('k_eff_gradient'), '.4g')} |")
+    return "\n".join(out) + "\n\n"
+
+
+S6_TARGET, ORDERED_TARGET, STEADY_TOLERANCE = 6.0, 0.5, 0.05
+
+
+def last_doubling_change(st, c):
+    """|S6(T) - S6(T/2)| / S6(T/2) for the last snapshot (T its vibration time); NaN without a T/2 snapshot."""
+    labs = st.snaps[c]
+    t = {l: st.get(c, l, 1e5, "vibration_s") for l in labs}
+    T = t[labs[-1]]
+    if not finite(T) or T <= 0:
+        return math.nan
+    half = [l for l in labs if finite(t[l]) and abs(2 * t[l] - T) <= 1e-6 * T]
+    if not half:
+        return math.nan
+    a, b = st.get(c, half[0], 1e5, "mean_S6"), st.get(c, labs[-1], 1e5, "mean_S6")
+    return abs(b - a) / a if finite(a, b) and a > 0 else math.nan
+
+
+def ordering_claims(st):
+    """The ordering targets: S6 >= 6 with half the interior grains at S6 >= 8 (D40, D50), D50 not
+    below D30, and whether each run reached quasi-equilibrium (S6 within 5 % over the last doubling)."""
+    lines, parts = [], []
+    for g in ("D40_H60", "D50_H25"):
+        s6 = [st.get(c, st.last(c), 1e5, "mean_S6") for c in st.cases[g]]
+        fr = [st.get(c, st.last(c), 1e5, "ordered_fraction") for c in st.cases[g]]
+        for a, b in zip(s6, fr):
+            parts.append(value_verdict(a >= S6_TARGET and b >= ORDERED_TARGET, a, b))
+        lines.append(f"{g} S6 {pm(s6, '.2f')}, S6 ≥ 8 {pm([100 * f for f in fr], '.1f')} %")
+    if not st.cases["D40_H60"] or not st.cases["D50_H25"]:
+        parts.append((NC, ""))
+    out = [f"- **Ordered packings (last snapshot of D40 and D50: mean interior S6 ≥ {S6_TARGET:g} and at least "
+           f"{100 * ORDERED_TARGET:.0f} % of the interior grains with S6 ≥ 8; every seed):** {bold(combine(parts))} — "
+           + "; ".join(lines)]
+    d50 = [st.get(c, st.last(c), 1e5, "mean_S6") for c in st.cases["D50_H25"]]
+    d30 = [st.get(c, st.last(c), 1e5, "mean_S6") for c in st.cases["D30_H75"]]
+    if len(d50) >= 2 and len(d30) >= 2:
+        # "at least as well": no only when D30's seed interval lies wholly above D50's
+        v = stronger_verdict(seed_interval(d30), seed_interval(d50))
+        verdict = (NC, "") if v[0] == NC else ((NO, "D30 higher, intervals disjoint") if v[0] == YES else (YES, ""))
+    elif d50 and d30:
+        verdict = value_verdict(d50[0] >= d30[0], d50[0], d30[0])
+    else:
+        verdict = (NC, "")
+    out.append(f"- **D50 orders at least as well as D30 (sec. 4.2):** {bold(*verdict)} — last snapshot mean S6: D50 "
+               f"{pm(d50, '.2f')}, D30 {pm(d30, '.2f')} (seeds: mean ± sd; with several seeds no only when the 95 % "
+               "seed intervals are disjoint with D30 above)")
+    text, steady = [], []
+    for g in GEOMS:
+        for c in st.cases[g]:
+            ch = last_doubling_change(st, c)
+            T = st.get(c, st.last(c), 1e5, "vibration_s")
+            ok = finite(ch) and ch < STEADY_TOLERANCE
+            steady.append(value_verdict(ok, ch))
+            text.append(f"{c} {'steady' if ok else 'not steady'} at {fmt(T, 'g')} s (S6 change over the last doubling "
+                        f"{fmt(100 * ch if finite(ch) else ch, '.1f')} %)")
+    out.append(f"- **Quasi-equilibrium reached (S6 changes by < {100 * STEADY_TOLERANCE:.0f} % over the last doubling of the "
+               f"vibration time; runs stop there or at the cap):** {bold(combine(steady))} — " + "; ".join(text))
     return "\n".join(out) + "\n"
 
 
@@ -346,7 +431,7 @@ def claims(st):
     lines.append(f"- **H_flow has no clear relation with the local structure (Fig. 8, conclusion):** {bold(combine(parts))} — last "
                  "snapshot, interior grains, 10⁵ Pa (criterion: the interval of r(S6,H_flow) inside (−0.2, 0.2) and below "
                  "that of |r(S6,k_zz)|): " + "; ".join(text))
-    return "\n".join(lines) + "\n"
+    return ordering_claims(st) + "\n".join(lines) + "\n"
 
 
 T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]

@@ -1,10 +1,12 @@
 # Figs. 6 and 8: radial-height maps of S6, k_zz/k_s, theta_z and H_flow of D40 (all snapshots,
-# left to right), from `structure map` CSVs (solve at 1e5 Pa, alpha ~ 10).
+# left to right), from `structure map` CSVs (solve at 1e5 Pa, alpha ~ 10). PLOT_VARS gives the
+# case directory (d40) and its snapshot indices (snaps), which the DEM decided.
 load scriptdir.'/common.gp'
 set terminal pngcairo size 1800,1400 font ",10" noenhanced
 set output out
 set datafile separator ","
-set multiplot layout 4,5
+ns = words(snaps)
+set multiplot layout 4,ns
 unset key; set size ratio -1
 set xlabel "radial distance (or x) / mm"; set ylabel "z / mm"
 set palette rgbformulae 33,13,10
@@ -15,14 +17,14 @@ do for [i = 1:4] {
   fld = word(fields, i)
   # one colour scale per row, so the evolution across snapshots is visible
   lo = 1e30; hi = -1e30
-  do for [s = 1:5] {
-    stats data.'/D40_H60/s'.s.'/map.csv' using (fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) name "M" nooutput
+  do for [s in snaps] {
+    stats data.'/'.d40.'/s'.s.'/map.csv' using (fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) name "M" nooutput
     lo = (M_min < lo) ? M_min : lo; hi = (M_max > hi) ? M_max : hi
   }
   set cbrange [lo:hi]
-  do for [s = 1:5] {
-    m = data.'/D40_H60/s'.s.'/map.csv'
-    set title sprintf("%s, snapshot %d", word(names, i), s)
+  do for [s in snaps] {
+    m = data.'/'.d40.'/s'.s.'/map.csv'
+    set title sprintf("%s, snapshot %s", word(names, i), s)
     plot m using (($1 + $2) / 2 * 1000):((column('z_lo') + column('z_hi')) / 2 * 1000):(($1 - $2) / 2 * 1000):((column('z_hi') - column('z_lo')) / 2 * 1000):(fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) with boxxyerror fs solid 1.0 noborder fc palette
   }
 }

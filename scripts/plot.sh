@@ -11,7 +11,9 @@ trap 'rm -f "$tmp"' EXIT
 ks=$(awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$1=="k_s"{print $3}' configs/materials.toml)
 # PLOT_RUN (optional): what was run, printed at the foot of every figure (common.gp).
 run=${PLOT_RUN:-}
-gnuplot -e "out='$tmp'; data='$data'; scriptdir='$(dirname "$0")'; ks=$ks; run='${run//\'/}'" "$gp"
+# PLOT_VARS (optional): more gnuplot definitions from the Makefile, e.g. "d40='...'; snaps='1 2 3'".
+vars=${PLOT_VARS:-}
+gnuplot -e "out='$tmp'; data='$data'; scriptdir='$(dirname "$0")'; ks=$ks; run='${run//\'/}'; $vars" "$gp"
 [ -s "$tmp" ] || { echo "plot.sh: gnuplot wrote nothing for $out" >&2; exit 1; }
 mv "$tmp" "$out"
 inputs=("$gp")

@@ -12,7 +12,7 @@ for f in vibration alpha artificial validation zehner_schlunder; do
 done
 mkdir -p "$outdir"
 tmp="$outdir/REPORT.md.tmp.$$"
-trap 'rm -f "$tmp" "$tmp.vtable" "$tmp.vclaims"' EXIT
+trap 'rm -f "$tmp" "$tmp.vtable" "$tmp.vclaims" "$tmp.chi"' EXIT
 rel=$(realpath --relative-to="$outdir" "$paper")
 
 # awk prelude: read a pipeline TSV into arrays by column name.
@@ -110,6 +110,11 @@ echo
 echo "| case | φ | k_eff ZS / (W/mK) |"
 echo "|---|---|---|"
 awk -F'\t' '!/^#/ && $1 != "case" && ($4 == 0.60 || $4 == 0.64) {printf "| %s | %s | %.4f |\n", $1, $4, $5}' "$t/zehner_schlunder.tsv"
+if [ -f "$t/chi_d40.tsv" ]; then
+  echo
+  python3 "$(dirname "$0")/chi_compare.py" "$t/chi_d40.tsv" "$tmp.chi" || exit 2
+  cat "$tmp.chi"
+fi
 if [ -n "$chi_fit" ]; then
 echo
 echo "## χ(α) from FEM contact units (sec. 2.2, Fig. 3)"
@@ -146,6 +151,6 @@ if [ -n "$chi_fit" ] && [ -f "$(dirname "$chi_fit")/fig3_fem_units.png" ]; then
 fi
 } > "$tmp"
 mv "$tmp" "$outdir/REPORT.md"
-rm -f "$tmp.vtable" "$tmp.vclaims"
+rm -f "$tmp.vtable" "$tmp.vclaims" "$tmp.chi"
 trap - EXIT
 echo "wrote $outdir/REPORT.md"

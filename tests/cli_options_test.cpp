@@ -18,6 +18,9 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
       {"thermal/thermal solve x.h5 --pressures 10,1bar --out " + out, "Could not convert: --pressures = 10,1bar"},
       {"structure/structure analyse data/regression/fcc_lattice.h5 --threshold 0.7x --out " + out, "--threshold"},
       {"pipeline/gkpipe zs --ks 1.2W --kg 0.026 --phi 0.6", "--ks"},
+      {"packer/packer run configs/packer/small.toml --seed -3 --out " + out, "--seed"},
+      {"packer/packer run configs/packer/small.toml --seed 2.5 --out " + out, "--seed"},
+      {"structure/structure analyse data/regression/fcc_lattice.h5 --ordered-s6 0 --out " + out, "--ordered-s6"},
   };
   for (const auto& [args, expected] : cases) {
     const auto r = run(bin(args));

@@ -59,13 +59,19 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
 
 // `packer run`: every rank reads and checks the config (so a bad one fails before LIGGGHTS
 // starts), all ranks drive LIGGGHTS, rank 0 writes.
-int run_dem(const std::string& config_path, const std::string& out) {
+int run_dem(const std::string& config_path, const std::string& out, int64_t seed_override) {
   const gk::RunOutputPaths paths = gk::run_output_paths(out);
   gk::check_output_paths({{"config", config_path}}, {{"--out", paths.packing},
                                                      {"XDMF beside --out", gk::xdmf_path_for(paths.packing)},
                                                      {"LIGGGHTS script beside --out", paths.script},
                                                      {"run sidecar beside --out", paths.sidecar}});
-  const gk::RunConfig cfg = gk::load_run_config(config_path);
+  gk::RunConfig cfg = gk::load_run_config(config_path);
+  // --seed replaces [run] seed (the studies run one config with several seeds); the override
+  // is appended to the recorded config text, so the provenance says which seed made the file.
+  if (seed_override >= 0) {
+    cfg.seed = seed_override;
+    cfg.text += fmt::format("\n# packer run --seed {} (replaces [run] seed)\n", seed_override);
+  }
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
   int rank = 0, ranks = 1;
@@ -191,7 +197,10 @@ int main(int argc, char** argv) {
     // --- run
     auto* run = app.add_subcommand("run", "DEM packing through LIGGGHTS: insert, settle, compress, vibrate");
     std::string run_config, run_out;
+    int64_t run_seed = -1;
     run->add_option("config", run_config, "protocol config (TOML), e.g. configs/packer/small.toml")->required();
+    run->add_option("--seed", run_seed, "random seed, replacing [run] seed of the config (whole number in [0, 1e9])")
+        ->check(CLI::Range(int64_t{0}, int64_t{1000000000}));
     run->add_option("--out", run_out, "output packing (.h5); X.in, X.run.json and X.liggghts/ are written beside it")
         ->required();
 
@@ -214,7 +223,7 @@ int main(int argc, char** argv) {
     heat->add_option("--max-steps", ha.options.max_steps, "give up after this many steps");
 
     if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
-    if (*run) return run_dem(run_config, run_out);
+    if (*run) return run_dem(run_config, run_out, run_seed);
     if (*heat) return heat_reference(ha);
     const std::string cmd = gk::command_line(argc, argv);
     const gk::DemInfo dem{material, youngs, poisson};

@@ -68,5 +68,80 @@ class Statistics(unittest.TestCase):
         self.assertGreater(hi, 0.0)
 
 
+def row(case, label, t, s6, frac, p=1e5, phi=0.62, k=0.1):
+    return {"case": case, "label": label, "vibration_s": str(t), "pressure_Pa": str(p), "mean_S6": str(s6),
+            "ordered_fraction": str(frac), "mean_phi_V": str(phi), "k_eff_gradient": str(k)}
+
+
+class Ordering(unittest.TestCase):
+    def test_last_doubling_change(self):
+        st = C.Study([row("D40_H60_seed1", "compressed", 0, 1.0, 0.0), row("D40_H60_seed1", "v4", 4, 5.0, 0.3),
+                      row("D40_H60_seed1", "v8", 8, 5.2, 0.4)])
+        self.assertAlmostEqual(C.last_doubling_change(st, "D40_H60_seed1"), 0.04)
+        st = C.Study([row("D40_H60_seed1", "compressed", 0, 1.0, 0.0), row("D40_H60_seed1", "v3", 3, 5.0, 0.3)])
+        self.assertTrue(math.isnan(C.last_doubling_change(st, "D40_H60_seed1")))  # no snapshot at 1.5 s
+
+    def test_targets(self):
+        rows = []
+        for n, (s6, fr) in enumerate([(6.5, 0.55), (6.1, 0.51)], 1):
+            rows += [row(f"D40_H60_seed{n}", "v8", 8, 6.0, 0.5), row(f"D40_H60_seed{n}", "v16", 16, s6, fr)]
+            rows += [row(f"D50_H25_seed{n}", "v8", 8, 6.0, 0.5), row(f"D50_H25_seed{n}", "v16", 16, s6 + 0.5, fr)]
+            rows += [row(f"D30_H75_seed{n}", "v8", 8, 6.0, 0.5), row(f"D30_H75_seed{n}", "v16", 16, s6, fr)]
+        text = C.ordering_claims(C.Study(rows))
+        self.assertIn("with S6 ≥ 8; every seed):** **yes**", text)
+        self.assertIn("D50 orders at least as well as D30 (sec. 4.2):** **yes**", text)
+        self.assertIn("D40_H60 S6 6.30 ± 0.28", text)  # mean and sd of 6.5, 6.1
+        # D40 S6 change 6.5 / 6.0 - 1 = 8.3 % over the last doubling: not steady
+        self.assertIn("D40_H60_seed1 not steady at 16 s (S6 change over the last doubling 8.3 %)", text)
+        # one seed below half ordered: no
+        rows[1] = row("D40_H60_seed1", "v16", 16, 6.5, 0.49)
+        self.assertIn("every seed):** **no**", C.ordering_claims(C.Study(rows)))
+
+    def test_d50_below_d30(self):
+        rows = []
+        for n, (a, b) in enumerate([(3.0, 6.0), (3.1, 6.1), (2.9, 5.9)], 1):
+            rows += [row(f"D50_H25_seed{n}", "v16", 16, a, 0.1), row(f"D30_H75_seed{n}", "v16", 16, b, 0.5)]
+        self.assertIn("as well as D30 (sec. 4.2):** **no** (D30 higher, intervals disjoint)", C.ordering_claims(C.Study(rows)))
+
+    def test_nan_is_not_computed(self):
+        rows = [row("D40_H60_seed1", "v16", 16, "nan", 0.6), row("D50_H25_seed1", "v16", 16, 7.0, 0.6)]
+        self.assertIn("every seed):** **not computed**", C.ordering_claims(C.Study(rows)))
+
+
+class SeedMeans(unittest.TestCase):
+    def test_means_over_seeds(self):
+        import seed_means as M
+        rows = [row("D40_H60_seed1", "v8", 8, 5.0, 0.3, k=0.10), row("D40_H60_seed2", "v8", 8, 6.0, 0.5, k=0.12),
+                row("D40_H60_seed2", "v16", 16, 7.0, 0.6, k=0.13)]
+        for r in rows:
+            for q in M.QUANTITIES:
+                r.setdefault(q, "nan")
+        out = M.seed_means(rows)
+        self.assertEqual([(r["case"], r["label"], r["seeds"]) for r in out], [("D40_H60", "v8", "2"), ("D40_H60", "v16", "1")])
+        self.assertAlmostEqual(out[0]["mean_S6"], 5.5)
+        self.assertAlmostEqual(out[0]["mean_S6_sd"], math.sqrt(0.5))
+        self.assertAlmostEqual(out[0]["k_eff_gradient"], 0.11)
+        self.assertTrue(math.isnan(out[1]["mean_S6_sd"]))  # one seed: no spread
+        self.assertTrue(math.isnan(out[0]["alpha_mean"]))
+
+
+class ChiCompare(unittest.TestCase):
+    def test_pairs_and_change(self):
+        import chi_compare as X
+        rows = []
+        for n, (kp, kf) in enumerate([(0.10, 0.11), (0.20, 0.23)], 1):
+            for p in C.PRESSURES:
+                rows.append({"case": f"D40_H60_seed{n}", "label": "compressed", "pressure_Pa": str(p), "k_eff_gradient": str(kp)})
+                rows.append({"case": f"D40_H60_seed{n}_chifem", "label": "compressed", "pressure_Pa": str(p),
+                             "k_eff_gradient": str(kf)})
+        data, labels = X.pairs(rows)
+        self.assertEqual(labels, ["compressed"])
+        self.assertEqual(len(data[("compressed", 1e5)]), 2)
+        text = X.section(rows)
+        # +10 % and +15 %: mean 12.5, sd 3.54; k means 0.15 -> 0.17
+        self.assertIn("| compressed | 2 | 0.15 → 0.17 (+12.5 ± 3.5 %)", text)
+        self.assertIn("100000 Pa +12.5 ± 3.5 %", text)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -237,6 +237,8 @@ int main(int argc, char** argv) {
     sa->add_option("--out", an.out, "STRUCTURE.h5 (an XDMF file is written next to it)")->required();
     sa->add_option("--snapshot", an.snapshot, "snapshot index or label (default: last)");
     sa->add_option("--threshold", an.opt.s6_threshold, "d6 threshold of an ordered bond")->capture_default_str();
+    sa->add_option("--ordered-s6", an.opt.ordered_s6, "a grain with S6 >= this counts in ordered_fraction")
+        ->check(CLI::Range(1, 64))->capture_default_str();
     sa->add_option("--gap-epsilon", an.opt.gap_epsilon, "gap neighbours: h <= eps r_ij")->capture_default_str();
     sa->add_option("--wall-exclusion", an.opt.wall_exclusion_diameters,
                    "grains within this many diameters of a wall are not interior")->capture_default_str();
