@@ -74,14 +74,12 @@ Row explicit_stepping(const gk::ThermalProblem& p, double budget_s) {
   auto model = gk::make_conductance_model(p.config(), p.snapshot(), "bench");
   auto g = model->conductances(p.units(), 1e5, st);
   auto net = gk::build_reduced_network(p.snapshot().size(), p.units(), g);
-  std::vector<double> vals, rhs;
-  gk::assemble(net, p.units(), g, {0, 1}, vals, rhs);
+  std::vector<double> rhs_values;
+  gk::assemble(net, p.units(), g, {0, 1}, rhs_values);
   row.build = gk::seconds_since(t0);
-  const size_t n = net.unknowns();
-  double dmax = 0;
-  for (size_t c = 0; c < n; ++c) dmax = std::max(dmax, vals[net.col_ptr[c]]);
-  const double step = 1.0 / dmax;
-  std::vector<double> t(n, 0.0), r(n);
+  const Eigen::Map<const Eigen::VectorXd> rhs(rhs_values.data(), static_cast<Eigen::Index>(rhs_values.size()));
+  const double step = 1.0 / net.matrix.diagonal().maxCoeff();
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(rhs.size());
   // heat balance from the wall units
   std::vector<std::pair<int64_t, double>> top, bottom;
   for (size_t u = 0; u < p.units().size(); ++u) {
@@ -90,14 +88,7 @@ Row explicit_stepping(const gk::ThermalProblem& p, double budget_s) {
   }
   auto t1 = clk::now();
   for (long it = 1;; ++it) {
-    for (size_t k = 0; k < n; ++k) r[k] = rhs[k];
-    for (size_t c = 0; c < n; ++c)
-      for (int64_t e = net.col_ptr[c]; e < net.col_ptr[c + 1]; ++e) {
-        const int64_t row_i = net.row_idx[e];
-        r[row_i] -= vals[e] * t[c];
-        if (row_i != static_cast<int64_t>(c)) r[c] -= vals[e] * t[row_i];
-      }
-    for (size_t k = 0; k < n; ++k) t[k] += step * r[k];
+    t += step * (rhs - net.matrix.selfadjointView<Eigen::Lower>() * t);
     if (it % 200 == 0) {
       double hin = 0, hout = 0;
       for (auto [k, gk_] : top) hin += gk_ * (1 - t[k]);

@@ -8,6 +8,7 @@
 #include "gk/error.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/linear_solver.hpp"
 #include "gk/thermal_solve.hpp"
 
 namespace {
@@ -264,61 +265,80 @@ TEST(Network, CholmodAmgAndPcgAgree) {
   }
 }
 
-// The DIC-preconditioned CG on a symmetric positive definite matrix that is not an M-matrix
-// (off-diagonals of both signs, rows not dominant), where dropped fill can spoil pivots: it must
-// still reach the requested true residual and agree with CHOLMOD.
-TEST(Network, PcgSolvesAnSpdMatrixThatIsNotAnMMatrix) {
-  // A = B^T B + 0.01 I with B a random sparse 200 x 200 matrix: SPD, indefinite-looking pattern.
-  const int n = 200;
-  std::vector<std::vector<double>> a(n, std::vector<double>(n, 0.0));
+// A = B^T B + 0.01 I with B a random sparse n x n matrix (unit diagonal, 3 more entries a row):
+// symmetric positive definite, off-diagonals of both signs, rows not dominant. Stored as its lower
+// triangle; `rhs` gets `columns` random right-hand sides.
+gk::SymmetricLower random_spd(int n, Eigen::MatrixXd& rhs, int columns = 1) {
   uint64_t seed = 12345;
   auto uniform = [&] {
     seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<double>(seed >> 11) / 9007199254740992.0;
   };
-  std::vector<std::vector<std::pair<int, double>>> b_rows(n);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) b_rows[i].push_back({static_cast<int>(uniform() * n), 2 * uniform() - 1});
-  for (int i = 0; i < n; ++i) b_rows[i].push_back({i, 1.0});
-  for (const auto& row : b_rows)
-    for (const auto& [p, u] : row)
-      for (const auto& [q, v] : row) a[p][q] += u * v;
-  for (int i = 0; i < n; ++i) a[i][i] += 0.01;
-  gk::ReducedNetwork net;
-  net.col_ptr.push_back(0);
-  std::vector<double> values, rhs(n);
-  size_t positive_off_diagonals = 0;
-  for (int c = 0; c < n; ++c) {
-    for (int r = c; r < n; ++r)
-      if (a[r][c] != 0) {
-        net.row_idx.push_back(r);
-        values.push_back(a[r][c]);
-        if (r != c && a[r][c] > 0) ++positive_off_diagonals;
-      }
-    net.col_ptr.push_back(static_cast<int64_t>(net.row_idx.size()));
-    net.grain_of_unknown.push_back(c);
-    rhs[c] = uniform() - 0.5;
+  Eigen::SparseMatrix<double> b(n, n);
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) entries.emplace_back(i, static_cast<int>(uniform() * n), 2 * uniform() - 1);
+    entries.emplace_back(i, i, 1.0);
   }
+  b.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseMatrix<double> a = b.transpose() * b;
+  for (int i = 0; i < n; ++i) a.coeffRef(i, i) += 0.01;
+  rhs.resize(n, columns);
+  for (int c = 0; c < columns; ++c)
+    for (int i = 0; i < n; ++i) rhs(i, c) = uniform() - 0.5;
+  return gk::SymmetricLower(a.triangularView<Eigen::Lower>());
+}
+
+// The DIC-preconditioned CG on a symmetric positive definite matrix that is not an M-matrix,
+// where dropped fill can spoil pivots: it must still reach the requested true residual and agree
+// with CHOLMOD.
+TEST(Network, PcgSolvesAnSpdMatrixThatIsNotAnMMatrix) {
+  Eigen::MatrixXd b;
+  const gk::SymmetricLower a = random_spd(200, b);
+  size_t positive_off_diagonals = 0;
+  for (int c = 0; c < a.outerSize(); ++c)
+    for (gk::SymmetricLower::InnerIterator it(a, c); it; ++it) positive_off_diagonals += it.row() != c && it.value() > 0;
   ASSERT_GT(positive_off_diagonals, 50u);
+  const std::vector<double> rhs(b.data(), b.data() + b.size());
   auto pcg = gk::make_pcg_solver(1e-12), direct = gk::make_cholmod_solver();
-  pcg->analyse(net);
-  pcg->factorize(values);
-  direct->analyse(net);
-  direct->factorize(values);
+  pcg->analyse(a);
+  pcg->factorize(a);
+  direct->analyse(a);
+  direct->factorize(a);
   const std::vector<double> x = pcg->solve(rhs), x_direct = direct->solve(rhs);
   EXPECT_GT(pcg->timings().iterations, 10);
-  EXPECT_LE(gk::relative_residual(net, values, x, rhs), 1e-12);
+  EXPECT_LE(gk::relative_residual(a, x, rhs), 1e-12);
   double err = 0, norm = 0;
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < x.size(); ++i) {
     err = std::max(err, std::abs(x[i] - x_direct[i]));
     norm = std::max(norm, std::abs(x_direct[i]));
   }
   EXPECT_LT(err / norm, 1e-8);
   // A tolerance below round-off cannot be met: the solver must say so, not return its iterate.
   auto unreachable = gk::make_pcg_solver(1e-30);
-  unreachable->analyse(net);
-  unreachable->factorize(values);
+  unreachable->analyse(a);
+  unreachable->factorize(a);
   EXPECT_THROW(unreachable->solve(rhs), std::runtime_error);
+}
+
+// Several right-hand sides share one factorisation and give what one solve each gives.
+TEST(Network, SolvingThreeRightHandSidesAtOnceEqualsThreeSolves) {
+  Eigen::MatrixXd b;
+  const gk::SymmetricLower a = random_spd(300, b, 3);
+  for (auto& solver : {gk::make_cholmod_solver(), gk::make_pcg_solver(1e-12), gk::make_amg_solver(1e-10)}) {
+    solver->analyse(a);
+    solver->factorize(a);
+    const Eigen::MatrixXd x = solver->solve(b);
+    ASSERT_EQ(x.cols(), 3) << solver->name();
+    for (int c = 0; c < 3; ++c) {
+      const std::vector<double> column(b.col(c).data(), b.col(c).data() + b.rows());
+      const std::vector<double> one = solver->solve(column);
+      const Eigen::VectorXd single = Eigen::Map<const Eigen::VectorXd>(one.data(), x.rows());
+      EXPECT_LE((x.col(c) - single).norm(), 1e-14 * single.norm()) << solver->name() << " column " << c;
+      EXPECT_LE(gk::relative_residual(a, one, column), 1e-9) << solver->name();
+    }
+    EXPECT_EQ(solver->factorizations(), 1) << solver->name();
+  }
 }
 
 TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {

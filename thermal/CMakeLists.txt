@@ -7,6 +7,7 @@ add_library(gk_thermal
   src/model_modified_bob.cpp
   src/model_liggghts_contact.cpp
   src/network.cpp
+  src/linear_solver.cpp
   src/solver_cholmod.cpp
   src/solver_amg.cpp
   src/solver_pcg.cpp
@@ -20,7 +21,7 @@ add_library(gk_thermal
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)
-target_link_libraries(gk_thermal PUBLIC gk_io gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
+target_link_libraries(gk_thermal PUBLIC gk_io Eigen3::Eigen gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
   PRIVATE gk::gmsh gk::getfem tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(thermal src/thermal_main.cpp)

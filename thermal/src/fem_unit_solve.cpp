@@ -132,28 +132,24 @@ UnitSolve solve_unit_mesh(const UnitGeometry& g, const UnitMeshFile& file) {
 
   // Free unknowns: lower triangle of K restricted to them, right-hand side -K_fd T_d.
   std::vector<int64_t> free_of(n, -1);
-  ReducedNetwork sys;
+  std::vector<size_t> dof_of_free;
   for (size_t i = 0; i < n; ++i)
     if (!top.is_in(i) && !bottom.is_in(i)) {
-      free_of[i] = static_cast<int64_t>(sys.grain_of_unknown.size());
-      sys.grain_of_unknown.push_back(static_cast<int32_t>(i));
+      free_of[i] = static_cast<int64_t>(dof_of_free.size());
+      dof_of_free.push_back(i);
     }
-  const size_t nf = sys.grain_of_unknown.size();
-  std::vector<double> values, rhs(nf, 0.0);
-  sys.col_ptr.assign(1, 0);
+  const size_t nf = dof_of_free.size();
+  std::vector<double> rhs(nf, 0.0);
+  std::vector<Eigen::Triplet<double, int64_t>> lower;
   for (size_t jf = 0; jf < nf; ++jf) {
-    const size_t j = sys.grain_of_unknown[jf];
-    const auto& col = gmm::mat_const_col(K, j);
-    // rsvector keeps entries sorted by index: rows come out sorted as CHOLMOD wants.
+    const auto& col = gmm::mat_const_col(K, dof_of_free[jf]);
     for (auto it = gmm::vect_const_begin(col), e = gmm::vect_const_end(col); it != e; ++it) {
       const int64_t row = free_of[it.index()];
-      if (row >= static_cast<int64_t>(jf)) {
-        sys.row_idx.push_back(row);
-        values.push_back(*it);
-      }
+      if (row >= static_cast<int64_t>(jf)) lower.emplace_back(row, static_cast<int64_t>(jf), *it);
     }
-    sys.col_ptr.push_back(static_cast<int64_t>(sys.row_idx.size()));
   }
+  SymmetricLower sys(static_cast<int64_t>(nf), static_cast<int64_t>(nf));
+  sys.setFromTriplets(lower.begin(), lower.end());
   // rhs_i = - sum_j K_ij T_j over Dirichlet j (only the top has T != 0); K is symmetric.
   for (dal::bv_visitor j(top); !j.finished(); ++j) {
     const auto& col = gmm::mat_const_col(K, j);
@@ -163,9 +159,9 @@ UnitSolve solve_unit_mesh(const UnitGeometry& g, const UnitMeshFile& file) {
   const auto t1 = std::chrono::steady_clock::now();
   auto solver = make_cholmod_solver();
   solver->analyse(sys);
-  solver->factorize(values);
+  solver->factorize(sys);
   const std::vector<double> x = solver->solve(rhs);
-  for (size_t f = 0; f < nf; ++f) u[sys.grain_of_unknown[f]] = x[f];
+  for (size_t f = 0; f < nf; ++f) u[dof_of_free[f]] = x[f];
   for (double v : u)
     if (!std::isfinite(v)) throw std::runtime_error("unit solve " + g.describe() + ": non-finite temperature");
 

@@ -26,6 +26,12 @@ struct DisjointSets {
   }
 };
 
+// Position of the stored entry (row, col) in a.valuePtr().
+int64_t value_slot(const SymmetricLower& a, int64_t row, int64_t col) {
+  const int64_t* rows = a.innerIndexPtr();
+  return std::lower_bound(rows + a.outerIndexPtr()[col], rows + a.outerIndexPtr()[col + 1], row) - rows;
+}
+
 }  // namespace
 
 ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& units,
@@ -66,52 +72,33 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
     }
   }
 
-  // Lower-triangle pattern: diagonal of every unknown plus one entry per active pair of two
-  // unknowns, filled column by column (counting sort), rows sorted and de-duplicated within each
-  // column. A unit to a plate or a held grain adds to its unknown's diagonal only.
+  // Lower-triangle pattern: the diagonal of every unknown plus one entry per active pair of two
+  // unknowns (Eigen merges repeated pairs). A unit to a plate or a held grain adds to its
+  // unknown's diagonal only.
   const size_t m = net.unknowns();
   net.active.assign(units.size(), 0);
   auto unknown_j = [&](const ContactUnit& c) { return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j]; };
-  std::vector<int64_t> count(m + 1, 1);  // the diagonal
+  std::vector<Eigen::Triplet<double, int64_t>> entries;
+  entries.reserve(m + units.size());
+  for (size_t k = 0; k < m; ++k) entries.emplace_back(k, k, 0.0);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!(g[u] > 0) || !net.kept(units[u].i)) continue;  // both ends share a cluster
     net.active[u] = 1;
     const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
-    if (a >= 0 && b >= 0) ++count[std::min(a, b)];
+    if (a >= 0 && b >= 0) entries.emplace_back(std::max(a, b), std::min(a, b), 0.0);
   }
-  std::vector<int64_t> start(m + 1, 0);
-  for (size_t k = 0; k < m; ++k) start[k + 1] = start[k] + count[k];
-  std::vector<int64_t> rows(start[m]);
-  std::vector<int64_t> fill(start.begin(), start.end() - 1);
-  for (size_t k = 0; k < m; ++k) rows[fill[k]++] = static_cast<int64_t>(k);
-  for (size_t u = 0; u < units.size(); ++u) {
-    if (!net.active[u]) continue;
-    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
-    if (a >= 0 && b >= 0) rows[fill[std::min(a, b)]++] = std::max(a, b);
-  }
-  net.col_ptr.assign(m + 1, 0);
-  net.row_idx.reserve(rows.size());
-  for (size_t k = 0; k < m; ++k) {
-    auto first = rows.begin() + start[k], last = rows.begin() + start[k + 1];
-    std::sort(first, last);
-    last = std::unique(first, last);
-    net.row_idx.insert(net.row_idx.end(), first, last);
-    net.col_ptr[k + 1] = static_cast<int64_t>(net.row_idx.size());
-  }
+  net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
+  net.matrix.setFromTriplets(entries.begin(), entries.end());  // compressed, rows sorted
 
-  auto slot = [&](int64_t col, int64_t row) {
-    auto begin = net.row_idx.begin() + net.col_ptr[col], end = net.row_idx.begin() + net.col_ptr[col + 1];
-    return static_cast<int64_t>(std::lower_bound(begin, end, row) - net.row_idx.begin());
-  };
   net.slot_diag_i.assign(units.size(), -1);
   net.slot_diag_j.assign(units.size(), -1);
   net.slot_off.assign(units.size(), -1);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
     const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
-    if (a >= 0) net.slot_diag_i[u] = slot(a, a);
-    if (b >= 0) net.slot_diag_j[u] = slot(b, b);
-    if (a >= 0 && b >= 0) net.slot_off[u] = slot(std::min(a, b), std::max(a, b));
+    if (a >= 0) net.slot_diag_i[u] = value_slot(net.matrix, a, a);
+    if (b >= 0) net.slot_diag_j[u] = value_slot(net.matrix, b, b);
+    if (a >= 0 && b >= 0) net.slot_off[u] = value_slot(net.matrix, std::max(a, b), std::min(a, b));
   }
   return net;
 }
@@ -127,10 +114,11 @@ bool same_active_set(const ReducedNetwork& net, const std::vector<ContactUnit>& 
   return true;
 }
 
-void assemble(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
+void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
               const std::vector<double>& g, const PlateTemperatures& plates,
-              std::vector<double>& values, std::vector<double>& rhs) {
-  values.assign(net.nonzeros(), 0.0);
+              std::vector<double>& rhs) {
+  net.matrix.coeffs().setZero();
+  double* values = net.matrix.valuePtr();
   rhs.assign(net.unknowns(), 0.0);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
@@ -148,22 +136,12 @@ void assemble(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
   }
 }
 
-double relative_residual(const ReducedNetwork& net, const std::vector<double>& values,
-                         const std::vector<double>& x, const std::vector<double>& b) {
-  std::vector<double> r(b.size());
-  for (size_t k = 0; k < b.size(); ++k) r[k] = -b[k];
-  for (size_t col = 0; col < net.unknowns(); ++col)
-    for (int64_t e = net.col_ptr[col]; e < net.col_ptr[col + 1]; ++e) {
-      const int64_t row = net.row_idx[e];
-      r[row] += values[e] * x[col];
-      if (row != static_cast<int64_t>(col)) r[col] += values[e] * x[row];
-    }
-  double rn = 0, bn = 0;
-  for (size_t k = 0; k < b.size(); ++k) {
-    rn += r[k] * r[k];
-    bn += b[k] * b[k];
-  }
-  return bn > 0 ? std::sqrt(rn / bn) : std::sqrt(rn);
+double relative_residual(const SymmetricLower& a, const std::vector<double>& x, const std::vector<double>& b) {
+  const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(x.size())),
+      bv(b.data(), static_cast<Eigen::Index>(b.size()));
+  const Eigen::VectorXd r = a.selfadjointView<Eigen::Lower>() * xv - bv;
+  const double bn = bv.norm();
+  return bn > 0 ? r.norm() / bn : r.norm();
 }
 
 }  // namespace gk

@@ -4,11 +4,10 @@
 #include <HYPRE_parcsr_ls.h>
 #include <mpi.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
-#include "gk/elapsed.hpp"
 #include "gk/linear_solver.hpp"
 
 namespace gk {
@@ -40,58 +39,31 @@ void ensure_mpi() {
   });
 }
 
-class AmgSolver : public LinearSolver {
+class AmgSolver : public IterativeSolver {
  public:
   explicit AmgSolver(double tol) : tol_(tol) { ensure_mpi(); }
   ~AmgSolver() override { release(); }
   std::string name() const override { return "amg"; }
 
-  void analyse(const ReducedNetwork& net) override {
-    auto t0 = std::chrono::steady_clock::now();
-    n_ = static_cast<HYPRE_BigInt>(net.unknowns());
-    // Full symmetric CSR from the stored lower triangle, with a map from CSC slots.
-    std::vector<HYPRE_Int> count(n_, 0);
-    for (HYPRE_BigInt c = 0; c < n_; ++c)
-      for (int64_t e = net.col_ptr[c]; e < net.col_ptr[c + 1]; ++e) {
-        ++count[net.row_idx[e]];
-        if (net.row_idx[e] != c) ++count[c];
-      }
-    row_ptr_.assign(n_ + 1, 0);
-    for (HYPRE_BigInt r = 0; r < n_; ++r) row_ptr_[r + 1] = row_ptr_[r] + count[r];
-    cols_.resize(row_ptr_[n_]);
-    slot_lower_.resize(net.nonzeros());
-    slot_upper_.assign(net.nonzeros(), -1);
-    std::vector<HYPRE_BigInt> fill(row_ptr_.begin(), row_ptr_.end() - 1);
-    for (HYPRE_BigInt c = 0; c < n_; ++c)
-      for (int64_t e = net.col_ptr[c]; e < net.col_ptr[c + 1]; ++e) {
-        const HYPRE_BigInt r = net.row_idx[e];
-        cols_[fill[r]] = c;
-        slot_lower_[e] = fill[r]++;
-        if (r != c) {
-          cols_[fill[c]] = r;
-          slot_upper_[e] = fill[c]++;
-        }
-      }
-    ncols_.assign(count.begin(), count.end());
+ protected:
+  // The pattern says nothing hypre keeps: it copies each matrix afresh.
+  void do_analyse(const SymmetricLower& a) override {
+    n_ = static_cast<HYPRE_BigInt>(a.rows());
     rows_.resize(n_);
     for (HYPRE_BigInt r = 0; r < n_; ++r) rows_[r] = r;
-    timings_.analyse_s = seconds_since(t0);
   }
 
-  void factorize(const std::vector<double>& values) override {
-    auto t0 = std::chrono::steady_clock::now();
+  void do_factorize(const SymmetricLower& a) override {
     release();
-    std::vector<double> csr(cols_.size());
-    for (size_t e = 0; e < values.size(); ++e) {
-      csr[slot_lower_[e]] = values[e];
-      if (slot_upper_[e] >= 0) csr[slot_upper_[e]] = values[e];
-    }
+    const auto full = full_by_rows<HYPRE_BigInt>(a);
+    std::vector<HYPRE_Int> ncols(n_);
+    for (HYPRE_BigInt r = 0; r < n_; ++r) ncols[r] = static_cast<HYPRE_Int>(full.outerIndexPtr()[r + 1] - full.outerIndexPtr()[r]);
     HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n_ - 1, 0, n_ - 1, &ij_);
     HYPRE_IJMatrixSetObjectType(ij_, HYPRE_PARCSR);
-    HYPRE_IJMatrixSetRowSizes(ij_, ncols_.data());
+    HYPRE_IJMatrixSetRowSizes(ij_, ncols.data());
     HYPRE_IJMatrixInitialize(ij_);
-    HYPRE_IJMatrixSetValues(ij_, static_cast<HYPRE_Int>(n_), ncols_.data(), rows_.data(), cols_.data(),
-                            csr.data());
+    HYPRE_IJMatrixSetValues(ij_, static_cast<HYPRE_Int>(n_), ncols.data(), rows_.data(), full.innerIndexPtr(),
+                            full.valuePtr());
     HYPRE_IJMatrixAssemble(ij_);
     HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void**>(&parcsr_));
 
@@ -115,15 +87,12 @@ class AmgSolver : public LinearSolver {
     HYPRE_PCGSetPrecond(pcg_, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
                         reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup), amg_);
     setup_done_ = false;
-    timings_.factorize_s = seconds_since(t0);
   }
 
-  std::vector<double> solve(const std::vector<double>& rhs) override {
-    auto t0 = std::chrono::steady_clock::now();
+  Eigen::VectorXd solve_one(const Eigen::VectorXd& rhs) override {
     HYPRE_IJVector b, x;
     make_vector(b, rhs);
-    std::vector<double> zero(rhs.size(), 0.0);
-    make_vector(x, zero);
+    make_vector(x, Eigen::VectorXd::Zero(rhs.size()));
     HYPRE_ParVector pb, px;
     HYPRE_IJVectorGetObject(b, reinterpret_cast<void**>(&pb));
     HYPRE_IJVectorGetObject(x, reinterpret_cast<void**>(&px));
@@ -136,12 +105,11 @@ class AmgSolver : public LinearSolver {
     HYPRE_PCGGetNumIterations(pcg_, &iters);
     double res = 0;
     HYPRE_PCGGetFinalRelativeResidualNorm(pcg_, &res);
-    std::vector<double> out(rhs.size());
+    Eigen::VectorXd out(rhs.size());
     HYPRE_IJVectorGetValues(x, static_cast<HYPRE_Int>(n_), rows_.data(), out.data());
     HYPRE_IJVectorDestroy(b);
     HYPRE_IJVectorDestroy(x);
-    timings_.iterations = iters;
-    timings_.solve_s = seconds_since(t0);
+    timings_.iterations = std::max(timings_.iterations, static_cast<int>(iters));
     if (!(res <= tol_ * 10))
       throw std::runtime_error("AMG-PCG did not converge: relative residual " + std::to_string(res) +
                                " after " + std::to_string(iters) + " iterations");
@@ -149,7 +117,7 @@ class AmgSolver : public LinearSolver {
   }
 
  private:
-  void make_vector(HYPRE_IJVector& v, const std::vector<double>& data) {
+  void make_vector(HYPRE_IJVector& v, const Eigen::VectorXd& data) {
     HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n_ - 1, &v);
     HYPRE_IJVectorSetObjectType(v, HYPRE_PARCSR);
     HYPRE_IJVectorInitialize(v);
@@ -166,8 +134,7 @@ class AmgSolver : public LinearSolver {
 
   double tol_;
   HYPRE_BigInt n_ = 0;
-  std::vector<HYPRE_BigInt> row_ptr_, cols_, rows_, slot_lower_, slot_upper_;
-  std::vector<HYPRE_Int> ncols_;
+  std::vector<HYPRE_BigInt> rows_;
   HYPRE_IJMatrix ij_ = nullptr;
   HYPRE_ParCSRMatrix parcsr_ = nullptr;
   HYPRE_Solver amg_ = nullptr, pcg_ = nullptr;

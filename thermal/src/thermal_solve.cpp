@@ -107,15 +107,15 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
       r.pattern_s = seconds_since(t0);
       report(fmt::format("pattern: {} unknowns, {} excluded grains, {} nonzeros", net.unknowns(),
                          net.excluded_grains, net.nonzeros()));
-      solver->analyse(net);
+      solver->analyse(net.matrix);
       analysed = true;
       report(fmt::format("{}: analysed in {:.2f} s", solver->name(), solver->timings().analyse_s));
     }
     t0 = std::chrono::steady_clock::now();
-    std::vector<double> values, rhs;
-    assemble(net, units_, g, plates, values, rhs);
+    std::vector<double> rhs;
+    assemble(net, units_, g, plates, rhs);
     r.assemble_s = seconds_since(t0);
-    solver->factorize(values);
+    solver->factorize(net.matrix);
     std::vector<double> x = solver->solve(rhs);
 
     t0 = std::chrono::steady_clock::now();
@@ -124,7 +124,7 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     for (size_t i = 0; i < temperature.size(); ++i)
       if (layers_.held[i] != HeldAt::Free) temperature[i] = plates.of(layers_.held[i]);
     post_process(g, temperature, p, r);
-    r.residual = relative_residual(net, values, x, rhs);
+    r.residual = relative_residual(net.matrix, x, rhs);
     r.excluded_grains = net.excluded_grains;
     r.excluded_clusters = net.excluded_clusters;
     r.model = stats;

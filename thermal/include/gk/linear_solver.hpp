@@ -1,6 +1,9 @@
 #pragma once
 // Solving, part 2: SPD solvers for the reduced Laplacian. Analyse the pattern once, then
 // factorise (or set up) again whenever only the values change, e.g. over a pressure sweep.
+// One factorisation serves any number of right-hand sides.
+#include <Eigen/Core>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,20 +14,38 @@ namespace gk {
 
 struct SolverTimings {
   double analyse_s = 0, factorize_s = 0, solve_s = 0;
-  int iterations = 0;  // 0 for a direct solve
+  int iterations = 0;  // 0 for a direct solve; the most any right-hand side of the last solve took
 };
 
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
   virtual std::string name() const = 0;
-  virtual void analyse(const ReducedNetwork& net) = 0;
-  virtual void factorize(const std::vector<double>& values) = 0;
-  virtual std::vector<double> solve(const std::vector<double>& rhs) = 0;
+  // Reads only the pattern of `a`.
+  void analyse(const SymmetricLower& a);
+  // `a` has the pattern analysed.
+  void factorize(const SymmetricLower& a);
+  // One column per right-hand side, all with the last factorisation.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b);
+  std::vector<double> solve(const std::vector<double>& b);
   const SolverTimings& timings() const { return timings_; }
+  int factorizations() const { return factorizations_; }  // since construction
 
  protected:
+  virtual void do_analyse(const SymmetricLower& a) = 0;
+  virtual void do_factorize(const SymmetricLower& a) = 0;
+  virtual Eigen::MatrixXd do_solve(const Eigen::MatrixXd& b) = 0;
   SolverTimings timings_;
+
+ private:
+  int factorizations_ = 0;
+};
+
+// An iterative solver: one run per right-hand side, on one set-up.
+class IterativeSolver : public LinearSolver {
+ protected:
+  Eigen::MatrixXd do_solve(const Eigen::MatrixXd& b) final;
+  virtual Eigen::VectorXd solve_one(const Eigen::VectorXd& b) = 0;
 };
 
 // CHOLMOD supernodal Cholesky, 64-bit interface; METIS ordering above `metis_above` unknowns.

@@ -2,12 +2,28 @@
 // Solving, part 1: the reduced Laplacian of the unit network. Plates and held grain layers are
 // Dirichlet values; grains in clusters with no path to either are excluded (their block would
 // be singular).
+#include <Eigen/SparseCore>
+
 #include <cstdint>
 #include <vector>
 
 #include "gk/contact_units.hpp"
 
 namespace gk {
+
+// A symmetric matrix stored as its lower triangle (diagonal included), compressed columns with
+// sorted rows. Lower only: it is what CHOLMOD factorises (stype -1), it halves the memory and
+// the assembly writes, and selfadjointView<Eigen::Lower>() gives the full matrix where a solver
+// needs it. 64-bit indices: CHOLMOD's cholmod_l interface, whose factor outgrows 32 bits first.
+using SymmetricLower = Eigen::SparseMatrix<double, Eigen::ColMajor, int64_t>;
+
+// The full matrix (both triangles) by rows, columns increasing, with `Index` indices: what
+// the iterative solvers and hypre read. Eigen mirrors a triangle only within one index type.
+template <class Index>
+Eigen::SparseMatrix<double, Eigen::RowMajor, Index> full_by_rows(const SymmetricLower& a) {
+  const Eigen::SparseMatrix<double, Eigen::ColMajor, Index> lower = a;
+  return lower.template selfadjointView<Eigen::Lower>();
+}
 
 struct ReducedNetwork {
   size_t n_grains = 0;
@@ -19,15 +35,15 @@ struct ReducedNetwork {
   // Kept grains by the plates their cluster reaches: a network with no spanning cluster carries
   // no heat from one plate to the other.
   size_t grains_bottom_only = 0, grains_top_only = 0, grains_spanning = 0;
-  // Lower triangle (diagonal included) in compressed-column form, rows sorted.
-  std::vector<int64_t> col_ptr, row_idx;
-  // Slots of each unit's contributions in the value array (-1 where none).
+  // The reduced Laplacian; its pattern is fixed here, assemble() rewrites only its values.
+  SymmetricLower matrix;
+  // Slots of each unit's contributions in matrix.valuePtr() (-1 where none).
   std::vector<int64_t> slot_diag_i, slot_diag_j, slot_off;
   std::vector<uint8_t> active;  // unit linked in the network (conductance > 0, grains kept)
   size_t unknowns() const { return grain_of_unknown.size(); }
   // Grain with a temperature: an unknown or a held grain (not excluded).
   bool kept(int32_t grain) const { return unknown_of_grain[grain] >= 0 || held[grain] != HeldAt::Free; }
-  size_t nonzeros() const { return row_idx.size(); }
+  size_t nonzeros() const { return static_cast<size_t>(matrix.nonZeros()); }
 };
 
 // Pattern from the units whose conductance is positive; `held` (empty: none) marks the grains
@@ -45,13 +61,12 @@ struct PlateTemperatures {
   double of(HeldAt side) const { return side == HeldAt::Top ? top : bottom; }
 };
 
-// Matrix values (aligned with row_idx) and right-hand side for these conductances.
-void assemble(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
+// The values of net.matrix and the right-hand side for these conductances.
+void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
               const std::vector<double>& conductance, const PlateTemperatures& plates,
-              std::vector<double>& values, std::vector<double>& rhs);
+              std::vector<double>& rhs);
 
-// || A x - b ||_2 / || b ||_2 with A the symmetric matrix stored as its lower triangle.
-double relative_residual(const ReducedNetwork& net, const std::vector<double>& values,
-                         const std::vector<double>& x, const std::vector<double>& b);
+// || A x - b ||_2 / || b ||_2 (|| r ||_2 when b = 0).
+double relative_residual(const SymmetricLower& a, const std::vector<double>& x, const std::vector<double>& b);
 
 }  // namespace gk
