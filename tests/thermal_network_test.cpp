@@ -341,6 +341,21 @@ TEST(Network, SolvingThreeRightHandSidesAtOnceEqualsThreeSolves) {
   }
 }
 
+// CHOLMOD names the column (of the reordered matrix) where one not positive definite fails.
+TEST(Network, CholmodNamesTheColumnOfAMatrixThatIsNotPositiveDefinite) {
+  std::vector<Eigen::Triplet<double, int64_t>> entries = {{0, 0, 2.0}, {1, 0, -1.0}, {1, 1, -1.0}, {2, 2, 1.0}};
+  gk::SymmetricLower a(3, 3);
+  a.setFromTriplets(entries.begin(), entries.end());
+  auto solver = gk::make_cholmod_solver();
+  solver->analyse(a);
+  try {
+    solver->factorize(a);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not positive definite (column "), std::string::npos) << e.what();
+  }
+}
+
 TEST(Network, LiggghtsContactModelOnATwoGrainColumn) {
   auto s = sc_column(2, 1e-3, -4e-5, 1);  // overlaps 40 um between grains, 20 um at plates
   const auto cfg = config({"model.name=liggghts-contact", "material.name=glass"});
