@@ -4,15 +4,15 @@ load scriptdir.'/common.gp'
 set multiplot layout 1,3
 set xlabel "vibration duration / s"
 set logscale x 2
-set xrange [0.7:*]
+set xrange [0.6:20]
 f = data.'/tables/vibration_seeds.tsv'
 # the compressed state (0 s) sits at 0.75 s on the log axis
 tx(t) = (t > 0) ? t : 0.75
 sd(c) = (column(c) == column(c)) ? column(c) : 0
 set ylabel "mean phi_V"; set title "mean phi_V (0.75 s: compressed, no vibration)"
-plot for [g in geoms] f using (sel(g, 1e5) ? tx(column('vibration_s')) : NaN):(column('mean_phi_V')):(sd('mean_phi_V_sd')) w yerrorlines pt 7 t g
-set ylabel "mean S6"; set title "mean interior S6"
-plot for [g in geoms] f using (sel(g, 1e5) ? tx(column('vibration_s')) : NaN):(column('mean_S6')):(sd('mean_S6_sd')) w yerrorlines pt 7 t g
+plot for [g in geoms] rows(f, g, 1e5) using (tx(column('vibration_s'))):(column('mean_phi_V')):(sd('mean_phi_V_sd')) w yerrorlines pt 7 t g
+set ylabel "mean S6"; set title "mean interior S6 (error bars: sd over seeds)"
+plot for [g in geoms] rows(f, g, 1e5) using (tx(column('vibration_s'))):(column('mean_S6')):(sd('mean_S6_sd')) w yerrorlines pt 7 t g
 set ylabel "interior grains with S6 >= 8 / %"; set title "ordered share"
-plot for [g in geoms] f using (sel(g, 1e5) ? tx(column('vibration_s')) : NaN):(100 * column('ordered_fraction')):(100 * sd('ordered_fraction_sd')) w yerrorlines pt 7 t g
+plot for [g in geoms] rows(f, g, 1e5) using (tx(column('vibration_s'))):(100 * column('ordered_fraction')):(100 * sd('ordered_fraction_sd')) w yerrorlines pt 7 t g
 unset multiplot
