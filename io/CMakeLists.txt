@@ -1,5 +1,5 @@
 add_library(gk_io
-  src/atomic_file.cpp src/h5.cpp src/materials.cpp src/overlap.cpp src/packing.cpp src/path_guard.cpp
+  src/atomic_file.cpp src/domain.cpp src/h5.cpp src/materials.cpp src/neighbour_query.cpp src/overlap.cpp src/packing.cpp src/path_guard.cpp
   src/provenance.cpp src/thermal_result.cpp src/xdmf.cpp
   ${GK_REVISION_CPP})
 add_dependencies(gk_io gk_revision_stamp)

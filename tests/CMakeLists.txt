@@ -58,3 +58,8 @@ set_tests_properties(fuzz_inputs PROPERTIES TIMEOUT 300)
 add_executable(file_format_test file_format_test.cpp)
 target_link_libraries(file_format_test PRIVATE gk_packer gk_packer_run GTest::gtest_main)
 gtest_discover_tests(file_format_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# Issue 13: Domain, the shared neighbour query, packing format version 2.
+add_executable(domain_test domain_test.cpp)
+target_link_libraries(domain_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(domain_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

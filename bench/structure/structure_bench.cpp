@@ -45,7 +45,7 @@ int run_case(size_t n) {
   const gk::PowerCells cells = gk::radical_cells(s);
   const double t_cells = gk::seconds_since(t0);
   t0 = Clock::now();
-  const gk::NeighbourTable table = gk::build_neighbours(s.position, s.radius, 0.5);
+  const gk::NeighbourTable table = gk::build_neighbours(s.container, s.position, s.radius, 0.5);
   const double t_nb = gk::seconds_since(t0);
   t0 = Clock::now();
   const gk::BondOrder bo = gk::bond_order(s.position, table, 0.7);

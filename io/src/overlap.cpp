@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unordered_map>
 
 #include "gk/error.hpp"
+#include "gk/neighbour_query.hpp"
 
 namespace gk {
 
@@ -31,31 +31,12 @@ void check_overlap_share(const OverlapLimit& limit, const std::string& file, int
 
 void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_t, size_t, double)>& visit) {
   if (s.size() == 0) return;
-  const double rmax = *std::max_element(s.radius.begin(), s.radius.end());
-  const double cell = 2 * rmax;
-  // Exact cell key (no hash collisions, so no pair is seen twice): 21 bits per axis.
-  auto key = [](long i, long j, long k) { return ((i + (1L << 20)) << 42) | ((j + (1L << 20)) << 21) | (k + (1L << 20)); };
-  auto index = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
-  std::unordered_multimap<long, size_t> grid;
-  for (size_t i = 0; i < s.size(); ++i)
-    grid.emplace(key(index(s.position[i][0]), index(s.position[i][1]), index(s.position[i][2])), i);
-  for (size_t i = 0; i < s.size(); ++i) {
-    const auto& p = s.position[i];
-    const long ci = index(p[0]), cj = index(p[1]), ck = index(p[2]);
-    for (long a = -1; a <= 1; ++a)
-      for (long b = -1; b <= 1; ++b)
-        for (long c = -1; c <= 1; ++c) {
-          auto range = grid.equal_range(key(ci + a, cj + b, ck + c));
-          for (auto it = range.first; it != range.second; ++it) {
-            const size_t j = it->second;
-            if (j <= i) continue;
-            const auto& q = s.position[j];
-            const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                                       (p[2] - q[2]) * (p[2] - q[2]));
-            if (s.radius[i] + s.radius[j] - d > 0) visit(i, j, d);
-          }
-        }
-  }
+  const double reach = 2 * *std::max_element(s.radius.begin(), s.radius.end());
+  const NeighbourQuery query(s.container, s.position, reach);
+  for_each_pair_within(query, reach, [&](size_t i, size_t j, const Vec3&, double d2) {
+    const double d = std::sqrt(d2);
+    if (s.radius[i] + s.radius[j] - d > 0) visit(i, j, d);
+  });
 }
 
 OverlapStats overlap_stats(const Snapshot& s) {
@@ -67,7 +48,7 @@ OverlapStats overlap_stats(const Snapshot& s) {
     sum += rel;
     ++st.contacts;
   });
-  for (size_t i = 0; i < s.size(); ++i) {
+  for (size_t i = 0; i < s.size() && s.container.has_plates(); ++i) {
     const double z = s.position[i][2];
     st.max_plate = std::max({st.max_plate, plate_overlap_share(s.radius[i], z - s.container.z_bottom),
                              plate_overlap_share(s.radius[i], s.container.z_top - z)});
@@ -90,7 +71,7 @@ void check_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::str
 }
 
 void check_plate_overlaps(const Snapshot& s, const OverlapLimit& limit, const std::string& file) {
-  if (limit.allowed) return;
+  if (limit.allowed || !s.container.has_plates()) return;
   for (size_t i = 0; i < s.size(); ++i) {
     const double z = s.position[i][2];
     check_overlap_share(limit, file, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));

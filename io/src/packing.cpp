@@ -14,7 +14,8 @@ namespace gk {
 
 namespace {
 constexpr const char* kFormat = "granular-keff/packing";
-constexpr int64_t kFormatVersion = 1;
+constexpr int64_t kFormatVersion = 2;  // 2: periodic boxes (version 1 still read)
+constexpr const char* kPeriodicAttr[3] = {"periodic_x", "periodic_y", "periodic_z"};
 constexpr double kMaxRadius = 1.0;  // m: larger radii almost surely mean mm or um were given
 // A grain may press into a wall (DEM overlap) but not by more than this share of its radius.
 constexpr double kMaxWallPenetration = 0.5;
@@ -42,41 +43,41 @@ auto optional_dem_facts(Dem& d) {
 bool finite3(const Vec3& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
+
+// Bounds of the container's own shape; periodicity only on a box.
+void validate_domain_shape(const Domain& c, const std::string& file, const std::string& where) {
+  const auto field = [&](const std::string& f) { return where + "/" + f; };
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (c.is_cylinder()) {
+    if (!finite(c.radius) || !finite(c.center_x) || !finite(c.center_y) || !(c.radius > 0))
+      throw InputError(file, field("container/radius"), "cylinder radius must be positive and finite");
+    if (c.any_periodic())
+      throw InputError(file, field("container/kind"), "a cylinder cannot be periodic",
+                       "use kind 'periodic-box' for periodic boundaries");
+  } else {
+    if (!finite(c.x_min) || !finite(c.x_max) || !finite(c.y_min) || !finite(c.y_max) ||
+        !(c.x_max > c.x_min) || !(c.y_max > c.y_min))
+      throw InputError(file, field("container"), "box bounds must be finite with max > min");
+  }
+}
+
+bool inside_periodic_cell(const Domain& c, const Vec3& p, int axis) {
+  return p[axis] >= c.lower()[axis] && p[axis] < c.upper()[axis];
+}
+
+// A periodic length below two diameters would let a grain touch two images of one neighbour:
+// the minimum-image displacement would then miss a contact.
+void validate_periodic_lengths(const Snapshot& s, const std::string& file, const std::string& where) {
+  const double d_max = 2 * *std::max_element(s.radius.begin(), s.radius.end());
+  const Vec3 len = s.container.lengths();
+  for (int k = 0; k < 3; ++k)
+    if (s.container.periodic(k) && !(len[k] > 2 * d_max))
+      throw InputError(file, where,
+                       "periodic length along " + std::string(1, "xyz"[k]) + " (" + std::to_string(len[k]) +
+                           " m) is not more than two grain diameters (" + std::to_string(2 * d_max) + " m)",
+                       "enlarge the periodic box");
+}
 }  // namespace
-
-Container Container::cylinder(double cx, double cy, double r, double zb, double zt) {
-  Container c;
-  c.kind = Kind::Cylinder;
-  c.center_x = cx;
-  c.center_y = cy;
-  c.radius = r;
-  c.z_bottom = zb;
-  c.z_top = zt;
-  return c;
-}
-
-Container Container::box(double x0, double x1, double y0, double y1, double zb, double zt) {
-  Container c;
-  c.kind = Kind::Box;
-  c.x_min = x0;
-  c.x_max = x1;
-  c.y_min = y0;
-  c.y_max = y1;
-  c.z_bottom = zb;
-  c.z_top = zt;
-  return c;
-}
-
-double Container::cross_section() const {
-  if (kind == Kind::Cylinder) return M_PI * radius * radius;
-  return (x_max - x_min) * (y_max - y_min);
-}
-
-double Container::lateral_clearance(const Vec3& p) const {
-  if (kind == Kind::Cylinder)
-    return radius - std::hypot(p[0] - center_x, p[1] - center_y);
-  return std::min({p[0] - x_min, x_max - p[0], p[1] - y_min, y_max - p[1]});
-}
 
 void validate(const Snapshot& s, const std::string& file, const std::string& where) {
   const auto field = [&](const std::string& f) { return where + "/" + f; };
@@ -89,14 +90,7 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
                      "top plate (" + std::to_string(c.z_top) + " m) is not above bottom plate (" +
                          std::to_string(c.z_bottom) + " m)",
                      "give z_top > z_bottom");
-  if (c.kind == Container::Kind::Cylinder) {
-    if (!finite(c.radius) || !finite(c.center_x) || !finite(c.center_y) || !(c.radius > 0))
-      throw InputError(file, field("container/radius"), "cylinder radius must be positive and finite");
-  } else {
-    if (!finite(c.x_min) || !finite(c.x_max) || !finite(c.y_min) || !finite(c.y_max) ||
-        !(c.x_max > c.x_min) || !(c.y_max > c.y_min))
-      throw InputError(file, field("container"), "box bounds must be finite with max > min");
-  }
+  validate_domain_shape(c, file, where);
   if (c.hot_plate == c.cold_plate || (c.hot_plate != "top" && c.hot_plate != "bottom") ||
       (c.cold_plate != "top" && c.cold_plate != "bottom"))
     throw InputError(file, field("container/hot_plate"),
@@ -148,14 +142,21 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
                        "radius " + std::to_string(r) + " m is implausible" + grain,
                        "radii are in metres: convert mm or um");
     const Vec3& p = s.position[i];
+    for (int k = 0; k < 3; ++k)
+      if (c.periodic(k) && !inside_periodic_cell(c, p, k))
+        throw InputError(file, field("position"),
+                         std::string(1, "xyz"[k]) + " = " + std::to_string(p[k]) +
+                             " m lies outside the periodic box [min, max)" + grain,
+                         "wrap the coordinate into [min, max) before writing (gk::Domain::wrap)");
     const double tol = kMaxWallPenetration * r;
-    if (p[2] - c.z_bottom < r - tol || c.z_top - p[2] < r - tol ||
-        c.lateral_clearance(p) < r - tol)
+    const bool through_plate = c.has_plates() && (p[2] - c.z_bottom < r - tol || c.z_top - p[2] < r - tol);
+    if (through_plate || c.lateral_clearance(p) < r - tol)
       throw InputError(file, field("position"),
                        "grain outside the container (or pressed into a wall by more than half "
                        "its radius)" + grain,
                        "check the container geometry and units");
   }
+  validate_periodic_lengths(s, file, field("container"));
 }
 
 double container_packing_fraction(const Snapshot& s) {
@@ -188,7 +189,7 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   const Container& k = s.container;
   h5::set_attr(c.id(), "kind", k.kind_name());
   h5::set_attr(c.id(), "axis", "z");
-  if (k.kind == Container::Kind::Cylinder) {
+  if (k.is_cylinder()) {
     h5::set_attr(c.id(), "center_x", k.center_x);
     h5::set_attr(c.id(), "center_y", k.center_y);
     h5::set_attr(c.id(), "radius", k.radius);
@@ -197,6 +198,7 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
     h5::set_attr(c.id(), "x_max", k.x_max);
     h5::set_attr(c.id(), "y_min", k.y_min);
     h5::set_attr(c.id(), "y_max", k.y_max);
+    for (int axis = 0; axis < 3; ++axis) h5::set_attr(c.id(), kPeriodicAttr[axis], int64_t{k.periodic(axis)});
   }
   h5::set_attr(c.id(), "z_bottom", k.z_bottom);
   h5::set_attr(c.id(), "z_top", k.z_top);
@@ -261,7 +263,33 @@ double need_double(hid_t loc, const std::string& name, const std::string& file,
   return *v;
 }
 
-Snapshot read_one(hid_t file, const std::string& name, const std::string& path) {
+// Version 1 knows only "cylinder" and "box" (walled); version 2 adds "periodic-box" with
+// periodic_x/y/z flags.
+Domain read_domain(hid_t c, const std::string& kind, int64_t version, const std::string& path,
+                   const std::string& cw) {
+  auto need = [&](const char* name) { return need_double(c, name, path, cw); };
+  if (kind == "cylinder")
+    return Domain::cylinder(need("center_x"), need("center_y"), need("radius"), need("z_bottom"), need("z_top"));
+  const bool periodic_kind = version >= 2 && kind == "periodic-box";
+  if (kind != "box" && !periodic_kind)
+    throw InputError(path, cw + "/kind", "unknown container kind '" + kind + "'",
+                     version >= 2 ? "use 'cylinder', 'box' or 'periodic-box'" : "use 'cylinder' or 'box' (format version 1)");
+  Domain d = Domain::box(need("x_min"), need("x_max"), need("y_min"), need("y_max"), need("z_bottom"), need("z_top"));
+  if (version < 2) return d;  // version 1 has no periodic flags: walled
+  for (int axis = 0; axis < 3; ++axis) {
+    const int64_t flag = h5::get_int(c, kPeriodicAttr[axis]).value_or(0);
+    if (flag != 0 && flag != 1)
+      throw InputError(path, cw + "/" + kPeriodicAttr[axis], "must be 0 or 1");
+    d.periodic_axes[axis] = flag == 1;
+  }
+  if (d.any_periodic() != periodic_kind)
+    throw InputError(path, cw + "/kind",
+                     periodic_kind ? "kind 'periodic-box' but no axis is periodic" : "kind 'box' with a periodic axis",
+                     "set periodic_x/periodic_y/periodic_z to match: 'box' has none, 'periodic-box' at least one");
+  return d;
+}
+
+Snapshot read_one(hid_t file, const std::string& name, int64_t version, const std::string& path) {
   const std::string where = "/snapshots/" + name;
   h5::Handle g = h5::open_group(file, "snapshots/" + name);
   Snapshot s;
@@ -292,23 +320,7 @@ Snapshot read_one(hid_t file, const std::string& name, const std::string& path) 
   const std::string cw = where + "/container";
   auto kind = h5::get_string(c.id(), "kind");
   if (!kind) throw InputError(path, cw + "/kind", "missing attribute");
-  if (*kind == "cylinder") {
-    s.container = Container::cylinder(need_double(c.id(), "center_x", path, cw),
-                                      need_double(c.id(), "center_y", path, cw),
-                                      need_double(c.id(), "radius", path, cw),
-                                      need_double(c.id(), "z_bottom", path, cw),
-                                      need_double(c.id(), "z_top", path, cw));
-  } else if (*kind == "box") {
-    s.container = Container::box(need_double(c.id(), "x_min", path, cw),
-                                 need_double(c.id(), "x_max", path, cw),
-                                 need_double(c.id(), "y_min", path, cw),
-                                 need_double(c.id(), "y_max", path, cw),
-                                 need_double(c.id(), "z_bottom", path, cw),
-                                 need_double(c.id(), "z_top", path, cw));
-  } else {
-    throw InputError(path, cw + "/kind", "unknown container kind '" + *kind + "'",
-                     "use 'cylinder' or 'box'");
-  }
+  s.container = read_domain(c.id(), *kind, version, path, cw);
   s.container.hot_plate = h5::get_string(c.id(), "hot_plate").value_or("top");
   s.container.cold_plate = h5::get_string(c.id(), "cold_plate").value_or("bottom");
 
@@ -323,13 +335,19 @@ Snapshot read_one(hid_t file, const std::string& name, const std::string& path) 
   return s;
 }
 
+// 1 or 2; anything else is refused.
+int64_t format_version(hid_t file, const std::string& path) {
+  auto ver = h5::get_int(file, "format_version");
+  if (!ver || *ver < 1 || *ver > kFormatVersion)
+    throw InputError(path, "/format_version", "missing or unsupported format version",
+                     "this build reads versions 1 and 2; write the file with this build's `packer`");
+  return *ver;
+}
+
 h5::Handle open_packing(const std::string& path) {
   h5::Handle file = h5::open_input(path, kFormat, "granular-keff packing file",
                                     "write it with 'packer' or convert with 'packer import'");
-  auto ver = h5::get_int(file.id(), "format_version");
-  if (!ver || *ver < 1 || *ver > kFormatVersion)
-    throw InputError(path, "/format_version", "missing or unsupported format version",
-                     "this build reads version 1; write the file with this build's `packer`");
+  format_version(file.id(), path);
   if (!h5::exists(file.id(), "snapshots"))
     throw InputError(path, "/snapshots", "missing group");
   return file;
@@ -388,7 +406,9 @@ PackingFile read_packing(const std::string& path) {
     h5::Handle file = open_packing(path);
     PackingFile f;
     f.provenance = read_provenance_group(file.id());
-    for (const auto& name : snapshot_names(file.id(), path)) f.snapshots.push_back(read_one(file.id(), name, path));
+    const int64_t version = format_version(file.id(), path);
+    for (const auto& name : snapshot_names(file.id(), path))
+      f.snapshots.push_back(read_one(file.id(), name, version, path));
     return f;
   });
 }
@@ -401,7 +421,8 @@ namespace {
 Snapshot read_snapshot_impl(const std::string& path, const std::string& which) {
   h5::Handle file = open_packing(path);
   auto names = snapshot_names(file.id(), path);
-  if (which.empty() || which == "-1") return read_one(file.id(), names.back(), path);
+  const int64_t version = format_version(file.id(), path);
+  if (which.empty() || which == "-1") return read_one(file.id(), names.back(), version, path);
   // by index
   bool numeric = !which.empty() && std::all_of(which.begin(), which.end(), ::isdigit);
   if (numeric) {
@@ -410,11 +431,11 @@ Snapshot read_snapshot_impl(const std::string& path, const std::string& which) {
     if (i >= names.size())
       throw InputError(path, "/snapshots", "no snapshot " + which + " (file has " +
                                                std::to_string(names.size()) + ")");
-    return read_one(file.id(), names[i], path);
+    return read_one(file.id(), names[i], version, path);
   }
   for (const auto& n : names) {
     h5::Handle g = h5::open_group(file.id(), "snapshots/" + n);
-    if (h5::get_string(g.id(), "label").value_or("") == which) return read_one(file.id(), n, path);
+    if (h5::get_string(g.id(), "label").value_or("") == which) return read_one(file.id(), n, version, path);
   }
   throw InputError(path, "/snapshots", "no snapshot labelled '" + which + "'",
                    "give an index (0, 1, ..., -1 for the last) or an existing label");

@@ -203,8 +203,7 @@ HeatReference run_heat_reference(const Snapshot& s, const HeatReferenceOptions& 
   r.ranks = lg.ranks();
   const double margin = 2 * r_max;
   const double reach = plate_triangle_circumradius(c, r_max) + margin;
-  const double cx = c.kind == Container::Kind::Cylinder ? c.center_x : 0.5 * (c.x_min + c.x_max);
-  const double cy = c.kind == Container::Kind::Cylinder ? c.center_y : 0.5 * (c.y_min + c.y_max);
+  const double cx = c.axis_x(), cy = c.axis_y();
   const double lo[3] = {cx - reach, cy - reach, c.z_bottom - margin};
   const double hi[3] = {cx + reach, cy + reach, c.z_top + margin};
   if (lg.rank() == 0) {

@@ -22,7 +22,7 @@ void write_plate_stl(const std::string& path, const Container& c, double margin)
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
   out.precision(12);
   out << "solid plate\n";
-  if (c.kind == Container::Kind::Cylinder) {
+  if (c.is_cylinder()) {
     const int n = 48;
     // The inscribed polygon must still cover the circle plus margin.
     const double r = (c.radius + margin) / std::cos(M_PI / n);
@@ -44,8 +44,7 @@ void write_single_triangle_plate_stl(const std::string& path, const Container& c
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
   out.precision(17);  // the plate plane must be the packing's to the last bit
-  const double cx = c.kind == Container::Kind::Cylinder ? c.center_x : 0.5 * (c.x_min + c.x_max);
-  const double cy = c.kind == Container::Kind::Cylinder ? c.center_y : 0.5 * (c.y_min + c.y_max);
+  const double cx = c.axis_x(), cy = c.axis_y();
   const double r = plate_triangle_circumradius(c, margin);
   out << "solid plate\n";
   facet(out, cx, cy + r, cx - r * std::sqrt(3.0) / 2, cy - r / 2, cx + r * std::sqrt(3.0) / 2, cy - r / 2, z);
@@ -54,10 +53,7 @@ void write_single_triangle_plate_stl(const std::string& path, const Container& c
 }
 
 double plate_triangle_circumradius(const Container& c, double margin) {
-  const double inner = c.kind == Container::Kind::Cylinder
-                           ? c.radius
-                           : 0.5 * std::hypot(c.x_max - c.x_min, c.y_max - c.y_min);
-  return 2 * (inner + margin);  // an equilateral triangle's incircle has half its circumradius
+  return 2 * (c.lateral_circumradius() + margin);  // an equilateral triangle's incircle has half its circumradius
 }
 
 }  // namespace gk

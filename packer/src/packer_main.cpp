@@ -43,10 +43,7 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
     double rm = 0;
     for (double r : s.radius) rm += r;
     rm /= s.size();
-    std::string c = s.container.kind == gk::Container::Kind::Cylinder
-                        ? fmt::format("cylinder R={:.4g} mm", s.container.radius * 1e3)
-                        : fmt::format("box {:.4g}x{:.4g} mm", (s.container.x_max - s.container.x_min) * 1e3,
-                                      (s.container.y_max - s.container.y_min) * 1e3);
+    const std::string c = s.container.describe();
     fmt::print("  {:>3}  {:<24} {:>8} {:>10.4f} {:>10.4f} {:>8.4f}  {:<22}", i, s.label, s.size(), rm * 1e3,
                s.container.height() * 1e3, gk::container_packing_fraction(s), c);
     const auto& d = s.dem;

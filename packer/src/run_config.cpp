@@ -171,18 +171,17 @@ void read_container(const Reader& r, RunConfig& c) {
   require_positive(f, "container.height", c.height);
   const double d = 2 * c.r_max();
   if (kind == "cylinder") {
-    c.kind = Container::Kind::Cylinder;
-    c.diameter = r.number("container", "diameter", 0);
-    require_positive(f, "container.diameter", c.diameter);
-    if (c.diameter <= d) throw InputError(f, "container.diameter", "smaller than one grain", "make it several grain diameters");
+    const double diameter = r.number("container", "diameter", 0);
+    require_positive(f, "container.diameter", diameter);
+    if (diameter <= d) throw InputError(f, "container.diameter", "smaller than one grain", "make it several grain diameters");
+    c.container = Domain::cylinder(0, 0, diameter / 2, 0, c.height);
   } else if (kind == "box") {
-    c.kind = Container::Kind::Box;
-    c.size_x = r.number("container", "size_x", 0);
-    c.size_y = r.number("container", "size_y", 0);
-    require_positive(f, "container.size_x", c.size_x);
-    require_positive(f, "container.size_y", c.size_y);
-    if (c.size_x <= d) throw InputError(f, "container.size_x", "smaller than one grain", "make it several grain diameters");
-    if (c.size_y <= d) throw InputError(f, "container.size_y", "smaller than one grain", "make it several grain diameters");
+    const double size_x = r.number("container", "size_x", 0), size_y = r.number("container", "size_y", 0);
+    require_positive(f, "container.size_x", size_x);
+    require_positive(f, "container.size_y", size_y);
+    if (size_x <= d) throw InputError(f, "container.size_x", "smaller than one grain", "make it several grain diameters");
+    if (size_y <= d) throw InputError(f, "container.size_y", "smaller than one grain", "make it several grain diameters");
+    c.container = Domain::box(-size_x / 2, size_x / 2, -size_y / 2, size_y / 2, 0, c.height);
   } else {
     throw InputError(f, "container.kind", "unknown kind '" + kind + "'", "use cylinder or box");
   }
@@ -323,9 +322,7 @@ double RunConfig::mean_grain_volume() const {
   for (size_t i = 0; i < radii.size(); ++i) v += number_fractions[i] * 4.0 / 3.0 * kPi * std::pow(radii[i], 3);
   return v;
 }
-double RunConfig::cross_section() const {
-  return kind == Container::Kind::Cylinder ? kPi * diameter * diameter / 4 : size_x * size_y;
-}
+double RunConfig::cross_section() const { return container.cross_section(); }
 
 std::vector<double> geometric_durations(double first, double cap) {
   std::vector<double> d;

@@ -46,9 +46,7 @@ class Protocol {
  public:
   Protocol(const RunConfig& c, const std::string& dir, MPI_Comm comm)
       : c_(c), dir_(dir), comm_(comm), s_(comm, dir + "/liggghts.screen") {
-    container_ = c.kind == Container::Kind::Cylinder
-                     ? Container::cylinder(0, 0, c.diameter / 2, 0, c.height)
-                     : Container::box(-c.size_x / 2, c.size_x / 2, -c.size_y / 2, c.size_y / 2, 0, c.height);
+    container_ = c.container;
     double m = 0, d = 0;
     for (size_t i = 0; i < c.radii.size(); ++i) {
       m += c.number_fractions[i] * c.material.density * 4.0 / 3.0 * kPi * std::pow(c.radii[i], 3);
@@ -97,7 +95,8 @@ class Protocol {
     s_.command(c_.ranks_x > 0 ? fmt::format("processors {} * 1", c_.ranks_x) : "processors * * 1");
     if (data_file.empty()) {
       const double m = 2 * c_.r_max() + c_.amplitude;
-      const double xy = c_.kind == Container::Kind::Cylinder ? c_.diameter / 2 : std::max(c_.size_x, c_.size_y) / 2;
+      const Vec3 len = container_.lengths();
+      const double xy = std::max(len[0], len[1]) / 2;
       s_.command(fmt::format("region gk_domain block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box", -xy - m,
                              xy + m, -xy - m, xy + m, -m - c_.amplitude, domain_top()));
       s_.command("create_box 1 gk_domain");
@@ -128,22 +127,23 @@ class Protocol {
     return std::max(c_.height, insertion_top()) + 10 * 2 * c_.r_max();
   }
   double insertion_bottom() const { return 1.1 * c_.r_max(); }
+  // Inserted centres keep this far from the lateral wall.
+  double insertion_margin() const { return 1.05 * c_.r_max(); }
   double insertion_top() const {
-    const double area = c_.kind == Container::Kind::Cylinder
-                            ? kPi * std::pow(c_.diameter / 2 - 1.05 * c_.r_max(), 2)
-                            : (c_.size_x - 2.1 * c_.r_max()) * (c_.size_y - 2.1 * c_.r_max());
+    const double area = container_.inner_cross_section(insertion_margin());
     return insertion_bottom() + c_.count * c_.mean_grain_volume() / (c_.insertion_fraction * area) + 2 * c_.r_max();
   }
 
   void lateral_walls() {
     const std::string w = "wall/gran model hertz tangential history primitive type 1";
-    if (c_.kind == Container::Kind::Cylinder) {
-      s_.command(fmt::format("fix gk_side all {} zcylinder {:.10g} 0 0", w, c_.diameter / 2));
+    const Domain& d = container_;
+    if (d.is_cylinder()) {
+      s_.command(fmt::format("fix gk_side all {} zcylinder {:.10g} 0 0", w, d.radius));
     } else {
-      s_.command(fmt::format("fix gk_xlo all {} xplane {:.10g}", w, -c_.size_x / 2));
-      s_.command(fmt::format("fix gk_xhi all {} xplane {:.10g}", w, c_.size_x / 2));
-      s_.command(fmt::format("fix gk_ylo all {} yplane {:.10g}", w, -c_.size_y / 2));
-      s_.command(fmt::format("fix gk_yhi all {} yplane {:.10g}", w, c_.size_y / 2));
+      s_.command(fmt::format("fix gk_xlo all {} xplane {:.10g}", w, d.x_min));
+      s_.command(fmt::format("fix gk_xhi all {} xplane {:.10g}", w, d.x_max));
+      s_.command(fmt::format("fix gk_ylo all {} yplane {:.10g}", w, d.y_min));
+      s_.command(fmt::format("fix gk_yhi all {} yplane {:.10g}", w, d.y_max));
     }
   }
 
@@ -290,15 +290,14 @@ class Protocol {
                            container_.kind_name(), c_.seed));
     header("");
     mesh_walls(false);
-    const double r_in = c_.kind == Container::Kind::Cylinder ? c_.diameter / 2 - 1.05 * c_.r_max() : 0;
-    if (c_.kind == Container::Kind::Cylinder)
-      s_.command(fmt::format("region gk_ins cylinder z 0 0 {:.10g} {:.10g} {:.10g} units box", r_in, insertion_bottom(),
-                             insertion_top()));
+    const Domain& d = container_;
+    const double m = insertion_margin();
+    if (d.is_cylinder())
+      s_.command(fmt::format("region gk_ins cylinder z 0 0 {:.10g} {:.10g} {:.10g} units box", d.radius - m,
+                             insertion_bottom(), insertion_top()));
     else
       s_.command(fmt::format("region gk_ins block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box",
-                             -c_.size_x / 2 + 1.05 * c_.r_max(), c_.size_x / 2 - 1.05 * c_.r_max(),
-                             -c_.size_y / 2 + 1.05 * c_.r_max(), c_.size_y / 2 - 1.05 * c_.r_max(), insertion_bottom(),
-                             insertion_top()));
+                             d.x_min + m, d.x_max - m, d.y_min + m, d.y_max - m, insertion_bottom(), insertion_top()));
     // LIGGGHTS distributes by mass fraction: convert the configured number fractions.
     double mass_total = 0;
     for (size_t i = 0; i < c_.radii.size(); ++i) mass_total += c_.number_fractions[i] * std::pow(c_.radii[i], 3);

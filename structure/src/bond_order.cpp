@@ -25,10 +25,9 @@ Q6 local_q6m(const std::vector<Vec3>& position, const NeighbourTable& t, size_t 
   Q6 q{};
   const uint32_t* nb = t.nearest_of(i);
   for (int a = 0; a < NeighbourTable::kNearest; ++a) {
-    const Vec3& pj = position[nb[a]];
+    const Vec3 r = t.domain.displacement(position[i], position[nb[a]]);
     const double d = t.nearest_dist[i * NeighbourTable::kNearest + a];
-    const Vec3 u = {(pj[0] - position[i][0]) / d, (pj[1] - position[i][1]) / d,
-                    (pj[2] - position[i][2]) / d};
+    const Vec3 u = {r[0] / d, r[1] / d, r[2] / d};
     const Q6 y = spherical_harmonics_6(u);
     for (int m = 0; m <= 6; ++m) q[m] += y[m];
   }

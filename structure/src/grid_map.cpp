@@ -25,7 +25,7 @@ size_t MapGrid::cell_of(const Vec3& p, const Container& c) const {
 
 MapGrid make_map_grid(const Container& c, double bin) {
   MapGrid g;
-  g.radial = c.kind == Container::Kind::Cylinder;
+  g.radial = c.is_cylinder();
   g.bin = bin;
   g.origin0 = g.radial ? 0.0 : c.x_min;
   const double extent0 = g.radial ? c.radius : c.x_max - c.x_min;

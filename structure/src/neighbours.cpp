@@ -2,73 +2,61 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nanoflann.hpp>
 
+#include "gk/neighbour_query.hpp"
 #include "gk/parallel.hpp"
 
 namespace gk {
 namespace {
-
-struct Cloud {
-  const std::vector<Vec3>& p;
-  size_t kdtree_get_point_count() const { return p.size(); }
-  double kdtree_get_pt(size_t i, size_t dim) const { return p[i][dim]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud,
-                                                 3, uint32_t>;
 
 // Largest centre distance at which grain i can still be linked to any grain (radius <= r_max).
 double link_reach(double r_i, double r_max, double gap_epsilon) {
   return r_i + r_max + gap_epsilon * effective_radius(r_i, r_max);
 }
 
+// Radius of a sphere holding `count` centres at the grains' mean density (bounding box widened
+// by a diameter, so a flat layer gives a finite value): a grid this coarse finds the 12 nearest
+// neighbours of an interior grain in its 27 cells.
+double sphere_radius_holding(size_t count, const std::vector<Vec3>& position, double r_max) {
+  Vec3 lo = position[0], hi = position[0];
+  for (const auto& p : position)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  double volume = 1;
+  for (int k = 0; k < 3; ++k) volume *= hi[k] - lo[k] + 2 * r_max;
+  return std::cbrt(3.0 * count * volume / (4 * M_PI * position.size()));
+}
+
 }  // namespace
 
-NeighbourTable build_neighbours(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                                double gap_epsilon) {
+NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& position,
+                                const std::vector<double>& radius, double gap_epsilon) {
   constexpr int k = NeighbourTable::kNearest;
   const size_t n = position.size();
   NeighbourTable t;
   t.n = n;
+  t.domain = domain;
   t.nearest.resize(n * k);
   t.nearest_dist.resize(n * k);
-  const Cloud cloud{position};
-  const Tree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   const double r_max = *std::max_element(radius.begin(), radius.end());
+  // 1.5 x 12 centres on average inside the cell radius: few grains need a wider block.
+  const double cell =
+      std::max(link_reach(r_max, r_max, gap_epsilon), sphere_radius_holding(3 * k / 2, position, r_max));
+  const NeighbourQuery query(domain, position, cell);
 
   std::vector<std::vector<uint32_t>> linked(n);
-  // A few more than 12 + self, so that the thermal links of a dense mono-disperse packing
-  // (up to ~14) nearly always come from this one query without a radius search.
-  constexpr int kQuery = k + 6;
-  const size_t query = std::min<size_t>(kQuery, n);
   parallel_for(n, [&](size_t begin, size_t end) {
-    uint32_t idx[kQuery];
-    double d2[kQuery];
-    std::vector<std::pair<uint32_t, double>> found;
+    std::vector<Neighbour> near;
     for (size_t i = begin; i < end; ++i) {
-      const size_t got = tree.knnSearch(position[i].data(), query, idx, d2);
-      // The query point itself comes first unless another centre coincides with it.
-      int out = 0;
-      for (size_t a = 0; a < got && out < k; ++a) {
-        if (idx[a] == i) continue;
-        t.nearest[i * k + out] = idx[a];
-        t.nearest_dist[i * k + out] = std::sqrt(d2[a]);
-        ++out;
+      query.nearest(i, k, near);
+      for (int a = 0; a < k; ++a) {
+        t.nearest[i * k + a] = near[a].j;
+        t.nearest_dist[i * k + a] = std::sqrt(near[a].d2);
       }
-      const double reach = link_reach(radius[i], r_max, gap_epsilon);
       auto& li = linked[i];
-      if (got == n || std::sqrt(d2[got - 1]) > reach) {  // every candidate is in hand
-        for (size_t a = 0; a < got; ++a)
-          if (idx[a] != i && thermally_linked(radius[i], radius[idx[a]], std::sqrt(d2[a]), gap_epsilon))
-            li.push_back(idx[a]);
-      } else {
-        tree.radiusSearch(position[i].data(), reach * reach, found, nanoflann::SearchParams(0, 0, true));
-        for (const auto& [j, dd] : found)
-          if (j != i && thermally_linked(radius[i], radius[j], std::sqrt(dd), gap_epsilon))
-            li.push_back(j);
-      }
+      query.for_each_within(i, link_reach(radius[i], r_max, gap_epsilon), [&](uint32_t j, const Vec3&, double d2) {
+        if (thermally_linked(radius[i], radius[j], std::sqrt(d2), gap_epsilon)) li.push_back(j);
+      });
+      std::sort(li.begin(), li.end());  // independent of the cell layout
     }
   });
   t.linked_offset.assign(n + 1, 0);

@@ -48,7 +48,7 @@ void check_distinct_centres(const Snapshot& s, const NeighbourTable& t, const st
 }  // namespace
 
 double wall_distance(const Container& c, const Vec3& p) {
-  return std::min({p[2] - c.z_bottom, c.z_top - p[2], c.lateral_clearance(p)});
+  return c.wall_clearance(p);
 }
 
 double voronoi_packing_fraction(double radius, double cell_volume) {
@@ -64,9 +64,7 @@ void check_linked_overlaps(const Snapshot& s, const NeighbourTable& table, const
     for (uint64_t a = table.linked_offset[i]; a < table.linked_offset[i + 1]; ++a) {
       const uint32_t j = table.linked[a];
       if (j <= i) continue;
-      const Vec3 &p = s.position[i], &q = s.position[j];
-      const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                                 (p[2] - q[2]) * (p[2] - q[2]));
+      const double d = s.container.distance(s.position[i], s.position[j]);
       check_overlap_share(limit, source, s.id[i], s.id[j], pair_overlap_share(s.radius[i], s.radius[j], d));
     }
   }
@@ -77,7 +75,7 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
                                   const std::string& source) {
   check_input(s, source);
   const size_t n = s.size();
-  const NeighbourTable table = build_neighbours(s.position, s.radius, o.gap_epsilon);
+  const NeighbourTable table = build_neighbours(s.container, s.position, s.radius, o.gap_epsilon);
   check_distinct_centres(s, table, source);
   check_linked_overlaps(s, table, o.overlap, source);
 
@@ -107,9 +105,7 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
     g.interior[i] = !g.near_wall[i] && g.cell_flags[i] == 0;
     for (uint64_t a = table.linked_offset[i]; a < table.linked_offset[i + 1]; ++a) {
       const uint32_t j = table.linked[a];
-      const Vec3 &p = s.position[i], &q = s.position[j];
-      const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                                 (p[2] - q[2]) * (p[2] - q[2]));
+      const double d = s.container.distance(s.position[i], s.position[j]);
       if (pair_overlap(s.radius[i], s.radius[j], d) > 0)
         ++g.contacts[i];
       else

@@ -46,7 +46,7 @@ PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
     const double w = out.weight[i], r = s.radius[i];
     if (wants_image(p[2] - c.z_bottom, r)) add_site(out, mirror(p, 2, c.z_bottom), w);
     if (wants_image(c.z_top - p[2], r)) add_site(out, mirror(p, 2, c.z_top), w);
-    if (c.kind == Container::Kind::Box) {
+    if (!c.is_cylinder()) {
       if (wants_image(p[0] - c.x_min, r)) add_site(out, mirror(p, 0, c.x_min), w);
       if (wants_image(c.x_max - p[0], r)) add_site(out, mirror(p, 0, c.x_max), w);
       if (wants_image(p[1] - c.y_min, r)) add_site(out, mirror(p, 1, c.y_min), w);

@@ -64,7 +64,7 @@ TEST(StructureCli, AnalyseMapCorrelate) {
   EXPECT_EQ(sf.id, s.id);
   EXPECT_EQ(sf.snapshot, "0");
   EXPECT_NEAR(sf.result.globals.mean_phi_v, M_PI / 6, 1e-9);
-  EXPECT_EQ(gk::structure_snapshot(sf).container.kind, s.container.kind);
+  EXPECT_EQ(gk::structure_snapshot(sf).container.kind_name(), s.container.kind_name());
 
   const auto result = tmp("sc_result.h5");
   gk::test::write_thermal_result(result, s, {gk::test::sc_column_solve(s, 6, 0.6, 1.4)});

@@ -205,13 +205,13 @@ TEST(BondOrder, JitteredFccKeepsS6RandomPointsDoNot) {
   for (auto& p : s.position)
     for (auto& x : p) x += u(rng);
   const auto inner = deep(s, 2.0);
-  const auto jitter = gk::bond_order(s.position, gk::build_neighbours(s.position, s.radius, 0.5), 0.7);
+  const auto jitter = gk::bond_order(s.position, gk::build_neighbours(s.container, s.position, s.radius, 0.5), 0.7);
   for (size_t i = 0; i < s.size(); ++i)
     if (inner[i]) { EXPECT_EQ(jitter.s6[i], 12) << i; }
 
   const auto p = random_points(4000, 1.0, 5);
   const std::vector<double> r(p.size(), 1e-3);
-  const auto rnd = gk::bond_order(p, gk::build_neighbours(p, r, 0.5), 0.7);
+  const auto rnd = gk::bond_order(p, gk::build_neighbours(gk::Domain::box(0, 1, 0, 1, 0, 1), p, r, 0.5), 0.7);
   double mean = 0;
   for (int v : rnd.s6) mean += v;
   mean /= rnd.s6.size();
@@ -222,7 +222,7 @@ TEST(BondOrder, JitteredFccKeepsS6RandomPointsDoNot) {
 TEST(BondOrder, ThresholdIsConfigurable) {
   const auto p = random_points(2000, 1.0, 9);
   const std::vector<double> r(p.size(), 1e-3);
-  const auto t = gk::build_neighbours(p, r, 0.5);
+  const auto t = gk::build_neighbours(gk::Domain::box(0, 1, 0, 1, 0, 1), p, r, 0.5);
   const auto strict = gk::bond_order(p, t, 0.9), loose = gk::bond_order(p, t, 0.3);
   long a = 0, b = 0;
   for (size_t i = 0; i < p.size(); ++i) {

@@ -27,8 +27,8 @@ inline constexpr int64_t kBottomPlateId = -1, kTopPlateId = -2;
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share);
 
-// Calls visit(i, j, centre distance) once for every pair of rows i < j whose spheres overlap
-// (cell-list search, O(N)).
+// Calls visit(i, j, centre distance) once for every pair of rows i < j whose spheres overlap, in
+// increasing (i, j) (the shared NeighbourQuery: minimum image across periodic faces).
 void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_t, size_t, double)>& visit);
 
 struct OverlapStats {

@@ -5,31 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "gk/domain.hpp"
+
 namespace gk {
-
-using Vec3 = std::array<double, 3>;
-
-// Container with its axis along z. The bottom and top plates are the thermal plates; the
-// lateral wall (cylinder mantle or box sides) is adiabatic.
-struct Container {
-  enum class Kind { Cylinder, Box };
-  Kind kind = Kind::Box;
-  double center_x = 0, center_y = 0, radius = 0;     // cylinder
-  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // box
-  double z_bottom = 0, z_top = 0;                     // plate planes
-  std::string hot_plate = "top";
-  std::string cold_plate = "bottom";
-
-  static Container cylinder(double cx, double cy, double radius, double z_bottom, double z_top);
-  static Container box(double x_min, double x_max, double y_min, double y_max, double z_bottom,
-                       double z_top);
-  double height() const { return z_top - z_bottom; }
-  double cross_section() const;  // m^2
-  double volume() const { return cross_section() * height(); }
-  // Distance from a centre to the lateral wall (positive inside).
-  double lateral_clearance(const Vec3& p) const;
-  std::string kind_name() const { return kind == Kind::Cylinder ? "cylinder" : "box"; }
-};
 
 // Mechanical facts of the DEM run that the thermal stage needs.
 struct DemInfo {

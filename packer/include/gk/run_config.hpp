@@ -29,9 +29,7 @@ struct RunConfig {
   MaterialProps material;
 
   // container (axis z, bottom plate at z = 0)
-  Container::Kind kind = Container::Kind::Cylinder;
-  double diameter = 0;            // cylinder
-  double size_x = 0, size_y = 0;  // box
+  Domain container;               // nominal: cylinder on the z axis or box centred on it, plates at 0 and height
   double height = 0;              // nominal container height
 
   // grains: number fractions of each radius (mono-disperse: one radius)

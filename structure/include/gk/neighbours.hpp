@@ -14,7 +14,8 @@ struct NeighbourTable {
   std::vector<double> nearest_dist;    // [n * 12], centre distances
   // Every grain j whose surface gap to i is at most gap_epsilon * r_ij (contacts included), CSR.
   std::vector<uint64_t> linked_offset;  // [n + 1]
-  std::vector<uint32_t> linked;
+  std::vector<uint32_t> linked;        // ascending j per grain
+  Domain domain;                       // the displacements to neighbours are its minimum images
   const uint32_t* nearest_of(size_t i) const { return nearest.data() + i * kNearest; }
 };
 
@@ -27,8 +28,8 @@ inline bool thermally_linked(double r_i, double r_j, double distance, double gap
   return -pair_overlap(r_i, r_j, distance) <= gap_epsilon * effective_radius(r_i, r_j);
 }
 
-// Needs at least 13 grains. Runs on all cores.
-NeighbourTable build_neighbours(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                                double gap_epsilon);
+// Needs at least 13 grains. Runs on all cores. Ties in distance go to the smaller index.
+NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& position,
+                                const std::vector<double>& radius, double gap_epsilon);
 
 }  // namespace gk

@@ -1,0 +1,104 @@
+#pragma once
+// The one neighbour search of every stage (thermal contact units, structure neighbours and
+// bond order, overlap checks): a uniform cell list over the Domain. Along periodic axes the
+// cells wrap around and every displacement is the minimum image, so a pair across a periodic
+// face is found like any other.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "gk/domain.hpp"
+
+namespace gk {
+
+struct Neighbour {
+  uint32_t j = 0;
+  Vec3 delta{};   // p_j - p_i, minimum image
+  double d2 = 0;  // |delta|^2
+};
+
+class NeighbourQuery {
+ public:
+  // `cell`: the search radius the grid is made for (searches up to it visit the 27 cells
+  // around a grain). Positions are kept by reference: they must outlive the query.
+  NeighbourQuery(const Domain& domain, const std::vector<Vec3>& position, double cell);
+
+  size_t size() const { return p_.size(); }
+  // Calls f(j, delta, d2) for every grain j != i with d2 <= radius^2, in cell order.
+  // Throws gk::InputError when radius exceeds half a periodic length (images would be missed).
+  template <class F>
+  void for_each_within(size_t i, double radius, F&& f) const;
+  // Grains j > i within radius, ordered by j: each pair once, in a fixed order.
+  void later_within(size_t i, double radius, std::vector<Neighbour>& out) const;
+  // The k nearest grains j != i, closest first, ties by smaller j (fewer if there are not k).
+  void nearest(size_t i, size_t k, std::vector<Neighbour>& out) const;
+
+ private:
+  // Up to two inclusive runs of cell coordinates along one axis (a periodic run may wrap).
+  struct Runs {
+    int64_t lo[2], hi[2];
+    int count = 0;
+  };
+  Runs runs(int64_t centre, int64_t reach, int axis) const;
+  // Cells around grain i, `reach` cells each way: f(member) for every grain in them.
+  template <class F>
+  void for_each_in_block(size_t i, int64_t reach, F&& f) const;
+  // Radius around grain i that a block of `reach` cells surely contains (infinite once the
+  // block spans every axis).
+  double covered_radius(size_t i, int64_t reach) const;
+  int64_t coord(double x, int axis) const;
+  int64_t block_reach(double radius) const;  // cells each way that hold every grain within radius
+  Vec3 delta(const Vec3& p, const Vec3& q) const;
+  void check_radius(double radius) const;
+
+  const std::vector<Vec3>& p_;
+  bool periodic_[3];
+  double len_[3];                 // periodic lengths
+  double cell_;                   // smallest cell width
+  double lo_[3], width_[3];       // grid origin and cell widths
+  int64_t n_[3];
+  std::vector<int64_t> start_;     // cells in x-fastest order: members_[start_[c] .. start_[c+1])
+  std::vector<uint32_t> members_;
+  std::vector<int64_t> cell_of_;   // [n * 3]: each grain's cell coordinates
+};
+
+// f(i, j, delta, d2) for every pair i < j within radius, in increasing (i, j).
+template <class F>
+void for_each_pair_within(const NeighbourQuery& q, double radius, F&& f) {
+  std::vector<Neighbour> near;
+  for (size_t i = 0; i < q.size(); ++i) {
+    q.later_within(i, radius, near);
+    for (const Neighbour& nb : near) f(i, size_t(nb.j), nb.delta, nb.d2);
+  }
+}
+
+// ---- implementation of the templates ------------------------------------------------------
+
+template <class F>
+void NeighbourQuery::for_each_in_block(size_t i, int64_t reach, F&& f) const {
+  const int64_t* c = &cell_of_[3 * i];
+  const Runs rz = runs(c[2], reach, 2), ry = runs(c[1], reach, 1), rx = runs(c[0], reach, 0);
+  for (int a = 0; a < rz.count; ++a)
+    for (int64_t z = rz.lo[a]; z <= rz.hi[a]; ++z)
+      for (int b = 0; b < ry.count; ++b)
+        for (int64_t y = ry.lo[b]; y <= ry.hi[b]; ++y) {
+          const int64_t row = (z * n_[1] + y) * n_[0];
+          for (int e = 0; e < rx.count; ++e)
+            for (int64_t m = start_[row + rx.lo[e]]; m < start_[row + rx.hi[e] + 1]; ++m) f(members_[m]);
+        }
+}
+
+template <class F>
+void NeighbourQuery::for_each_within(size_t i, double radius, F&& f) const {
+  check_radius(radius);
+  const double r2 = radius * radius;
+  const Vec3& p = p_[i];
+  for_each_in_block(i, block_reach(radius), [&](uint32_t j) {
+    if (j == i) return;
+    const Vec3 d = delta(p, p_[j]);
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (d2 <= r2) f(j, d, d2);
+  });
+}
+
+}  // namespace gk

@@ -1,0 +1,151 @@
+#include "gk/neighbour_query.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "gk/error.hpp"
+
+namespace gk {
+
+namespace {
+// Nearer first; equal distances by index, so the order never depends on the cell layout.
+bool closer(const Neighbour& a, const Neighbour& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); }
+}  // namespace
+
+NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p, double cell)
+    : p_(p) {
+  if (!(cell > 0) || !std::isfinite(cell)) throw std::invalid_argument("NeighbourQuery: cell must be positive");
+  const Vec3 dlo = domain.lower(), dlen = domain.lengths();
+  // Walled axes span the grains' bounding box, periodic axes the box itself.
+  Vec3 lo = p.empty() ? dlo : p[0], hi = lo;
+  for (const auto& q : p)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], q[k]);
+      hi[k] = std::max(hi[k], q[k]);
+    }
+  double extent[3];
+  for (int k = 0; k < 3; ++k) {
+    periodic_[k] = domain.periodic(k);
+    len_[k] = dlen[k];
+    extent[k] = periodic_[k] ? dlen[k] : hi[k] - lo[k] + cell;
+  }
+  // Sparse packings would make too many empty cells: keep at most ~4 cells per grain.
+  cell = std::max(cell, std::cbrt(extent[0] * extent[1] * extent[2] / (4.0 * std::max<size_t>(p.size(), 1))));
+  cell_ = cell;
+  for (int k = 0; k < 3; ++k) {
+    if (periodic_[k]) {
+      lo_[k] = dlo[k];
+      n_[k] = std::max<int64_t>(1, static_cast<int64_t>(len_[k] / cell));
+      width_[k] = len_[k] / n_[k];
+    } else {
+      lo_[k] = lo[k];
+      n_[k] = static_cast<int64_t>((hi[k] - lo[k]) / cell) + 1;
+      width_[k] = cell;
+    }
+  }
+  start_.assign(n_[0] * n_[1] * n_[2] + 1, 0);
+  cell_of_.resize(3 * p.size());
+  std::vector<int64_t> flat(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    for (int k = 0; k < 3; ++k) cell_of_[3 * i + k] = coord(p[i][k], k);
+    flat[i] = (cell_of_[3 * i + 2] * n_[1] + cell_of_[3 * i + 1]) * n_[0] + cell_of_[3 * i];
+    ++start_[flat[i] + 1];
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  members_.resize(p.size());
+  std::vector<int64_t> fill(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < p.size(); ++i) members_[fill[flat[i]]++] = static_cast<uint32_t>(i);
+}
+
+int64_t NeighbourQuery::coord(double x, int k) const {
+  if (periodic_[k]) x = wrap_coordinate(x, lo_[k], len_[k]);
+  const int64_t c = static_cast<int64_t>(std::floor((x - lo_[k]) / width_[k]));
+  return std::clamp<int64_t>(c, 0, n_[k] - 1);
+}
+
+int64_t NeighbourQuery::block_reach(double radius) const {
+  return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(radius / cell_)));
+}
+
+NeighbourQuery::Runs NeighbourQuery::runs(int64_t centre, int64_t reach, int k) const {
+  Runs r;
+  const int64_t n = n_[k], lo = centre - reach, hi = centre + reach;
+  auto add = [&](int64_t a, int64_t b) { r.lo[r.count] = a, r.hi[r.count] = b, ++r.count; };
+  if (!periodic_[k]) {
+    add(std::max<int64_t>(lo, 0), std::min(hi, n - 1));
+  } else if (2 * reach + 1 >= n) {
+    add(0, n - 1);  // every cell once, however far the block reaches
+  } else if (lo < 0) {
+    add(lo + n, n - 1), add(0, hi);
+  } else if (hi >= n) {
+    add(lo, n - 1), add(0, hi - n);
+  } else {
+    add(lo, hi);
+  }
+  return r;
+}
+
+double NeighbourQuery::covered_radius(size_t i, int64_t reach) const {
+  double covered = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const int64_t c = cell_of_[3 * i + k];
+    const bool spans = periodic_[k] ? 2 * reach + 1 >= n_[k] : c - reach <= 0 && c + reach >= n_[k] - 1;
+    if (spans) continue;
+    const double x = (periodic_[k] ? wrap_coordinate(p_[i][k], lo_[k], len_[k]) : p_[i][k]) - lo_[k];
+    // A walled side clamped at the grid edge has no grain beyond it.
+    if (periodic_[k] || c - reach > 0) covered = std::min(covered, x - (c - reach) * width_[k]);
+    if (periodic_[k] || c + reach < n_[k] - 1) covered = std::min(covered, (c + reach + 1) * width_[k] - x);
+  }
+  return std::max(covered, 0.0);
+}
+
+Vec3 NeighbourQuery::delta(const Vec3& p, const Vec3& q) const {
+  Vec3 d = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+  for (int k = 0; k < 3; ++k)
+    if (periodic_[k]) d[k] = minimum_image(d[k], len_[k]);
+  return d;
+}
+
+void NeighbourQuery::check_radius(double radius) const {
+  for (int k = 0; k < 3; ++k)
+    if (periodic_[k] && radius > 0.5 * len_[k])
+      throw InputError("", "container",
+                       "periodic length along " + std::string(1, "xyz"[k]) + " (" + std::to_string(len_[k]) +
+                           " m) is less than twice the neighbour search radius (" + std::to_string(radius) +
+                           " m): a grain would meet two images of one neighbour",
+                       "enlarge the periodic box");
+}
+
+void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour>& out) const {
+  out.clear();
+  for_each_within(i, radius, [&](uint32_t j, const Vec3& d, double d2) {
+    if (j > i) out.push_back({j, d, d2});
+  });
+  std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
+}
+
+void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) const {
+  out.clear();
+  k = std::min(k, p_.empty() ? 0 : p_.size() - 1);
+  if (k == 0) return;
+  const Vec3& p = p_[i];
+  // Widen the block until k candidates lie within the radius it surely covers: no grain
+  // outside the block can then be nearer than them.
+  for (int64_t reach = 1;; ++reach) {
+    out.clear();
+    for_each_in_block(i, reach, [&](uint32_t j) {
+      if (j == i) return;
+      const Vec3 d = delta(p, p_[j]);
+      out.push_back({j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]});
+    });
+    const double c = covered_radius(i, reach), c2 = c * c;
+    const auto sure = std::count_if(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.d2 <= c2; });
+    if (size_t(sure) >= k) break;
+  }
+  std::partial_sort(out.begin(), out.begin() + k, out.end(), closer);
+  out.resize(k);
+}
+
+}  // namespace gk
