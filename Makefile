@@ -11,7 +11,7 @@ DEBS := cmake g++ make pkg-config git \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libhdf5-dev libsuitesparse-dev libopenblas-dev libmetis-dev \
   libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
-  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libnanoflann-dev \
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev \
   liggghts libliggghts-dev gnuplot-nox \
   libgmsh-dev libgetfem-dev python3
 

@@ -8,7 +8,6 @@ find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Threads REQUIRED)
 
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
-find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 # SuiteSparse/CHOLMOD (64-bit cholmod_l interface); BLAS resolves to OpenBLAS via
 # Debian's libblas.so.3 alternative once libopenblas-dev is installed.

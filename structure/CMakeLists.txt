@@ -10,7 +10,7 @@ target_link_libraries(gk_voronoi_cgal PUBLIC gk_io PRIVATE CGAL::CGAL)
 add_library(gk_structure
   src/wall_images.cpp src/neighbours.cpp src/bond_order.cpp src/structure.cpp
   src/structure_io.cpp src/grid_map.cpp src/grain_tensor.cpp src/statistics.cpp)
-target_include_directories(gk_structure PUBLIC include PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_include_directories(gk_structure PUBLIC include)
 target_link_libraries(gk_structure PUBLIC gk_io PRIVATE gk_voronoi_cgal Boost::headers
   nlohmann_json::nlohmann_json fmt::fmt)
 
