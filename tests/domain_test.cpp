@@ -371,3 +371,10 @@ TEST(PackingFormatV2, BadPeriodicInputIsANamedError) {
   for (auto& p : f.snapshots[0].position) p = f.snapshots[0].container.wrap(p);
   EXPECT_THROW(gk::write_packing(tmp("short.h5"), f), gk::InputError);
 }
+
+TEST(Domain, NanIsNotWrappedAway) {
+  const gk::Domain d = gk::Domain::periodic_box(0, 1, 0, 1, 0, 1);
+  EXPECT_TRUE(std::isnan(d.wrap({NAN, 0.5, 0.5})[0]));
+  const std::vector<gk::Vec3> p = {{0.5, 0.5, 0.5}, {NAN, 0.5, 0.5}};
+  EXPECT_THROW(gk::NeighbourQuery(d, p, 0.1), gk::InputError);
+}

@@ -10,8 +10,9 @@ double minimum_image(double delta, double length) { return delta - length * std:
 
 double wrap_coordinate(double x, double lo, double length) {
   const double w = x - length * std::floor((x - lo) / length);
-  // A point a hair below lo lands on lo + length after rounding: that is lo's image.
-  return w < lo + length ? w : lo;
+  // Rounding can land a point a hair below lo on lo + length (lo's image) or just under lo.
+  // NaN stays NaN, for the caller's check to see.
+  return w >= lo + length || w < lo ? lo : w;
 }
 
 Domain Domain::cylinder(double cx, double cy, double r, double zb, double zt) {

@@ -9,17 +9,15 @@
 
 namespace gk {
 
-namespace {
-// Nearer first; equal distances by index, so the order never depends on the cell layout.
-bool closer(const Neighbour& a, const Neighbour& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); }
-}  // namespace
-
 NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p, double cell)
     : p_(p) {
   if (!(cell > 0) || !std::isfinite(cell)) throw std::invalid_argument("NeighbourQuery: cell must be positive");
   const Vec3 dlo = domain.lower(), dlen = domain.lengths();
   // Walled axes span the grains' bounding box, periodic axes the box itself.
   Vec3 lo = p.empty() ? dlo : p[0], hi = lo;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!std::isfinite(p[i][0]) || !std::isfinite(p[i][1]) || !std::isfinite(p[i][2]))
+      throw InputError("", "position", "NaN or infinite coordinate (row " + std::to_string(i) + ")");
   for (const auto& q : p)
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], q[k]);
@@ -44,13 +42,12 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
       n_[k] = static_cast<int64_t>((hi[k] - lo[k]) / cell) + 1;
       width_[k] = cell;
     }
+    inv_width_[k] = 1 / width_[k];
   }
   start_.assign(n_[0] * n_[1] * n_[2] + 1, 0);
-  cell_of_.resize(3 * p.size());
   std::vector<int64_t> flat(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
-    for (int k = 0; k < 3; ++k) cell_of_[3 * i + k] = coord(p[i][k], k);
-    flat[i] = (cell_of_[3 * i + 2] * n_[1] + cell_of_[3 * i + 1]) * n_[0] + cell_of_[3 * i];
+    flat[i] = (coord(p[i][2], 2) * n_[1] + coord(p[i][1], 1)) * n_[0] + coord(p[i][0], 0);
     ++start_[flat[i] + 1];
   }
   for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
@@ -61,8 +58,8 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
 
 int64_t NeighbourQuery::coord(double x, int k) const {
   if (periodic_[k]) x = wrap_coordinate(x, lo_[k], len_[k]);
-  const int64_t c = static_cast<int64_t>(std::floor((x - lo_[k]) / width_[k]));
-  return std::clamp<int64_t>(c, 0, n_[k] - 1);
+  // x >= lo_ (the grains' minimum or the wrapped box), so truncation is the floor.
+  return std::min(static_cast<int64_t>((x - lo_[k]) * inv_width_[k]), n_[k] - 1);
 }
 
 int64_t NeighbourQuery::block_reach(double radius) const {
@@ -90,7 +87,7 @@ NeighbourQuery::Runs NeighbourQuery::runs(int64_t centre, int64_t reach, int k) 
 double NeighbourQuery::covered_radius(size_t i, int64_t reach) const {
   double covered = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    const int64_t c = cell_of_[3 * i + k];
+    const int64_t c = coord(p_[i][k], k);
     const bool spans = periodic_[k] ? 2 * reach + 1 >= n_[k] : c - reach <= 0 && c + reach >= n_[k] - 1;
     if (spans) continue;
     const double x = (periodic_[k] ? wrap_coordinate(p_[i][k], lo_[k], len_[k]) : p_[i][k]) - lo_[k];
@@ -120,9 +117,7 @@ void NeighbourQuery::check_radius(double radius) const {
 
 void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour>& out) const {
   out.clear();
-  for_each_within(i, radius, [&](uint32_t j, const Vec3& d, double d2) {
-    if (j > i) out.push_back({j, d, d2});
-  });
+  scan_within(i, radius, i + 1, [&](uint32_t j, const Vec3& d, double d2) { out.push_back({j, d, d2}); });
   std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
 }
 
@@ -131,21 +126,25 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   k = std::min(k, p_.empty() ? 0 : p_.size() - 1);
   if (k == 0) return;
   const Vec3& p = p_[i];
-  // Widen the block until k candidates lie within the radius it surely covers: no grain
-  // outside the block can then be nearer than them.
+  // Candidates as (d2, j): equal distances order by index, so the result never depends on the cells.
+  thread_local std::vector<std::pair<double, uint32_t>> sure;
+  // Keep only grains within the radius the block surely covers (no grain outside it is nearer);
+  // widen the block until k of them are found.
   for (int64_t reach = 1;; ++reach) {
-    out.clear();
+    const double c = covered_radius(i, reach), c2 = c * c;
+    sure.clear();
     for_each_in_block(i, reach, [&](uint32_t j) {
       if (j == i) return;
       const Vec3 d = delta(p, p_[j]);
-      out.push_back({j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]});
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 <= c2) sure.push_back({d2, j});
     });
-    const double c = covered_radius(i, reach), c2 = c * c;
-    const auto sure = std::count_if(out.begin(), out.end(), [&](const Neighbour& nb) { return nb.d2 <= c2; });
-    if (size_t(sure) >= k) break;
+    if (sure.size() >= k) break;
   }
-  std::partial_sort(out.begin(), out.begin() + k, out.end(), closer);
-  out.resize(k);
+  std::nth_element(sure.begin(), sure.begin() + (k - 1), sure.end());
+  std::sort(sure.begin(), sure.begin() + k);
+  sure.resize(k);
+  for (const auto& [d2, j] : sure) out.push_back({j, delta(p, p_[j]), d2});
 }
 
 }  // namespace gk

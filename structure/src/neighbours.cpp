@@ -38,24 +38,33 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
   t.nearest.resize(n * k);
   t.nearest_dist.resize(n * k);
   const double r_max = *std::max_element(radius.begin(), radius.end());
-  // 1.5 x 12 centres on average inside the cell radius: few grains need a wider block.
+  // A few more than 12, so that the thermal links of a dense mono-disperse packing (up to ~14)
+  // nearly always come from this one query without a radius search.
+  constexpr size_t kQuery = k + 5;
+  // ~1.5 x kQuery centres on average inside the cell radius: few grains need a wider block.
   const double cell =
-      std::max(link_reach(r_max, r_max, gap_epsilon), sphere_radius_holding(3 * k / 2, position, r_max));
+      std::max(link_reach(r_max, r_max, gap_epsilon), sphere_radius_holding(3 * kQuery / 2, position, r_max));
   const NeighbourQuery query(domain, position, cell);
 
   std::vector<std::vector<uint32_t>> linked(n);
   parallel_for(n, [&](size_t begin, size_t end) {
     std::vector<Neighbour> near;
     for (size_t i = begin; i < end; ++i) {
-      query.nearest(i, k, near);
+      query.nearest(i, kQuery, near);
       for (int a = 0; a < k; ++a) {
         t.nearest[i * k + a] = near[a].j;
         t.nearest_dist[i * k + a] = std::sqrt(near[a].d2);
       }
       auto& li = linked[i];
-      query.for_each_within(i, link_reach(radius[i], r_max, gap_epsilon), [&](uint32_t j, const Vec3&, double d2) {
+      auto link = [&](uint32_t j, double d2) {
         if (thermally_linked(radius[i], radius[j], std::sqrt(d2), gap_epsilon)) li.push_back(j);
-      });
+      };
+      const double reach = link_reach(radius[i], r_max, gap_epsilon);
+      if (near.size() == n - 1 || near.back().d2 > reach * reach) {  // every candidate is in hand
+        for (const Neighbour& nb : near) link(nb.j, nb.d2);
+      } else {
+        query.for_each_within(i, reach, [&](uint32_t j, const Vec3&, double d2) { link(j, d2); });
+      }
       std::sort(li.begin(), li.end());  // independent of the cell layout
     }
   });

@@ -40,6 +40,10 @@ class NeighbourQuery {
     int count = 0;
   };
   Runs runs(int64_t centre, int64_t reach, int axis) const;
+  // f(j, delta, d2) for every grain j >= first, j != i, within radius; j < first is skipped
+  // before any arithmetic.
+  template <class F>
+  void scan_within(size_t i, double radius, size_t first, F&& f) const;
   // Cells around grain i, `reach` cells each way: f(member) for every grain in them.
   template <class F>
   void for_each_in_block(size_t i, int64_t reach, F&& f) const;
@@ -55,11 +59,10 @@ class NeighbourQuery {
   bool periodic_[3];
   double len_[3];                 // periodic lengths
   double cell_;                   // smallest cell width
-  double lo_[3], width_[3];       // grid origin and cell widths
+  double lo_[3], width_[3], inv_width_[3];  // grid origin and cell widths
   int64_t n_[3];
   std::vector<int64_t> start_;     // cells in x-fastest order: members_[start_[c] .. start_[c+1])
   std::vector<uint32_t> members_;
-  std::vector<int64_t> cell_of_;   // [n * 3]: each grain's cell coordinates
 };
 
 // f(i, j, delta, d2) for every pair i < j within radius, in increasing (i, j).
@@ -76,7 +79,7 @@ void for_each_pair_within(const NeighbourQuery& q, double radius, F&& f) {
 
 template <class F>
 void NeighbourQuery::for_each_in_block(size_t i, int64_t reach, F&& f) const {
-  const int64_t* c = &cell_of_[3 * i];
+  const int64_t c[3] = {coord(p_[i][0], 0), coord(p_[i][1], 1), coord(p_[i][2], 2)};
   const Runs rz = runs(c[2], reach, 2), ry = runs(c[1], reach, 1), rx = runs(c[0], reach, 0);
   for (int a = 0; a < rz.count; ++a)
     for (int64_t z = rz.lo[a]; z <= rz.hi[a]; ++z)
@@ -89,16 +92,21 @@ void NeighbourQuery::for_each_in_block(size_t i, int64_t reach, F&& f) const {
 }
 
 template <class F>
-void NeighbourQuery::for_each_within(size_t i, double radius, F&& f) const {
+void NeighbourQuery::scan_within(size_t i, double radius, size_t first, F&& f) const {
   check_radius(radius);
   const double r2 = radius * radius;
   const Vec3& p = p_[i];
   for_each_in_block(i, block_reach(radius), [&](uint32_t j) {
-    if (j == i) return;
+    if (j < first || j == i) return;
     const Vec3 d = delta(p, p_[j]);
     const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (d2 <= r2) f(j, d, d2);
   });
+}
+
+template <class F>
+void NeighbourQuery::for_each_within(size_t i, double radius, F&& f) const {
+  scan_within(i, radius, 0, f);
 }
 
 }  // namespace gk
