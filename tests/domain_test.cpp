@@ -378,3 +378,25 @@ TEST(Domain, NanIsNotWrappedAway) {
   const std::vector<gk::Vec3> p = {{0.5, 0.5, 0.5}, {NAN, 0.5, 0.5}};
   EXPECT_THROW(gk::NeighbourQuery(d, p, 0.1), gk::InputError);
 }
+
+TEST(PackingFormatV2, UnwrappedCentreInAFileIsRefusedOnRead) {
+  const gk::Domain d = gk::Domain::laterally_periodic_box(0, 0.01, 0, 0.01, 0, 0.01);
+  gk::PackingFile f;
+  f.snapshots.push_back(periodic_snapshot(d, 30, 5e-4, 8));
+  const std::string path = tmp("unwrapped_read.h5");
+  gk::write_packing(path, f);
+  {
+    gk::h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    std::vector<double> pos;
+    for (const auto& p : f.snapshots[0].position) pos.insert(pos.end(), p.begin(), p.end());
+    pos[3 * 5 + 1] = 0.0125;  // grain row 5: y beyond y_max
+    hid_t ds = H5Dopen2(file.id(), "/snapshots/000/position", H5P_DEFAULT);
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, pos.data()), 0);
+    H5Dclose(ds);
+  }
+  const auto e = read_error(path);
+  EXPECT_EQ(e.file(), path);
+  EXPECT_EQ(e.field(), "/snapshots/000/position");
+  EXPECT_NE(std::string(e.what()).find("row 5"), std::string::npos) << e.what();
+  EXPECT_NE(e.fix().find("wrap"), std::string::npos) << e.what();
+}

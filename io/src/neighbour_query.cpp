@@ -27,6 +27,8 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
   for (int k = 0; k < 3; ++k) {
     periodic_[k] = domain.periodic(k);
     len_[k] = dlen[k];
+    if (periodic_[k] && !(len_[k] > 0 && std::isfinite(len_[k])))
+      throw std::invalid_argument("NeighbourQuery: a periodic length must be positive");
     extent[k] = periodic_[k] ? dlen[k] : hi[k] - lo[k] + cell;
   }
   // Sparse packings would make too many empty cells: keep at most ~4 cells per grain.
