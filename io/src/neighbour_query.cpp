@@ -24,6 +24,7 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
       hi[k] = std::max(hi[k], q[k]);
     }
   double extent[3];
+  any_periodic_ = domain.any_periodic();
   for (int k = 0; k < 3; ++k) {
     periodic_[k] = domain.periodic(k);
     len_[k] = dlen[k];
@@ -102,8 +103,9 @@ double NeighbourQuery::covered_radius(size_t i, int64_t reach) const {
 
 Vec3 NeighbourQuery::delta(const Vec3& p, const Vec3& q) const {
   Vec3 d = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-  for (int k = 0; k < 3; ++k)
-    if (periodic_[k]) d[k] = minimum_image(d[k], len_[k]);
+  if (any_periodic_)
+    for (int k = 0; k < 3; ++k)
+      if (periodic_[k]) d[k] = minimum_image(d[k], len_[k]);
   return d;
 }
 

@@ -56,7 +56,7 @@ class NeighbourQuery {
   void check_radius(double radius) const;
 
   const std::vector<Vec3>& p_;
-  bool periodic_[3];
+  bool periodic_[3], any_periodic_;
   double len_[3];                 // periodic lengths
   double cell_;                   // smallest cell width
   double lo_[3], width_[3], inv_width_[3];  // grid origin and cell widths
@@ -81,13 +81,17 @@ template <class F>
 void NeighbourQuery::for_each_in_block(size_t i, int64_t reach, F&& f) const {
   const int64_t c[3] = {coord(p_[i][0], 0), coord(p_[i][1], 1), coord(p_[i][2], 2)};
   const Runs rz = runs(c[2], reach, 2), ry = runs(c[1], reach, 1), rx = runs(c[0], reach, 0);
+  // Locals: f's stores could alias the members, which would reload them on every grain.
+  const int64_t* start = start_.data();
+  const uint32_t* members = members_.data();
+  const int64_t nx = n_[0], ny = n_[1];
   for (int a = 0; a < rz.count; ++a)
     for (int64_t z = rz.lo[a]; z <= rz.hi[a]; ++z)
       for (int b = 0; b < ry.count; ++b)
         for (int64_t y = ry.lo[b]; y <= ry.hi[b]; ++y) {
-          const int64_t row = (z * n_[1] + y) * n_[0];
+          const int64_t row = (z * ny + y) * nx;
           for (int e = 0; e < rx.count; ++e)
-            for (int64_t m = start_[row + rx.lo[e]]; m < start_[row + rx.hi[e] + 1]; ++m) f(members_[m]);
+            for (int64_t m = start[row + rx.lo[e]], end = start[row + rx.hi[e] + 1]; m < end; ++m) f(members[m]);
         }
 }
 
