@@ -3,3 +3,6 @@
 add_executable(structure_bench structure_bench.cpp)
 target_link_libraries(structure_bench PRIVATE gk_structure gk_packer fmt::fmt)
 target_include_directories(structure_bench PRIVATE ${CLI11_INCLUDE_DIR})
+
+add_executable(periodic_cells_bench periodic_cells_bench.cpp)
+target_link_libraries(periodic_cells_bench PRIVATE gk_structure)

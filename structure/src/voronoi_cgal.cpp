@@ -1,4 +1,4 @@
-// The only translation unit that includes CGAL: power cells from a 3-D regular triangulation.
+// Power cells from a 3-D regular triangulation (CGAL; the periodic one is voronoi_periodic_cgal.cpp).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "gk/voronoi.hpp"
+#include "power_face.hpp"
 
 namespace gk {
 namespace {
@@ -17,10 +18,10 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using WPoint = K::Weighted_point_3;
 
-// Power centre of a tetrahedron and whether it lies in the container.
+// Power centre of a tetrahedron and the CellFlag bits it sets on the cells it is a vertex of.
 struct CellInfo {
   Vec3 centre{0, 0, 0};
-  bool inside = true;
+  uint8_t flags = 0;
 };
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
@@ -31,20 +32,9 @@ using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, K, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-// Distance from site i to the radical plane of (i, j) along i->j: (D^2 + w_i - w_j) / (2D).
-double radical_plane_offset(double distance, double w_i, double w_j) {
-  return (distance * distance + w_i - w_j) / (2 * distance);
-}
-
 }  // namespace
 
-PowerCells power_cells(const PowerSites& sites, const std::function<bool(const Vec3&)>& inside) {
+PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags) {
   const size_t n_all = sites.centre.size(), n = sites.n_real;
   std::vector<std::pair<WPoint, uint32_t>> points;
   points.reserve(n_all);
@@ -62,7 +52,9 @@ PowerCells power_cells(const PowerSites& sites, const std::function<bool(const V
         c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
         c->vertex(3)->point());
     c->info().centre = {w.x(), w.y(), w.z()};
-    c->info().inside = inside(c->info().centre);
+    const auto& p0 = c->vertex(0)->point();
+    c->info().flags = vertex_flags(
+        c->info().centre, power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight()));
   }
 
   PowerCells out;
@@ -72,55 +64,32 @@ PowerCells power_cells(const PowerSites& sites, const std::function<bool(const V
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
     if (v->info() < n) out.flags[v->info()] = 0;
 
+  const size_t first_wall = n + sites.n_periodic;
+  auto end = [&](uint32_t k) -> power_face::End {
+    return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
+  };
   std::vector<Vec3> ring;
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
     const auto vi = e->first->vertex(e->second), vj = e->first->vertex(e->third);
     const uint32_t i = vi->info(), j = vj->info();
     if (i >= n && j >= n) continue;  // face between two images
     ring.clear();
-    bool unbounded = false, outside = false;
+    bool unbounded = false;
+    uint8_t bad = 0;
     auto cc = rt.incident_cells(*e), done = cc;
     do {
       if (rt.is_infinite(cc)) {
         unbounded = true;
       } else {
         ring.push_back(cc->info().centre);
-        outside |= !cc->info().inside;
+        bad |= cc->info().flags;
       }
     } while (++cc != done);
-    const uint8_t bad = (unbounded ? kCellUnbounded : 0) | (outside ? kCellOutside : 0);
+    if (unbounded) bad |= kCellUnbounded;
     if (i < n) out.flags[i] |= bad;
     if (j < n) out.flags[j] |= bad;
     if (unbounded) continue;
-
-    const Vec3& pi = sites.centre[i];
-    const Vec3 d = sub(sites.centre[j], pi);
-    const double distance = std::sqrt(dot(d, d));
-    const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
-    // Planar convex polygon: its area is the vector area projected on the face normal u.
-    Vec3 area_vec{0, 0, 0};
-    for (size_t k = 1; k + 1 < ring.size(); ++k) {
-      const Vec3 t = cross(sub(ring[k], ring[0]), sub(ring[k + 1], ring[0]));
-      for (int a = 0; a < 3; ++a) area_vec[a] += 0.5 * t[a];
-    }
-    const double area = std::fabs(dot(area_vec, u));
-    const double wi = sites.weight[i], wj = sites.weight[j];
-    const double significant = 1e-10 * std::max(wi, wj);
-    // Pyramid with the face as base and the site as apex: V = h A / 3 (signed h).
-    if (i < n) {
-      out.volume[i] += radical_plane_offset(distance, wi, wj) * area / 3;
-      if (area > significant) {
-        ++out.faces[i];
-        if (j >= n) out.flags[i] |= kCellCutByWall;
-      }
-    }
-    if (j < n) {
-      out.volume[j] += radical_plane_offset(distance, wj, wi) * area / 3;
-      if (area > significant) {
-        ++out.faces[j];
-        if (i >= n) out.flags[j] |= kCellCutByWall;
-      }
-    }
+    power_face::add_face(out, end(i), end(j), ring);
   }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))

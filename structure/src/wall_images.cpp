@@ -27,7 +27,23 @@ Vec3 radial_reflection(const Vec3& p, const Container& c) {
   return {c.center_x + dx * scale, c.center_y + dy * scale, p[2]};
 }
 
+// An image closer than 1e-9 r to its grain would nearly coincide with it: such a grain
+// straddles the wall and is flagged through its cell vertices instead.
+bool wants_image(double distance, double r, double image_depth) {
+  return distance < image_depth && distance > 1e-9 * r;
+}
+
 }  // namespace
+
+void add_mirror_images(PowerSites& s, size_t count, int axis, double plane, int side,
+                       double image_depth) {
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 p = s.centre[i];
+    const double w = s.weight[i];
+    if (wants_image(side * (p[axis] - plane), std::sqrt(w), image_depth))
+      add_site(s, mirror(p, axis, plane), w);
+  }
+}
 
 PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
   PowerSites out;
@@ -36,25 +52,19 @@ PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
   out.weight.reserve(s.size());
   for (double r : s.radius) out.weight.push_back(r * r);
   const Container& c = s.container;
-  // An image closer than this to its grain would nearly coincide with it: such a grain
-  // straddles the wall and is flagged through its cell vertices instead.
-  auto wants_image = [&](double distance, double r) {
-    return distance < image_depth && distance > 1e-9 * r;
-  };
-  for (size_t i = 0; i < s.size(); ++i) {
-    const Vec3& p = s.position[i];
-    const double w = out.weight[i], r = s.radius[i];
-    if (wants_image(p[2] - c.z_bottom, r)) add_site(out, mirror(p, 2, c.z_bottom), w);
-    if (wants_image(c.z_top - p[2], r)) add_site(out, mirror(p, 2, c.z_top), w);
-    if (c.kind == Container::Kind::Box) {
-      if (wants_image(p[0] - c.x_min, r)) add_site(out, mirror(p, 0, c.x_min), w);
-      if (wants_image(c.x_max - p[0], r)) add_site(out, mirror(p, 0, c.x_max), w);
-      if (wants_image(p[1] - c.y_min, r)) add_site(out, mirror(p, 1, c.y_min), w);
-      if (wants_image(c.y_max - p[1], r)) add_site(out, mirror(p, 1, c.y_max), w);
-    } else if (wants_image(c.lateral_clearance(p), r)) {
-      add_site(out, radial_reflection(p, c), w);
-    }
+  const size_t n = s.size();
+  add_mirror_images(out, n, 2, c.z_bottom, +1, image_depth);
+  add_mirror_images(out, n, 2, c.z_top, -1, image_depth);
+  if (c.kind == Container::Kind::Box) {
+    add_mirror_images(out, n, 0, c.x_min, +1, image_depth);
+    add_mirror_images(out, n, 0, c.x_max, -1, image_depth);
+    add_mirror_images(out, n, 1, c.y_min, +1, image_depth);
+    add_mirror_images(out, n, 1, c.y_max, -1, image_depth);
+    return out;
   }
+  for (size_t i = 0; i < n; ++i)
+    if (wants_image(c.lateral_clearance(s.position[i]), s.radius[i], image_depth))
+      add_site(out, radial_reflection(s.position[i], c), out.weight[i]);
   return out;
 }
 
@@ -68,7 +78,9 @@ PowerCells radical_cells(const Snapshot& s, double image_depth_diameters) {
   const PowerSites sites = sites_with_wall_images(s, image_depth_diameters * 2 * r_max);
   // Vertices on a wall come out within round-off of it.
   const double tolerance = 1e-9 * std::max(s.container.height(), 2 * r_max);
-  return power_cells(sites, [&](const Vec3& x) { return inside_container(s.container, x, tolerance); });
+  return power_cells(sites, [&](const Vec3& x, double) -> uint8_t {
+    return inside_container(s.container, x, tolerance) ? 0 : kCellOutside;
+  });
 }
 
 }  // namespace gk

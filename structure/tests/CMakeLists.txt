@@ -6,3 +6,8 @@ target_link_libraries(structure_test PRIVATE gk_structure gk_packer Boost::heade
 target_compile_definitions(structure_test PRIVATE GK_STRUCTURE_BIN="$<TARGET_FILE:structure>")
 gtest_discover_tests(structure_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 add_dependencies(structure_test structure)
+
+# Periodic radical cells: its own small executable (no packer, no CLI).
+add_executable(structure_periodic_test voronoi_periodic_test.cpp)
+target_link_libraries(structure_periodic_test PRIVATE gk_structure GTest::gtest_main)
+gtest_discover_tests(structure_periodic_test)

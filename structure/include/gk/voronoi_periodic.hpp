@@ -1,0 +1,52 @@
+#pragma once
+// Radical (power) cells of grains in a box that is periodic along some axes: on those axes
+// periodic copies of the grains take the place of walls, so no cell is cut there (issue 13).
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "gk/voronoi.hpp"
+
+namespace gk {
+
+// Axis-aligned box [lo, hi); a non-periodic axis has walls (mirror planes) at lo and hi.
+struct PeriodicBox {
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  std::array<bool, 3> periodic{true, true, true};
+};
+
+enum class PeriodicRoute {
+  Auto,      // CGAL's periodic triangulation where it applies, explicit images elsewhere
+  Periodic,  // Periodic_3_regular_triangulation_3 only; throws InputError where it cannot run
+  Images,    // periodic copies (and wall mirrors) in a plain Regular_triangulation_3
+};
+
+// Per-grain cells, as radical_cells returns them (volume, faces, flags). Periodic axes give no
+// wall faces and no kCellOutside; walls on the other axes act as in radical_cells (mirror
+// images `image_depth_diameters` largest diameters deep, at least one radius). On periodic axes
+// the copies reach that deep too and are deepened until every cell is provably complete. A
+// centre outside [lo, hi) on a periodic axis is wrapped into the box. Positions and radii must
+// be finite and r > 0 (analyse_structure checks this). Throws InputError for an empty box,
+// sizes that differ, or a route that cannot take the box.
+PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
+                                  const std::vector<double>& radius, const PeriodicBox& box,
+                                  double image_depth_diameters = 3.0,
+                                  PeriodicRoute route = PeriodicRoute::Auto);
+
+// x moved by whole periods into [lo, lo + length).
+double wrap_periodic(double x, double lo, double length);
+
+// Whether every one of 14^3 sub-cubes of [0, side)^3 holds a centre: then every point is
+// within sqrt(3) side/14 of a centre, so every empty orthosphere (weights shifted to >= 0) is
+// smaller than side/8, and CGAL's periodic triangulation stays in its 1-sheeted covering.
+// Auto takes the CGAL route only then (a set that fails that covering costs CGAL seconds).
+bool dense_for_periodic_cube(const std::vector<Vec3>& centre, double side);
+
+// The CGAL route: a fully periodic cube [0, side)^3, centres inside it. Empty when P3RT3
+// cannot take the set: a weight spread of side^2/64 or more, or too few grains for CGAL's
+// 1-sheeted covering (it needs every empty orthosphere smaller than side/8).
+std::optional<PowerCells> periodic_cube_power_cells(const std::vector<Vec3>& centre,
+                                                    const std::vector<double>& weight,
+                                                    double side);
+
+}  // namespace gk

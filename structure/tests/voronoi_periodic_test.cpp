@@ -1,0 +1,227 @@
+// Radical cells in periodic boxes against exact lattice answers, a hand-computed radical plane,
+// the box volume, and each other (CGAL's periodic triangulation vs explicit images).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gk/error.hpp"
+#include "gk/structure.hpp"
+#include "gk/voronoi.hpp"
+#include "gk/voronoi_periodic.hpp"
+
+namespace {
+
+using gk::PeriodicRoute;
+
+struct Grains {
+  std::vector<gk::Vec3> position;
+  std::vector<double> radius;
+  gk::PeriodicBox box;
+};
+
+// n[0] x n[1] x n[2] cubic cells of side a, sites at (cell + basis + 1/4) a: a box [0, n a).
+Grains lattice(const std::vector<gk::Vec3>& basis, double a, double r, std::array<int, 3> n) {
+  Grains g;
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k)
+        for (const auto& b : basis) {
+          g.position.push_back({(i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a});
+          g.radius.push_back(r);
+        }
+  g.box.hi = {n[0] * a, n[1] * a, n[2] * a};
+  return g;
+}
+
+const double kR = 1e-3;  // grain radius, m
+Grains sc(std::array<int, 3> n) { return lattice({{0, 0, 0}}, 2 * kR, kR, n); }
+Grains bcc(int n) { return lattice({{0, 0, 0}, {.5, .5, .5}}, 4 * kR / std::sqrt(3.0), kR, {n, n, n}); }
+Grains fcc(int n) {
+  return lattice({{0, 0, 0}, {.5, .5, 0}, {.5, 0, .5}, {0, .5, .5}}, 2 * std::sqrt(2.0) * kR, kR, {n, n, n});
+}
+
+gk::PowerCells cells(const Grains& g, PeriodicRoute route = PeriodicRoute::Auto) {
+  return gk::periodic_radical_cells(g.position, g.radius, g.box, 3.0, route);
+}
+
+double box_volume(const gk::PeriodicBox& b) {
+  return (b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
+}
+
+// Every grain has the lattice cell: phi_V, face count and flags.
+void expect_lattice_cells(const Grains& g, const gk::PowerCells& c, double phi, int faces) {
+  ASSERT_EQ(c.volume.size(), g.position.size());
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    EXPECT_NEAR(gk::voronoi_packing_fraction(g.radius[i], c.volume[i]), phi, 1e-10) << "grain " << i;
+    EXPECT_EQ(c.faces[i], faces) << "grain " << i;
+    EXPECT_EQ(c.flags[i], 0) << "grain " << i;
+  }
+}
+
+void expect_tiles_box(const Grains& g, const gk::PowerCells& c) {
+  double total = 0;
+  for (double v : c.volume) total += v;
+  EXPECT_NEAR(total / box_volume(g.box), 1.0, 1e-10);
+}
+
+// Lattice points moved by up to `jitter` lattice spacings, some of them across the box faces
+// (wrapped), radii from `radii` at random.
+Grains jittered(Grains g, double jitter, const std::vector<double>& radii, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double a = 2 * kR;
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    for (auto& x : g.position[i]) x += jitter * a * u(rng);
+    g.radius[i] = radii[rng() % radii.size()];
+  }
+  return g;
+}
+
+const double kPi = M_PI;
+
+TEST(PeriodicCells, FccEveryGrainHasTheRhombicDodecahedron) {
+  const double phi = kPi / (3 * std::sqrt(2.0));
+  const Grains small = fcc(3);  // 108 grains: too few for CGAL's 1-sheeted cover, images
+  ASSERT_EQ(small.position.size(), 108u);
+  expect_lattice_cells(small, cells(small), phi, 12);
+  expect_lattice_cells(small, cells(small, PeriodicRoute::Images), phi, 12);
+  const Grains large = fcc(5);  // 500 grains: CGAL's periodic triangulation
+  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), phi, 12);
+  expect_lattice_cells(large, cells(large, PeriodicRoute::Images), phi, 12);
+}
+
+TEST(PeriodicCells, ScEveryGrainHasTheCube) {
+  const Grains small = sc({4, 4, 4});  // CGAL's 1-sheeted cover needs 7^3 or more: images
+  EXPECT_FALSE(gk::dense_for_periodic_cube(small.position, small.box.hi[0]));
+  expect_lattice_cells(small, cells(small), kPi / 6, 6);
+  const Grains large = sc({8, 8, 8});
+  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), kPi / 6, 6);
+  const Grains dense = sc({16, 16, 16});  // Auto takes CGAL's route
+  EXPECT_TRUE(gk::dense_for_periodic_cube(dense.position, dense.box.hi[0]));
+  expect_lattice_cells(dense, cells(dense), kPi / 6, 6);
+}
+
+TEST(PeriodicCells, BccEveryGrainHasTheTruncatedOctahedron) {
+  const double phi = kPi * std::sqrt(3.0) / 8;
+  const Grains small = bcc(3);
+  expect_lattice_cells(small, cells(small), phi, 14);
+  const Grains large = bcc(5);
+  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), phi, 14);
+}
+
+TEST(PeriodicCells, NonCubicBoxUsesImages) {
+  const Grains g = sc({4, 3, 5});
+  expect_lattice_cells(g, cells(g), kPi / 6, 6);
+  EXPECT_THROW(cells(g, PeriodicRoute::Periodic), gk::InputError);
+}
+
+TEST(PeriodicCells, JitteredSetTilesTheBoxAndBothRoutesAgree) {
+  const Grains g = jittered(sc({10, 10, 10}), 0.3, {kR}, 11);
+  const auto p3 = cells(g, PeriodicRoute::Periodic), images = cells(g, PeriodicRoute::Images);
+  expect_tiles_box(g, p3);
+  expect_tiles_box(g, images);
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    EXPECT_NEAR(images.volume[i] / p3.volume[i], 1.0, 1e-10) << i;
+    EXPECT_EQ(images.faces[i], p3.faces[i]) << i;
+  }
+  const Grains flat = jittered(sc({6, 5, 4}), 0.3, {kR}, 12);  // non-cubic
+  expect_tiles_box(flat, cells(flat));
+}
+
+TEST(PeriodicCells, TwoRadiiTileTheBoxAndBothRoutesAgree) {
+  const Grains g = jittered(sc({8, 8, 8}), 0.2, {0.8 * kR, kR}, 13);
+  const auto p3 = cells(g, PeriodicRoute::Periodic), images = cells(g, PeriodicRoute::Images);
+  expect_tiles_box(g, p3);
+  expect_tiles_box(g, images);
+  double big = 0, small = 0;
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    EXPECT_NEAR(images.volume[i] / p3.volume[i], 1.0, 1e-10) << i;
+    (g.radius[i] == kR ? big : small) += p3.volume[i];
+  }
+  EXPECT_GT(big, small);  // about half each, and the large grains get the larger cells
+}
+
+TEST(PeriodicCells, RadicalPlaneSitsWherePowersAreEqual) {
+  // Grains A (r = 1) at x = 0 and B (r = 0.5) at x = 1.6, repeated with period 3.2 along x and
+  // 2 along y and z: the cells are slabs 2 x 2 wide between the radical planes. By hand, the
+  // plane at x = t has t^2 - 1 = (1.6 - t)^2 - 0.25, so t = 3.31 / 3.2 = 1.034375.
+  Grains g;
+  g.position = {{0, 0, 0}, {1.6, 0, 0}};
+  g.radius = {1.0, 0.5};
+  g.box.lo = {-0.5, -1, -1};
+  g.box.hi = {2.7, 1, 1};
+  const auto c = cells(g);
+  const double t = 1.034375;
+  EXPECT_NEAR(c.volume[0], 2 * t * 2 * 2, 1e-12);
+  EXPECT_NEAR(c.volume[1], 2 * (1.6 - t) * 2 * 2, 1e-12);
+  EXPECT_EQ(c.faces[0], 6);
+  EXPECT_EQ(c.faces[1], 6);
+}
+
+TEST(PeriodicCells, LateralPeriodicBedBetweenPlates) {
+  // SC layers at one radius from the plates: the plate mirrors continue the lattice, so every
+  // cell is the cube; only the plates cut cells, nothing laterally.
+  Grains g = sc({4, 4, 5});
+  const double a = 2 * kR;
+  g.box.lo = {-1.3 * a, -0.6 * a, 0.25 * a - kR};  // lateral box shifted: the bed crosses it
+  g.box.hi = {2.7 * a, 3.4 * a, 4.25 * a + kR};
+  g.box.periodic = {true, true, false};
+  const auto c = cells(g);
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    EXPECT_NEAR(gk::voronoi_packing_fraction(kR, c.volume[i]), kPi / 6, 1e-10) << i;
+    EXPECT_EQ(c.faces[i], 6) << i;
+    const double z = g.position[i][2];
+    const bool plate_layer = z < a || z > 4 * a;
+    EXPECT_EQ(c.flags[i], plate_layer ? gk::kCellCutByWall : 0) << i;
+  }
+  expect_tiles_box(g, c);
+}
+
+TEST(PeriodicCells, WithoutPeriodicAxesMatchesTheBoxContainer) {
+  Grains g = sc({4, 3, 5});
+  g.box.periodic = {false, false, false};
+  gk::Snapshot s;
+  s.position = g.position;
+  s.radius = g.radius;
+  s.container = gk::Container::box(0, g.box.hi[0], 0, g.box.hi[1], 0, g.box.hi[2]);
+  const auto mine = cells(g), theirs = gk::radical_cells(s, 3.0);
+  for (size_t i = 0; i < g.position.size(); ++i) {
+    EXPECT_NEAR(mine.volume[i], theirs.volume[i], 1e-12 * theirs.volume[i]) << i;
+    EXPECT_EQ(mine.faces[i], theirs.faces[i]) << i;
+    EXPECT_EQ(mine.flags[i], theirs.flags[i]) << i;
+  }
+}
+
+TEST(PeriodicCells, CentresOutsideThePeriodicBoxAreWrapped) {
+  for (const Grains& g : {jittered(sc({4, 3, 5}), 0.3, {kR}, 21), jittered(sc({8, 8, 8}), 0.3, {kR}, 22)}) {
+    Grains moved = g;
+    for (size_t i = 0; i < g.position.size(); i += 3)
+      for (int axis = 0; axis < 3; ++axis)
+        moved.position[i][axis] += (int(i % 7) - 3) * (g.box.hi[axis] - g.box.lo[axis]);
+    const auto a = cells(g), b = cells(moved);
+    for (size_t i = 0; i < g.position.size(); ++i)
+      EXPECT_NEAR(b.volume[i] / a.volume[i], 1.0, 1e-10) << i;
+  }
+  EXPECT_DOUBLE_EQ(gk::wrap_periodic(-0.25, 0, 1), 0.75);
+  EXPECT_DOUBLE_EQ(gk::wrap_periodic(3.0, 1, 2), 1.0);
+  EXPECT_LT(gk::wrap_periodic(-1e-18, 0, 1), 1.0);  // round-off onto the upper face goes to lo
+}
+
+TEST(PeriodicCells, OneGrainFillsTheBox) {
+  Grains g;
+  g.position = {{0.3, 0.2, 0.9}};
+  g.radius = {0.1};
+  g.box.hi = {1, 1, 1};
+  const auto c = cells(g);
+  EXPECT_NEAR(c.volume[0], 1.0, 1e-12);
+  EXPECT_EQ(c.faces[0], 6);
+}
+
+TEST(PeriodicCells, RefusesAnEmptyBox) {
+  Grains g = sc({2, 2, 2});
+  g.box.hi[1] = g.box.lo[1];
+  EXPECT_THROW(cells(g), gk::InputError);
+}
+
+}  // namespace
