@@ -1,6 +1,7 @@
 // Times periodic radical cells (CGAL periodic triangulation and explicit images) against the
-// walled radical_cells on the same jittered FCC grains. Not a test: run
-// `build/bench/structure/periodic_cells_bench [cells per side]` (default 29: 97 556 grains).
+// walled radical_cells on the same grains: jittered FCC, then as many uniformly random centres.
+// Not a test: run `build/bench/structure/periodic_cells_bench [cells per side]` (default 29:
+// 97 556 grains).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +35,14 @@ gk::Snapshot periodic_fcc(int n) {
   return s;
 }
 
+// As many centres as `s` has, uniformly random in its box (overlapping grains: a Poisson set).
+gk::Snapshot uniform(gk::Snapshot s) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0, s.container.x_max);
+  for (auto& p : s.position) p = {u(rng), u(rng), u(rng)};
+  return s;
+}
+
 template <class F>
 void time(const char* what, F f) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -46,9 +55,7 @@ void time(const char* what, F f) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 29;
-  const gk::Snapshot s = periodic_fcc(n);
+void run(const gk::Snapshot& s) {
   const gk::Container& c = s.container;
   std::printf("%zu grains, box volume %.12g m^3\n", s.size(), c.volume());
   gk::PeriodicBox box;
@@ -64,5 +71,11 @@ int main(int argc, char** argv) {
   time("lateral periodic + plates, images", [&] {
     return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Auto);
   });
+}
+
+int main(int argc, char** argv) {
+  const gk::Snapshot s = periodic_fcc(argc > 1 ? std::atoi(argv[1]) : 29);
+  run(s);
+  run(uniform(s));
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Periodic_3_regular_triangulation_3.h>
 #include <CGAL/Periodic_3_regular_triangulation_traits_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
@@ -18,13 +19,36 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Gt = CGAL::Periodic_3_regular_triangulation_traits_3<K>;
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<Gt, CGAL::Periodic_3_triangulation_ds_vertex_base_3<>>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, Gt, Vb0>;
-using Cb = CGAL::Regular_triangulation_cell_base_3<Gt, CGAL::Periodic_3_triangulation_ds_cell_base_3<>>;
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<Gt, CGAL::Periodic_3_triangulation_ds_cell_base_3<>>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<Vec3, Gt, Cb0>;  // power centre, cell's frame
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using P3RT3 = CGAL::Periodic_3_regular_triangulation_3<Gt, Tds>;
 
 template <class P>
 Vec3 vec(const P& p) {
   return {p.x(), p.y(), p.z()};
+}
+
+// Power centre of every tetrahedron, in the frame of its own vertex offsets (computed once:
+// CGAL's dual() of an edge recomputes it for every cell around the edge).
+void store_power_centres(P3RT3& rt) {
+  const auto centre = K().construct_weighted_circumcenter_3_object();
+  for (auto c = rt.cells_begin(); c != rt.cells_end(); ++c)
+    c->info() = vec(centre(rt.point(c, 0), rt.point(c, 1), rt.point(c, 2), rt.point(c, 3)));
+}
+
+// The ring of power centres around the edge (c, i, j), in the frame of c.
+void edge_ring(const P3RT3& rt, P3RT3::Cell_handle c, int i, int j, double side,
+               std::vector<Vec3>& ring) {
+  const auto v = c->vertex(i);
+  const auto home = rt.periodic_point(c, i).second;
+  ring.clear();
+  auto cc = rt.incident_cells(c, i, j), done = cc;
+  do {
+    const auto shift = home - rt.periodic_point(cc, cc->index(v)).second;
+    const Vec3& x = cc->info();
+    ring.push_back({x[0] + shift.x() * side, x[1] + shift.y() * side, x[2] + shift.z() * side});
+  } while (++cc != done);
 }
 
 // Gives every vertex the index of its grain (CGAL's range insert takes bare weighted points)
@@ -75,17 +99,14 @@ std::optional<PowerCells> periodic_cube_power_cells(const std::vector<Vec3>& cen
   out.flags = std::move(*flags);
   out.volume.assign(n, 0.0);
   out.faces.assign(n, 0);
-  std::vector<K::Point_3> dual;
+  store_power_centres(rt);
   std::vector<Vec3> ring;
-  // In the 1-sheeted covering every edge of the flat torus is stored once; points and the
-  // dual ring come in the frame of the edge's cell, so copies across the box line up.
+  // In the 1-sheeted covering every edge of the flat torus is stored once; its end points and
+  // ring come in the frame of the edge's cell, so copies across the box line up.
   for (auto e = rt.edges_begin(); e != rt.edges_end(); ++e) {
     const auto c = e->first;
     const uint32_t i = c->vertex(e->second)->info(), j = c->vertex(e->third)->info();
-    dual.clear();
-    rt.dual(c, e->second, e->third, std::back_inserter(dual));
-    ring.clear();
-    for (const auto& p : dual) ring.push_back(vec(p));
+    edge_ring(rt, c, e->second, e->third, side, ring);
     power_face::add_face(out, {vec(rt.point(c, e->second).point()), weight[i], int64_t(i), false},
                          {vec(rt.point(c, e->third).point()), weight[j], int64_t(j), false}, ring);
   }

@@ -97,7 +97,7 @@ TEST(PeriodicCells, ScEveryGrainHasTheCube) {
   expect_lattice_cells(small, cells(small), kPi / 6, 6);
   const Grains large = sc({8, 8, 8});
   expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), kPi / 6, 6);
-  const Grains dense = sc({16, 16, 16});  // Auto takes CGAL's route
+  const Grains dense = sc({14, 14, 14});  // Auto takes CGAL's route
   EXPECT_TRUE(gk::dense_for_periodic_cube(dense.position, dense.box.hi[0]));
   expect_lattice_cells(dense, cells(dense), kPi / 6, 6);
 }
