@@ -1,4 +1,4 @@
-// Power cells from a 3-D regular triangulation (CGAL; the periodic one is voronoi_periodic_cgal.cpp).
+// Power cells from a 3-D regular triangulation (CGAL; the periodic one: voronoi_periodic_cgal.cpp).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
@@ -53,8 +53,8 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
         c->vertex(3)->point());
     c->info().centre = {w.x(), w.y(), w.z()};
     const auto& p0 = c->vertex(0)->point();
-    c->info().flags = vertex_flags(
-        c->info().centre, power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight()));
+    const double power = power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight());
+    c->info().flags = vertex_flags(c->info().centre, power);
   }
 
   PowerCells out;

@@ -17,9 +17,11 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Gt = CGAL::Periodic_3_regular_triangulation_traits_3<K>;
-using Vb0 = CGAL::Regular_triangulation_vertex_base_3<Gt, CGAL::Periodic_3_triangulation_ds_vertex_base_3<>>;
+using DsVb = CGAL::Periodic_3_triangulation_ds_vertex_base_3<>;
+using Vb0 = CGAL::Regular_triangulation_vertex_base_3<Gt, DsVb>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, Gt, Vb0>;
-using Cb0 = CGAL::Regular_triangulation_cell_base_3<Gt, CGAL::Periodic_3_triangulation_ds_cell_base_3<>>;
+using DsCb = CGAL::Periodic_3_triangulation_ds_cell_base_3<>;
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<Gt, DsCb>;
 using Cb = CGAL::Triangulation_cell_base_with_info_3<Vec3, Gt, Cb0>;  // power centre, cell's frame
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using P3RT3 = CGAL::Periodic_3_regular_triangulation_3<Gt, Tds>;

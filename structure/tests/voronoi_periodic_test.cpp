@@ -27,7 +27,8 @@ Grains lattice(const std::vector<gk::Vec3>& basis, double a, double r, std::arra
     for (int j = 0; j < n[1]; ++j)
       for (int k = 0; k < n[2]; ++k)
         for (const auto& b : basis) {
-          g.position.push_back({(i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a});
+          g.position.push_back(
+              {(i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a});
           g.radius.push_back(r);
         }
   g.box.hi = {n[0] * a, n[1] * a, n[2] * a};
@@ -36,9 +37,12 @@ Grains lattice(const std::vector<gk::Vec3>& basis, double a, double r, std::arra
 
 const double kR = 1e-3;  // grain radius, m
 Grains sc(std::array<int, 3> n) { return lattice({{0, 0, 0}}, 2 * kR, kR, n); }
-Grains bcc(int n) { return lattice({{0, 0, 0}, {.5, .5, .5}}, 4 * kR / std::sqrt(3.0), kR, {n, n, n}); }
+Grains bcc(int n) {
+  return lattice({{0, 0, 0}, {.5, .5, .5}}, 4 * kR / std::sqrt(3.0), kR, {n, n, n});
+}
 Grains fcc(int n) {
-  return lattice({{0, 0, 0}, {.5, .5, 0}, {.5, 0, .5}, {0, .5, .5}}, 2 * std::sqrt(2.0) * kR, kR, {n, n, n});
+  const double a = 2 * std::sqrt(2.0) * kR;
+  return lattice({{0, 0, 0}, {.5, .5, 0}, {.5, 0, .5}, {0, .5, .5}}, a, kR, {n, n, n});
 }
 
 gk::PowerCells cells(const Grains& g, PeriodicRoute route = PeriodicRoute::Auto) {
@@ -53,7 +57,7 @@ double box_volume(const gk::PeriodicBox& b) {
 void expect_lattice_cells(const Grains& g, const gk::PowerCells& c, double phi, int faces) {
   ASSERT_EQ(c.volume.size(), g.position.size());
   for (size_t i = 0; i < g.position.size(); ++i) {
-    EXPECT_NEAR(gk::voronoi_packing_fraction(g.radius[i], c.volume[i]), phi, 1e-10) << "grain " << i;
+    EXPECT_NEAR(gk::voronoi_packing_fraction(g.radius[i], c.volume[i]), phi, 1e-10) << i;
     EXPECT_EQ(c.faces[i], faces) << "grain " << i;
     EXPECT_EQ(c.flags[i], 0) << "grain " << i;
   }
@@ -194,7 +198,8 @@ TEST(PeriodicCells, WithoutPeriodicAxesMatchesTheBoxContainer) {
 }
 
 TEST(PeriodicCells, CentresOutsideThePeriodicBoxAreWrapped) {
-  for (const Grains& g : {jittered(sc({4, 3, 5}), 0.3, {kR}, 21), jittered(sc({8, 8, 8}), 0.3, {kR}, 22)}) {
+  for (const Grains& g :
+       {jittered(sc({4, 3, 5}), 0.3, {kR}, 21), jittered(sc({8, 8, 8}), 0.3, {kR}, 22)}) {
     Grains moved = g;
     for (size_t i = 0; i < g.position.size(); i += 3)
       for (int axis = 0; axis < 3; ++axis)

@@ -14,7 +14,7 @@ enum CellFlag : uint8_t {
   kCellCutByWall = 2,  // shares a face with a wall image: the container cuts the cell
   kCellOutside = 4,    // a cell vertex lies outside the container
   kCellHidden = 8,     // no cell at all (power diagram hides the site)
-  kCellShallowImages = 16,  // periodic images may miss a neighbour (the periodic driver deepens them)
+  kCellShallowImages = 16,  // periodic copies may miss a neighbour (never returned: deepened)
 };
 
 // Sites of a power diagram: the first n_real are grains, the next n_periodic periodic copies of
