@@ -8,6 +8,7 @@
 #include "gk/neighbours.hpp"
 #include "gk/statistics.hpp"
 #include "gk/voronoi.hpp"
+#include "gk/voronoi_periodic.hpp"
 
 namespace gk {
 namespace {
@@ -83,7 +84,15 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
   res.options = o;
   GrainStructure& g = res.grains;
   {
-    PowerCells cells = radical_cells(s, o.image_depth_diameters);
+    // A periodic axis has no wall: its cells close through periodic copies, not mirrors.
+    const Container& c = s.container;
+    PowerCells cells = c.any_periodic()
+                           ? periodic_radical_cells(s.position, s.radius,
+                                                    PeriodicBox{{c.x_min, c.y_min, c.z_bottom},
+                                                                {c.x_max, c.y_max, c.z_top},
+                                                                c.periodic_axes},
+                                                    o.image_depth_diameters)
+                           : radical_cells(s, o.image_depth_diameters);
     g.volume = std::move(cells.volume);
     g.faces = std::move(cells.faces);
     g.cell_flags = std::move(cells.flags);
