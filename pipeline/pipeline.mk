@@ -116,9 +116,17 @@ else
 $(error PAPER_SCALE must be full or small (got '$(PAPER_SCALE)'))
 endif
 GEOMS := D30_H75 D40_H60 D50_H25
-# Seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
-PAPER_SEEDS ?= 1 2 3
-PAPER_CASES := $(foreach g,$(GEOMS),$(foreach n,$(PAPER_SEEDS),$(g)_seed$(n)))
+# DEM seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
+# Three for D40 and D50 (the ordering targets and the D50-vs-D30 claims), one for D30: a 5000-grain
+# run to 16 s costs 900-1450 s on one shared core, so 3 x 3 would not fit `make paper`'s 2 h.
+# PAPER_SEEDS="1 2 3" sets every geometry at once.
+PAPER_SEEDS_D30_H75 ?= 1
+PAPER_SEEDS_D40_H60 ?= 1 2 3
+PAPER_SEEDS_D50_H25 ?= 1 2 3
+seeds_of = $(if $(PAPER_SEEDS),$(PAPER_SEEDS),$(PAPER_SEEDS_$(1)))
+PAPER_CASES := $(foreach g,$(GEOMS),$(foreach n,$(call seeds_of,$(g)),$(g)_seed$(n)))
+# The first seed of a geometry: its maps (Figs. 6, 8, 9) and artificial media (Fig. 11).
+MAP_CASE = $(1)_seed$(word 1,$(call seeds_of,$(1)))
 case_geom = $(word 1,$(subst _seed, ,$(1)))
 case_seed = $(word 2,$(subst _seed, ,$(1)))
 PAPER_THERMAL := configs/pipeline/paper_thermal.toml
@@ -179,10 +187,9 @@ ART_ALPHAS := 1000 10
 ART_STATES := disorder:1 order:-1
 SIO2_KS := $(shell awk '/^\[SiO2\]/{f=1;next} /^\[/{f=0} f&&$$1=="k_s"{print $$3}' configs/materials.toml)
 ART := $(PAPER)/artificial
-ART_SEED := $(word 1,$(PAPER_SEEDS))
 # ART_RULES(geom, state, snapshot, factor): the scaled packing; ART_SOLVE(dir, alpha): its solve.
 define ART_RULES
-$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(1)_seed$(ART_SEED)/packing.h5 $(GKPIPE_SRC) | $(GKPIPE)
+$(ART)/$(1)_$(2)/f$(4)/scaled.json: $(PAPER)/$(call MAP_CASE,$(1))/packing.h5 $(GKPIPE_SRC) | $(GKPIPE)
 	@mkdir -p $$(@D)
 	$(GKPIPE) scale-radii $$< --snapshot $(3) --factor $(4) --out $$(@D)/scaled.h5 > $$(@D)/scaled.log
 endef
@@ -226,7 +233,6 @@ paper: build
 # make figures: gnuplot PNGs from the tables and maps.
 FIG := $(PAPER)/figures
 # Maps of the first seed: every D40 snapshot (Figs. 6, 8) and the last of each geometry (Fig. 9).
-MAP_CASE = $(1)_seed$(word 1,$(PAPER_SEEDS))
 D40_MAPS := $(foreach s,$(SNAPS_$(call MAP_CASE,D40_H60)),$(PAPER)/$(call MAP_CASE,D40_H60)/s$(s)/map.csv)
 LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv)
 FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
@@ -246,7 +252,7 @@ $(PAPER)/tables/zehner_schlunder.tsv: $(PAPER)/tables/validation.tsv $(GKPIPE_SR
 PAPER_RUN_small := 500 SiO2 grains of 2.3 mm per geometry (configs/pipeline/small, containers x 0.464)
 PAPER_RUN_full := 5000 SiO2 grains of 2.3 mm per geometry (configs/packer/D*_H*.toml, Table 2)
 $(FIGURES): $(FIG)/%.png: scripts/%.gp scripts/plot.sh scripts/common.gp
-	PLOT_RUN="make paper PAPER_SCALE=$(PAPER_SCALE): $(PAPER_RUN_$(PAPER_SCALE)), seeds $(PAPER_SEEDS); git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	PLOT_RUN="make paper PAPER_SCALE=$(PAPER_SCALE): $(PAPER_RUN_$(PAPER_SCALE)), seeds $(foreach g,$(GEOMS),$(g):$(subst $() ,+,$(call seeds_of,$(g)))); git $$(git rev-parse --short HEAD 2>/dev/null)" \
 	  PLOT_VARS="$(PLOT_VARS)" scripts/plot.sh scripts/$*.gp $@ $(PAPER)
 # Fig. 3 from FEM contact units (thermal chi-table over the paper's grid, ~2-4 min on 2 cores):
 # the table (HDF5 + .units.tsv + .fit.tsv) does not depend on any packing.

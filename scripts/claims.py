@@ -243,6 +243,21 @@ def seed_table(st):
 S6_TARGET, ORDERED_TARGET, STEADY_TOLERANCE = 6.0, 0.5, 0.05
 
 
+def coefficient_interval(st, cases, p, col, sign=1):
+    """95 % interval of a last-snapshot coefficient of a geometry, times sign: one seed -> its
+    bootstrap interval over grains; several -> the seeds' t interval of the mean."""
+    if len(cases) == 1:
+        c = cases[0]
+        lo, hi = st.ci(c, st.last(c), p, col)
+        return (sign * lo, sign * hi) if sign > 0 else (sign * hi, sign * lo)
+    return seed_interval([st.get(c, st.last(c), p, col) * sign for c in cases])
+
+
+def value_interval(vs):
+    """The seeds' t interval of the mean; a single value is its own (degenerate) interval."""
+    return (vs[0], vs[0]) if len(vs) == 1 else seed_interval(vs)
+
+
 def last_doubling_change(st, c):
     """|S6(T) - S6(T/2)| / S6(T/2) for the last snapshot (T its vibration time); NaN without a T/2 snapshot."""
     labs = st.snaps[c]
@@ -274,17 +289,15 @@ def ordering_claims(st):
            + "; ".join(lines)]
     d50 = [st.get(c, st.last(c), 1e5, "mean_S6") for c in st.cases["D50_H25"]]
     d30 = [st.get(c, st.last(c), 1e5, "mean_S6") for c in st.cases["D30_H75"]]
-    if len(d50) >= 2 and len(d30) >= 2:
-        # "at least as well": no only when D30's seed interval lies wholly above D50's
-        v = stronger_verdict(seed_interval(d30), seed_interval(d50))
+    if d50 and d30:
+        # "at least as well": no only when D30's interval lies wholly above D50's (one seed: its value)
+        v = stronger_verdict(value_interval(d30), value_interval(d50))
         verdict = (NC, "") if v[0] == NC else ((NO, "D30 higher, intervals disjoint") if v[0] == YES else (YES, ""))
-    elif d50 and d30:
-        verdict = value_verdict(d50[0] >= d30[0], d50[0], d30[0])
     else:
         verdict = (NC, "")
     out.append(f"- **D50 orders at least as well as D30 (sec. 4.2):** {bold(*verdict)} — last snapshot mean S6: D50 "
-               f"{pm(d50, '.2f')}, D30 {pm(d30, '.2f')} (seeds: mean ± sd; with several seeds no only when the 95 % "
-               "seed intervals are disjoint with D30 above)")
+               f"{pm(d50, '.2f')}, D30 {pm(d30, '.2f')} (seeds: mean ± sd; no only when the 95 % seed intervals "
+               "(one seed: its value) are disjoint with D30 above)")
     text, steady = [], []
     for g in GEOMS:
         for c in st.cases[g]:
@@ -350,16 +363,9 @@ def claims(st):
                 hi.append((combine([stronger_verdict(c3, c1), stronger_verdict(c3, (-c2[1], -c2[0]))]), ""))
                 text.append(f"{c} r(S6,k_zz) = {fmt_ci(r1, c1)}, r(S6,θ_z) = {fmt_ci(r2, c2)}, r(φ_V,k_zz) = {fmt_ci(r3, c3)}")
         d30, d50 = st.cases.get("D30_H75", []), st.cases.get("D50_H25", [])
-        if len(d30) == 1 and len(d50) == 1:
-            a, b = d50[0], d30[0]
-            s1 = stronger_verdict(st.ci(a, st.last(a), pp, "pearson_S6_kzz"), st.ci(b, st.last(b), pp, "pearson_S6_kzz"))
-            t50, t30 = st.ci(a, st.last(a), pp, "pearson_S6_theta_z"), st.ci(b, st.last(b), pp, "pearson_S6_theta_z")
-            s2 = stronger_verdict((-t50[1], -t50[0]), (-t30[1], -t30[0]))
-            strong = combine([s1, s2])
-        elif d30 and d50:
-            # Several seeds: compare the seed means of the coefficients by their seed intervals (mean ± t SE).
-            strong = combine([stronger_verdict(seed_interval([st.get(a, st.last(a), pp, col) * sg for a in d50]),
-                                               seed_interval([st.get(b, st.last(b), pp, col) * sg for b in d30]))
+        if d30 and d50:
+            strong = combine([stronger_verdict(coefficient_interval(st, d50, pp, col, sg),
+                                               coefficient_interval(st, d30, pp, col, sg))
                               for col, sg in (("pearson_S6_kzz", 1), ("pearson_S6_theta_z", -1))])
         else:
             strong = NC

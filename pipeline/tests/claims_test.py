@@ -143,5 +143,24 @@ class ChiCompare(unittest.TestCase):
         self.assertIn("100000 Pa +12.5 ± 3.5 %", text)
 
 
+class MixedSeeds(unittest.TestCase):
+    def test_one_d30_seed_against_three_d50(self):
+        rows = [row("D30_H75_seed1", "v16", 16, 5.0, 0.3)]
+        rows += [row(f"D50_H25_seed{n}", "v16", 16, v, 0.6) for n, v in enumerate([8.6, 8.7, 9.0], 1)]
+        self.assertIn("as well as D30 (sec. 4.2):** **yes**", C.ordering_claims(C.Study(rows)))
+        rows[0] = row("D30_H75_seed1", "v16", 16, 9.9, 0.7)  # above D50's seed interval [8.3, 9.2]
+        self.assertIn("as well as D30 (sec. 4.2):** **no** (D30 higher", C.ordering_claims(C.Study(rows)))
+
+    def test_coefficient_interval(self):
+        r1 = dict(row("D30_H75_seed1", "v16", 16, 5.0, 0.3), pearson_S6_kzz="0.2", pearson_S6_kzz_lo="0.1",
+                  pearson_S6_kzz_hi="0.3", pearson_S6_theta_z="-0.2", pearson_S6_theta_z_lo="-0.25",
+                  pearson_S6_theta_z_hi="-0.15")
+        st = C.Study([r1])
+        self.assertEqual(C.coefficient_interval(st, ["D30_H75_seed1"], 1e5, "pearson_S6_kzz"), (0.1, 0.3))
+        lo, hi = C.coefficient_interval(st, ["D30_H75_seed1"], 1e5, "pearson_S6_theta_z", -1)
+        self.assertAlmostEqual(lo, 0.15)
+        self.assertAlmostEqual(hi, 0.25)
+
+
 if __name__ == "__main__":
     unittest.main()
