@@ -19,8 +19,16 @@ LatticeKind parse_lattice_kind(const std::string& name) {
 
 namespace {
 
-std::vector<Vec3> lattice_sites(const LatticeSpec& s, double a_nn) {
+// The sites and the box lengths that repeat them: n conventional cells (SC/BCC/FCC), or for HCP
+// nx sites of a_nn, ny rows of a_nn sqrt(3)/2 and nz layers of a_nn sqrt(2/3).
+struct LatticeSites {
   std::vector<Vec3> sites;
+  Vec3 period{};
+};
+
+LatticeSites lattice_sites(const LatticeSpec& s, double a_nn) {
+  LatticeSites out;
+  std::vector<Vec3>& sites = out.sites;
   std::vector<Vec3> basis;
   double a = a_nn;
   switch (s.kind) {
@@ -46,14 +54,44 @@ std::vector<Vec3> lattice_sites(const LatticeSpec& s, double a_nn) {
             }
             sites.push_back({x, y, k * dz});
           }
-      return sites;
+      out.period = {s.nx * a_nn, s.ny * dy, s.nz * dz};
+      return out;
     }
   }
   for (int k = 0; k < s.nz; ++k)
     for (int j = 0; j < s.ny; ++j)
       for (int i = 0; i < s.nx; ++i)
         for (const auto& b : basis) sites.push_back({(i + b[0]) * a, (j + b[1]) * a, (k + b[2]) * a});
-  return sites;
+  out.period = {s.nx * a, s.ny * a, s.nz * a};
+  return out;
+}
+
+// Ids 1 ... n in site order.
+void number_grains(Snapshot& s) {
+  s.id.resize(s.position.size());
+  for (size_t i = 0; i < s.id.size(); ++i) s.id[i] = static_cast<int64_t>(i + 1);
+}
+
+// The fully periodic cell: sites shifted by half a neighbour distance (an SC cell then matches
+// the walled box) and wrapped into the period.
+Snapshot periodic_lattice(const LatticeSpec& spec, double a_nn) {
+  if (spec.kind == LatticeKind::HCP && (spec.ny % 2 || spec.nz % 2))
+    throw InputError("", "lattice.n", "a periodic HCP cell needs an even number of rows (y) and layers (z)",
+                     "use even ny and nz, e.g. --n 4,4,4");
+  if (spec.cylinder) throw InputError("", "lattice.cylinder", "a periodic cell has no cylinder wall", "drop --cylinder");
+  const LatticeSites ls = lattice_sites(spec, a_nn);
+  for (int k = 0; k < 3; ++k)
+    if (!(ls.period[k] > 2 * a_nn))  // else a grain meets two images of one neighbour
+      throw InputError("", "lattice.n",
+                       std::string("the periodic length along ") + "xyz"[k] + " is not more than two neighbour "
+                           "distances: a grain would touch two images of one neighbour",
+                       "use more cells along that axis (SC: at least 3)");
+  Snapshot s;
+  s.label = "lattice";
+  s.container = Domain::periodic_box(0, ls.period[0], 0, ls.period[1], 0, ls.period[2]);
+  const double shift = 0.5 * a_nn;
+  for (const Vec3& p : ls.sites) s.position.push_back(s.container.wrap({p[0] + shift, p[1] + shift, p[2] + shift}));
+  return s;
 }
 
 }  // namespace
@@ -67,8 +105,14 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   if (!(a_nn > 0)) throw InputError("", "lattice.gap", "overlap larger than a diameter");
   if (-spec.plate_gap >= spec.radius)
     throw InputError("", "lattice.plate_gap", "plate overlap must be smaller than the radius");
+  if (spec.periodic) {
+    Snapshot s = periodic_lattice(spec, a_nn);
+    s.radius.assign(s.position.size(), spec.radius);
+    number_grains(s);
+    return s;
+  }
 
-  std::vector<Vec3> sites = lattice_sites(spec, a_nn);
+  const std::vector<Vec3> sites = lattice_sites(spec, a_nn).sites;
   Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
           std::numeric_limits<double>::max()};
   Vec3 hi{-lo[0], -lo[1], -lo[2]};
@@ -105,8 +149,7 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   else
     s.container = Container::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
   s.radius.assign(s.position.size(), r);
-  s.id.resize(s.position.size());
-  for (size_t i = 0; i < s.id.size(); ++i) s.id[i] = static_cast<int64_t>(i + 1);
+  number_grains(s);
   return s;
 }
 

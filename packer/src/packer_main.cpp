@@ -152,16 +152,23 @@ int main(int argc, char** argv) {
     };
 
     // --- lattice
-    auto* lat = app.add_subcommand("lattice", "write an SC, BCC, FCC or HCP lattice between plates");
+    auto* lat = app.add_subcommand("lattice", "write an SC, BCC, FCC or HCP lattice between plates, or a periodic cell");
     std::string kind = "sc", out_lat;
     double radius = 1e-3, gap = 0, plate_gap = 0, cyl = 0;
+    bool lat_periodic = false;
     std::vector<int> n{4, 4, 4};
     lat->add_option("--kind", kind, "sc | bcc | fcc | hcp")->check(CLI::IsMember({"sc", "bcc", "fcc", "hcp"}));
     lat->add_option("--radius", radius, "grain radius, m")->check(gk::number_at_least(0, true, "m"));
     lat->add_option("--n", n, "cells (or HCP sites/layers) along x y z")->expected(3)->delimiter(',');
     lat->add_option("--gap", gap, "surface gap between nearest neighbours, m (negative = overlap)");
-    lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)");
-    lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box");
+    auto* o_plate_gap =
+        lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)");
+    auto* o_lat_cyl = lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box");
+    lat->add_flag("--periodic", lat_periodic,
+                  "x, y and z periodic, no plates: the box is the lattice period (the cell tiles space, --gap "
+                  "holds across its faces)")
+        ->excludes(o_plate_gap)
+        ->excludes(o_lat_cyl);
     lat->add_option("--out", out_lat, "output HDF5 file")->required();
     add_dem(lat);
     add_overlap(lat);
@@ -236,6 +243,7 @@ int main(int argc, char** argv) {
       spec.nz = n[2];
       spec.cylinder = cyl > 0;
       spec.cylinder_radius = cyl;
+      spec.periodic = lat_periodic;
       gk::check_output_paths({}, {{"--out", out_lat}, {"XDMF beside --out", gk::xdmf_path_for(out_lat)}});
       gk::PackingFile f;
       f.provenance = gk::make_provenance("packer lattice", cmd);

@@ -3,6 +3,7 @@
 
 #include <boost/math/special_functions/spherical_harmonic.hpp>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "gk/bond_order.hpp"
@@ -10,6 +11,8 @@
 #include "gk/grid_map.hpp"
 #include "gk/lattice.hpp"
 #include "gk/neighbours.hpp"
+#include "gk/packing.hpp"
+#include "gk/path_guard.hpp"
 #include "gk/statistics.hpp"
 #include "gk/structure.hpp"
 #include "gk/voronoi.hpp"
@@ -71,6 +74,60 @@ TEST(RadicalCells, FaceCentredCubicIsClosePacked) {
 
 TEST(RadicalCells, HexagonalClosePacked) {
   expect_bulk_phi(lattice(gk::LatticeKind::HCP, 8), M_PI / (3 * std::sqrt(2.0)));
+}
+
+// `packer lattice --periodic`: the cell written and read back is periodic along x, y and z, and
+// every grain has the bulk cell (no surface, no grain near a wall).
+void expect_periodic_cell_phi(gk::LatticeKind kind, int cells, double exact) {
+  gk::LatticeSpec spec;
+  spec.kind = kind;
+  spec.radius = 1e-3;
+  spec.gap = 1e-5;
+  spec.nx = spec.ny = spec.nz = cells;
+  spec.periodic = true;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("gk_periodic_lattice_" + std::to_string(static_cast<int>(kind)) + ".h5")).string();
+  gk::PackingFile f;
+  f.snapshots.push_back(gk::make_lattice(spec));
+  gk::write_packing(path, f);
+  const gk::Snapshot s = gk::read_snapshot(path);
+  std::filesystem::remove(path);
+  std::filesystem::remove(gk::sibling_path(path, ".xdmf"));
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(s.container.periodic(k)) << "axis " << k;
+  EXPECT_FALSE(s.container.has_plates());
+  // the gap holds across the faces: the closest pair is a_nn apart, some of them through a face
+  const gk::Snapshot& w = f.snapshots.back();
+  double closest = INFINITY;
+  for (size_t i = 0; i < w.size(); ++i)
+    for (size_t j = i + 1; j < w.size(); ++j) closest = std::min(closest, w.container.distance(w.position[i], w.position[j]));
+  EXPECT_NEAR(closest, 2 * spec.radius + spec.gap, 1e-15);
+  const auto r = gk::analyse_structure(s);
+  ASSERT_EQ(r.globals.counts.interior, s.size());
+  EXPECT_EQ(r.globals.counts.near_wall, 0u);
+  double total = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    EXPECT_TRUE(r.grains.interior[i]) << i;
+    EXPECT_NEAR(r.grains.phi_v[i] * std::pow(1 + spec.gap / (2 * spec.radius), 3), exact, 1e-9) << "grain " << i;
+    total += r.grains.volume[i];
+  }
+  EXPECT_NEAR(total / s.container.volume(), 1.0, 1e-9);  // the cells tile the box
+}
+
+TEST(PeriodicLattice, FccEveryGrainClosePacked) { expect_periodic_cell_phi(gk::LatticeKind::FCC, 3, M_PI / (3 * std::sqrt(2.0))); }
+TEST(PeriodicLattice, ScEveryGrainPiOverSix) { expect_periodic_cell_phi(gk::LatticeKind::SC, 4, M_PI / 6); }
+TEST(PeriodicLattice, BccAndHcp) {
+  expect_periodic_cell_phi(gk::LatticeKind::BCC, 3, M_PI * std::sqrt(3.0) / 8);
+  expect_periodic_cell_phi(gk::LatticeKind::HCP, 4, M_PI / (3 * std::sqrt(2.0)));
+}
+
+TEST(PeriodicLattice, RefusesCellsTooSmallForOneImage) {
+  gk::LatticeSpec spec;
+  spec.periodic = true;
+  spec.nx = spec.ny = spec.nz = 2;  // SC: a neighbour half a period away would be two bonds
+  EXPECT_THROW(gk::make_lattice(spec), gk::InputError);
+  spec.kind = gk::LatticeKind::HCP;
+  spec.nx = spec.ny = spec.nz = 5;  // odd rows: the AB stacking does not repeat
+  EXPECT_THROW(gk::make_lattice(spec), gk::InputError);
 }
 
 TEST(RadicalCells, FccInteriorMeanIsExact) {

@@ -1,5 +1,6 @@
 #pragma once
-// Regular sphere lattices between two plates: packings with known answers for validation.
+// Regular sphere lattices between two plates, or fully periodic cells: packings with known
+// answers for validation.
 #include <string>
 
 #include "gk/packing.hpp"
@@ -17,10 +18,14 @@ struct LatticeSpec {
   int nx = 4, ny = 4, nz = 4; // cells (SC/BCC/FCC) or sites per row/layers (HCP)
   bool cylinder = false;      // cut a cylinder of cylinder_radius out of the lattice
   double cylinder_radius = 0; // m (lateral wall); grains kept when fully inside
+  // x, y and z periodic, no plates: the box is the lattice's period, so the cell tiles space and
+  // `gap` holds across the faces too. HCP needs even ny and nz (AB rows and layers).
+  bool periodic = false;
 };
 
 // Box containers reach half the neighbour gap beyond the outer grains (touching lattices:
-// the outer grains touch the lateral walls), so an SC box is exactly n cells wide.
+// the outer grains touch the lateral walls), so an SC box is exactly n cells wide. A periodic
+// cell must be more than two neighbour distances long on every axis (one image per neighbour).
 Snapshot make_lattice(const LatticeSpec& spec);
 
 }  // namespace gk
