@@ -63,3 +63,9 @@ gtest_discover_tests(file_format_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 add_executable(domain_test domain_test.cpp)
 target_link_libraries(domain_test PRIVATE gk_thermal GTest::gtest_main)
 gtest_discover_tests(domain_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# Issue 13: the homogenised conductivity tensor of fully periodic cells (thermal tensor).
+add_executable(thermal_tensor_test thermal_tensor_test.cpp)
+target_link_libraries(thermal_tensor_test PRIVATE gk_thermal gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(thermal_tensor_test thermal packer)
+gtest_discover_tests(thermal_tensor_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

@@ -13,6 +13,8 @@ add_library(gk_thermal
   src/solver_pcg.cpp
   src/thermal_solve.cpp
   src/thermal_output.cpp
+  src/thermal_tensor.cpp
+  src/thermal_tensor_output.cpp
   src/fem_unit_mesh.cpp
   src/fem_unit_solve.cpp
   src/fem_unit_output.cpp

@@ -139,9 +139,17 @@ void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
 double relative_residual(const SymmetricLower& a, const std::vector<double>& x, const std::vector<double>& b) {
   const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(x.size())),
       bv(b.data(), static_cast<Eigen::Index>(b.size()));
-  const Eigen::VectorXd r = a.selfadjointView<Eigen::Lower>() * xv - bv;
-  const double bn = bv.norm();
-  return bn > 0 ? r.norm() / bn : r.norm();
+  return relative_residuals(a, xv, bv)[0];
+}
+
+Eigen::VectorXd relative_residuals(const SymmetricLower& a, const Eigen::MatrixXd& x, const Eigen::MatrixXd& b) {
+  const Eigen::MatrixXd r = a.selfadjointView<Eigen::Lower>() * x - b;
+  Eigen::VectorXd out(b.cols());
+  for (Eigen::Index k = 0; k < b.cols(); ++k) {
+    const double bn = b.col(k).norm();
+    out[k] = bn > 0 ? r.col(k).norm() / bn : r.col(k).norm();
+  }
+  return out;
 }
 
 }  // namespace gk

@@ -17,6 +17,7 @@
 #include "gk/path_guard.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
+#include "gk/thermal_tensor.hpp"
 #include "gk/xdmf.hpp"
 
 namespace fs = std::filesystem;
@@ -37,23 +38,29 @@ int main(int argc, char** argv) {
     CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
     app.require_subcommand(1);
     auto* solve = app.add_subcommand("solve", "solve the steady network of one packing snapshot");
+    auto* tensor = app.add_subcommand(
+        "tensor", "effective conductivity tensor K of a fully periodic cell (homogenisation, three gradients)");
     std::string packing, config, out, snapshot, solver, json_path, database = gk::default_database_dir();
     std::vector<std::string> sets;
     std::vector<double> pressures;
     bool units = false, quiet = false, progress = false, allow_overlap = false;
-    solve->add_option("packing", packing, "packing HDF5 file")->required();
-    solve->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
+    // Options both network commands read the same way.
+    for (CLI::App* c : {solve, tensor}) {
+      c->add_option("packing", packing, "packing HDF5 file")->required();
+      c->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
+      c->add_option("--set", sets, "override, e.g. --set gas.pressure=1e3 (repeatable)");
+      c->add_option("--snapshot", snapshot, "snapshot index or label (default: last)");
+      c->add_option("--solver", solver, "cholmod | amg | pcg | auto")->check(CLI::IsMember({"cholmod", "amg", "pcg", "auto"}));
+      c->add_option("--database", database, "directory with materials.toml and gases.toml");
+      c->add_option("--json", json_path, "also write the one-line JSON summary here");
+      c->add_flag("--allow-overlap", allow_overlap,
+                  "accept overlaps beyond packing.max_overlap (artificial media); recorded in the provenance");
+      c->add_flag("--quiet", quiet, "print only the JSON summary");
+    }
     solve->add_option("--out", out, "result HDF5 file (an XDMF and a JSON file go next to it)")->required();
-    solve->add_option("--set", sets, "override, e.g. --set gas.pressure=1e3 (repeatable)");
+    tensor->add_option("--out", out, "result HDF5 file (a JSON file goes next to it)")->required();
     solve->add_option("--pressures", pressures, "sweep: gas pressures in Pa, comma separated")->delimiter(',');
-    solve->add_option("--snapshot", snapshot, "snapshot index or label (default: last)");
-    solve->add_option("--solver", solver, "cholmod | amg | pcg | auto")->check(CLI::IsMember({"cholmod", "amg", "pcg", "auto"}));
-    solve->add_option("--database", database, "directory with materials.toml and gases.toml");
-    solve->add_option("--json", json_path, "also write the one-line JSON summary here");
-    solve->add_flag("--allow-overlap", allow_overlap,
-                    "accept overlaps beyond packing.max_overlap (artificial media); recorded in the provenance");
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
-    solve->add_flag("--quiet", quiet, "print only the JSON summary");
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
 
     auto* unit = app.add_subcommand("unit", "FEM contact unit of sec. 2.2: H_FEM, H_BOB and chi (eq. 2-4)");
@@ -125,8 +132,9 @@ int main(int argc, char** argv) {
     }
 
     if (json_path.empty()) json_path = gk::sibling_path(out, ".json");
-    const std::vector<gk::NamedPath> outputs = {
-        {"--out", out}, {"XDMF beside --out", gk::xdmf_path_for(out)}, {"--json", json_path}};
+    std::vector<gk::NamedPath> outputs = {{"--out", out}};
+    if (*solve) outputs.push_back({"XDMF beside --out", gk::xdmf_path_for(out)});
+    outputs.push_back({"--json", json_path});
     gk::check_output_paths({{"packing", packing}, {"--config", config},
                             {"materials database", (fs::path(database) / "materials.toml").string()},
                             {"gases database", (fs::path(database) / "gases.toml").string()}},
@@ -141,14 +149,41 @@ int main(int argc, char** argv) {
     if (allow_overlap) sets.push_back("packing.allow_overlap=true");
     gk::ThermalConfig cfg = gk::load_thermal_config(config, sets, database);
     gk::check_output_paths({{"model.chi_table", cfg.chi_table}}, outputs);  // named by the config
+    const gk::Provenance packing_prov = gk::read_provenance(packing);
+    gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
+    const gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
+                                    packing_prov.git_revision, packing_prov.created, packing_prov.config_text,
+                                    gk::command_line(argc, argv)};
+    // The JSON line to its file and stdout, the table unless --quiet.
+    auto finish = [&](const std::string& json, const std::string& table) {
+      gk::write_text_atomic(json_path, json + "\n");
+      if (!quiet) fmt::print("{}", table);
+      fmt::print("{}\n", json);
+      return 0;
+    };
+
+    if (*tensor) {
+      gk::check_fully_periodic(snap.container, packing);  // before any geometry
+      if (!cfg.sweep_pressures.empty())
+        throw gk::InputError(cfg.source, "sweep.pressures", "thermal tensor solves at one pressure (gas.pressure)",
+                             "drop the sweep, or run thermal tensor once per pressure with --set gas.pressure=P");
+      const gk::ThermalProblem problem(snap, cfg, packing);
+      const gk::TensorResult r = gk::solve_tensor(problem, cfg.pressure, packing);
+      gk::write_tensor_result(out, problem, r, prov);
+      return finish(gk::tensor_json(problem, r), gk::tensor_table(problem, r));
+    }
+
+    if (!snap.container.has_plates())
+      throw gk::InputError(packing, "container (periodic_z)",
+                           "thermal solve needs plates; this snapshot is a fully periodic cell (" +
+                               snap.container.describe() + ")",
+                           "use thermal tensor for a periodic cell");
     if (!pressures.empty()) cfg.sweep_pressures = pressures;
     for (double p : cfg.sweep_pressures)
       if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
     if (!pressures.empty() && cfg.gas.is_vacuum())
       throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
 
-    const gk::Provenance packing_prov = gk::read_provenance(packing);
-    gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
     gk::ThermalProblem problem(snap, cfg, packing);
     const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
     auto results = problem.solve(ps, progress || snap.size() > 100000
@@ -156,14 +191,7 @@ int main(int argc, char** argv) {
                                                [](const std::string& l) { fmt::print(stderr, "[thermal] {}\n", l); })
                                          : nullptr);
 
-    gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
-                              packing_prov.git_revision, packing_prov.created, packing_prov.config_text,
-                              gk::command_line(argc, argv)};
     gk::write_thermal_result(out, problem, results, prov);
-    const std::string json = gk::summary_json(problem, results);
-    gk::write_text_atomic(json_path, json + "\n");
-    if (!quiet) fmt::print("{}", gk::summary_table(problem, results));
-    fmt::print("{}\n", json);
-    return 0;
+    return finish(gk::summary_json(problem, results), gk::summary_table(problem, results));
   });
 }

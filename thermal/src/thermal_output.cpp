@@ -77,26 +77,28 @@ void write_solve(hid_t file, const ThermalProblem& p, const SolveResult& r, size
 
 }  // namespace
 
+void write_result_provenance(hid_t file, const ThermalConfig& config, const ResultProvenance& prov) {
+  h5::Handle pg = h5::create_group(file, "provenance");
+  h5::set_attr(pg.id(), "config_text", config.resolved_text);
+  h5::set_attr(pg.id(), "config_file", config.source);
+  h5::set_attr(pg.id(), "command_line", prov.command_line);
+  h5::set_attr(pg.id(), "packing_file", prov.packing_file);
+  h5::set_attr(pg.id(), "packing_snapshot", prov.packing_snapshot);
+  h5::set_attr(pg.id(), "packing_generator", prov.packing_generator);
+  h5::set_attr(pg.id(), "packing_git_revision", prov.packing_git_revision);
+  h5::set_attr(pg.id(), "packing_created", prov.packing_created);
+  h5::set_attr(pg.id(), "packing_config_text", prov.packing_config_text);
+  h5::set_attr(pg.id(), "tool_versions", thermal_tool_versions());
+  h5::set_attr(pg.id(), "git_revision", git_revision());
+  h5::set_attr(pg.id(), "created", now_utc_iso());
+}
+
 void write_thermal_result(const std::string& path, const ThermalProblem& p,
                           const std::vector<SolveResult>& results, const ResultProvenance& prov) {
   AtomicOutput out(path);
   {
     h5::Handle file = create_thermal_result(out.temp_path(), p.snapshot(), results.size());
-    {
-      h5::Handle pg = h5::create_group(file.id(), "provenance");
-      h5::set_attr(pg.id(), "config_text", p.config().resolved_text);
-      h5::set_attr(pg.id(), "config_file", p.config().source);
-      h5::set_attr(pg.id(), "command_line", prov.command_line);
-      h5::set_attr(pg.id(), "packing_file", prov.packing_file);
-      h5::set_attr(pg.id(), "packing_snapshot", prov.packing_snapshot);
-      h5::set_attr(pg.id(), "packing_generator", prov.packing_generator);
-      h5::set_attr(pg.id(), "packing_git_revision", prov.packing_git_revision);
-      h5::set_attr(pg.id(), "packing_created", prov.packing_created);
-      h5::set_attr(pg.id(), "packing_config_text", prov.packing_config_text);
-      h5::set_attr(pg.id(), "tool_versions", thermal_tool_versions());
-      h5::set_attr(pg.id(), "git_revision", git_revision());
-      h5::set_attr(pg.id(), "created", now_utc_iso());
-    }
+    write_result_provenance(file.id(), p.config(), prov);
     if (p.config().boundary == BoundaryKind::GrainLayers) {
       const Snapshot& s = p.snapshot();
       h5::Handle gg = h5::open_group(file.id(), "grains");

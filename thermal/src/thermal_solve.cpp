@@ -55,7 +55,7 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
                           c.j == kBottomPlate ? kBottomPlateId : c.j == kTopPlate ? kTopPlateId : snapshot_.id[c.j],
                           c.is_wall() ? plate_overlap_share(c.r_i, c.r_i - c.overlap)
                                       : pair_overlap_share(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap));
-  if (plates) {
+  if (plates || !snapshot_.container.has_plates()) {  // no layers to hold without a z boundary
     layers_.held.assign(snapshot_.size(), HeldAt::Free);
   } else {
     layers_ = find_grain_layers(snapshot_);
@@ -79,8 +79,7 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
     SolveResult r;
     auto t0 = std::chrono::steady_clock::now();
     ModelStats stats;
-    std::vector<double> g = model_->conductances(units_, p, stats);
-    check_conductances(units_, snapshot_, g, p, packing_file_);
+    std::vector<double> g = conductances(p, stats);
     r.conductance_s = seconds_since(t0);
     bool analysed = false;
     if (!solver || !same_active_set(net, units_, g)) {
@@ -144,6 +143,18 @@ std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressu
   return out;
 }
 
+std::vector<double> ThermalProblem::conductances(double pressure, ModelStats& stats) const {
+  std::vector<double> g = model_->conductances(units_, pressure, stats);
+  check_conductances(units_, snapshot_, g, pressure, packing_file_);
+  return g;
+}
+
+// Direct solves reach round-off; iterative ones stop at their tolerance on a residual that may
+// differ from the true one by a small factor.
+double residual_limit(double iterative_tolerance) {
+  return std::max(kDirectResidualLimit, 100 * iterative_tolerance);
+}
+
 std::string describe_unit(const std::vector<ContactUnit>& units, const Snapshot& snapshot, size_t u) {
   const ContactUnit& c = units[u];
   static const char* kinds[] = {"pair contact", "pair gap", "plate contact", "plate gap"};
@@ -168,9 +179,7 @@ void check_conductances(const std::vector<ContactUnit>& units, const Snapshot& s
 void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
                     const std::string& file) {
   const std::string where = fmt::format("solve at {:g} Pa", r.pressure);
-  // Direct solves reach round-off; iterative ones stop at their tolerance on a residual that
-  // may differ from the true one by a small factor.
-  const double limit = std::max(kDirectResidualLimit, 100 * iterative_tolerance);
+  const double limit = residual_limit(iterative_tolerance);
   if (!std::isfinite(r.residual) || r.residual > limit)
     throw InputError(file, where,
                      fmt::format("relative residual {:.3g} of the {} solve exceeds {:.1g}", r.residual, r.solver, limit),

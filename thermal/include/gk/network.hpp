@@ -68,5 +68,7 @@ void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
 
 // || A x - b ||_2 / || b ||_2 (|| r ||_2 when b = 0).
 double relative_residual(const SymmetricLower& a, const std::vector<double>& x, const std::vector<double>& b);
+// The same for every column of a multi-RHS solve.
+Eigen::VectorXd relative_residuals(const SymmetricLower& a, const Eigen::MatrixXd& x, const Eigen::MatrixXd& b);
 
 }  // namespace gk

@@ -1,5 +1,7 @@
 #pragma once
 // Thermal results: HDF5 file (+ XDMF), one-line JSON summary, readable table.
+#include <hdf5.h>
+
 #include <string>
 #include <vector>
 
@@ -13,6 +15,8 @@ struct ResultProvenance {
       packing_created, packing_config_text, command_line;
 };
 
+// The /provenance group of a result file (solve or tensor): config, command, packing, tools.
+void write_result_provenance(hid_t file, const ThermalConfig& config, const ResultProvenance& prov);
 // Atomic write of RESULT.h5 and RESULT.xdmf (format "granular-keff/thermal-result").
 void write_thermal_result(const std::string& path, const ThermalProblem& problem,
                           const std::vector<SolveResult>& results, const ResultProvenance& prov);

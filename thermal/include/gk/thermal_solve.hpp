@@ -47,9 +47,13 @@ class ThermalProblem {
   std::vector<SolveResult> solve(const std::vector<double>& pressures,
                                  const std::function<void(const std::string&)>& progress = {});
   const std::vector<ContactUnit>& units() const { return units_; }
+  // Conductance of every unit at `pressure` by the configured model, checked: a NaN, infinite or
+  // negative one is an InputError naming the unit (what every solve of this problem uses).
+  std::vector<double> conductances(double pressure, ModelStats& stats) const;
   const Snapshot& snapshot() const { return snapshot_; }
   const ThermalConfig& config() const { return config_; }
-  // Held grains (boundary.kind = grain-layers; all Free with plates).
+  // Held grains (boundary.kind = grain-layers; all Free with plates or without them, a fully
+  // periodic cell).
   const GrainLayers& layers() const { return layers_; }
   double geometry_s() const { return geometry_s_; }
 
@@ -71,6 +75,9 @@ std::string describe_unit(const std::vector<ContactUnit>& units, const Snapshot&
 // Throws gk::InputError naming the unit for a NaN, infinite or negative conductance.
 void check_conductances(const std::vector<ContactUnit>& units, const Snapshot& snapshot, const std::vector<double>& g,
                         double pressure, const std::string& file);
+// Largest relative residual a solve may leave: round-off for direct solves, a small multiple of
+// the tolerance for iterative ones.
+double residual_limit(double iterative_tolerance);
 // Throws gk::InputError for a result that cannot be right: residual above the solver's tolerance
 // (1e-9 for direct solves), heat not running from the hot plate to the cold one, a non-finite
 // k_eff, or an eq. 2-14 slope whose sign says heat runs up the gradient.
