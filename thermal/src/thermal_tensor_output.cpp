@@ -137,6 +137,10 @@ std::string tensor_table(const ThermalProblem& p, const TensorResult& r) {
   for (int k = 0; k < 3; ++k)
     s += fmt::format("  principal direction {}: ({:.6f}, {:.6f}, {:.6f})\n", k + 1, r.principal(0, k),
                      r.principal(1, k), r.principal(2, k));
+  // Equal eigenvalues leave their directions free: any basis of the eigenspace is as good.
+  const double e = r.eigenvalues[2];
+  if (r.eigenvalues[1] - r.eigenvalues[0] < 1e-9 * e || r.eigenvalues[2] - r.eigenvalues[1] < 1e-9 * e)
+    s += "  (eigenvalues equal to 1e-9: within their eigenspace the directions are arbitrary)\n";
   for (int a = 0; a < 3; ++a)
     s += fmt::format("G along {}: heat balance {:.2e}, residual {:.2e}\n", "xyz"[a], r.axes[a].heat_balance,
                      r.axes[a].residual);
