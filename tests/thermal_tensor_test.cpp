@@ -149,6 +149,22 @@ TEST(ThermalTensor, FaceCentredCubicIsIsotropic) {
   EXPECT_LT(r.asymmetry, 1e-12);
 }
 
+TEST(ThermalTensor, CloseLatticesAgreeWithTheirBondSums) {
+  // Bravais-like bond stars (every grain's bonds sum to zero) leave theta = 0, and
+  // K = g sum_nn d d^T / (2 V_site): FCC (12 bonds, V_site = a^3 / sqrt 2) gives 2 sqrt(2) g / a,
+  // 2 sqrt 2 times SC's g / a; HCP has the same bonds and volume per grain as FCC.
+  const double gap = -2e-6, a = 2 * kR + gap;
+  const gk::TensorResult sc = tensor(periodic_lattice(gk::LatticeKind::SC, 4, gap), vacuum_config());
+  const gk::TensorResult fcc = tensor(periodic_lattice(gk::LatticeKind::FCC, 3, gap), vacuum_config());
+  const gk::TensorResult hcp = tensor(periodic_lattice(gk::LatticeKind::HCP, 4, gap), vacuum_config());
+  expect_round_off(hcp);
+  expect_isotropic(hcp);
+  const double g_pair = 2 * std::sqrt(kR * kR - 0.25 * a * a);
+  EXPECT_NEAR(fcc.k(0, 0) / (2 * std::sqrt(2.0) * g_pair / a), 1, 1e-12);
+  EXPECT_NEAR(fcc.k(2, 2) / sc.k(2, 2), 2 * std::sqrt(2.0), 1e-11);
+  EXPECT_LT((hcp.k - fcc.k).norm() / fcc.k.norm(), 1e-12);
+}
+
 TEST(ThermalTensor, SymmetricOnAJitteredCell) {
   // In a vacuum a contact conducts 2 k_s r_cont, r_cont ~ sqrt(overlap): the jitter (3 % of the
   // overlap, so every contact stays one) makes the conductances differ bond by bond.
