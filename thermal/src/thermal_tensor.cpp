@@ -249,7 +249,8 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
     if (!(ax.heat_balance <= limit))
       refuse_result(file, fmt::format("{}: heat balance {:.3g} (sum of nodal residuals / sum |q|) exceeds {:.1g}",
                                       where, ax.heat_balance, limit),
-                    "try --solver cholmod");
+                    "with an iterative solver try --solver cholmod; a direct solve balances to round-off, so "
+                    "otherwise report the packing");
     for (int k = 0; k < 3; ++k) {
       r.k(k, a) = -ax.mean_flux[k];  // <q> = -K G with G = e_a
       r.k_grain_moment(k, a) = -ax.grain_moment_flux[k];
