@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -131,6 +132,8 @@ TEST(ThermalTensor, SimpleCubicIsGPairOverPitch) {
   const gk::TensorResult r = tensor(s, vacuum_config());
   expect_round_off(r);
   expect_isotropic(r);
+  std::printf("SC: K_xx %.12g W/mK, K_yy / K_xx - 1 %.3g, asymmetry %.3g\n", r.k(0, 0), r.k(1, 1) / r.k(0, 0) - 1,
+              r.asymmetry);
   EXPECT_EQ(r.bonds, 3 * s.size());  // six contacts per grain, each shared
   EXPECT_EQ(r.excluded_grains, 0u);
   // By hand: one column of n bonds in series (g / n) over n a, a column per a^2: K = g / a, with
@@ -176,6 +179,8 @@ TEST(ThermalTensor, SymmetricOnAJitteredCell) {
   EXPECT_LT(r.asymmetry, 1e-12);
   const gk::TensorResult lattice = tensor(periodic_lattice(gk::LatticeKind::FCC, 3, gap), vacuum_config());
   const double change = (r.k - lattice.k).norm() / lattice.k.norm();
+  std::printf("jittered FCC: asymmetry %.3g, |K - K_lattice| / |K_lattice| %.3g, K_xy / K_xx %.3g\n", r.asymmetry,
+              change, r.k(0, 1) / r.k(0, 0));
   EXPECT_GT(change, 1e-4);
   EXPECT_LT(change, 0.1);
   // off the lattice, the off-diagonals are real (not round-off) and still symmetric
@@ -220,6 +225,7 @@ TEST(ThermalTensor, TiledCellGivesTheSameTensor) {
   expect_round_off(small);
   expect_round_off(large);
   EXPECT_EQ(large.bonds, 8 * small.bonds);
+  std::printf("tiled FCC: |K_large - K_small| / |K_small| %.3g\n", (large.k - small.k).norm() / small.k.norm());
   EXPECT_LT((large.k - small.k).norm() / small.k.norm(), 1e-12) << small.k << "\n" << large.k;
   EXPECT_LT((large.k_grain_moment - small.k_grain_moment).norm() / small.k.norm(), 1e-12);
 }
