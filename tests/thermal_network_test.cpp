@@ -527,7 +527,7 @@ TEST(Network, HertzRescaledNeedsTheDemModulus) {
   EXPECT_LT(c[0].k_eff_flux, a[0].k_eff_flux);
 }
 
-TEST(Geometry, CellGridFindsExactlyTheBruteForceUnits) {
+TEST(Geometry, ContactUnitSearchFindsExactlyTheBruteForceUnits) {
   // Poly-disperse random centres (radii 0.4-1.6 mm, some overlapping): every pair within the
   // cutoff, found by brute force, must be a unit, in (i, j) order, and nothing else.
   gk::Snapshot s;
