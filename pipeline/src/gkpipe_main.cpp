@@ -156,8 +156,6 @@ int main(int argc, char** argv) {
     rc->add_option("--rtol", rtol, "relative tolerance of every value")->capture_default_str();
     rc->add_option("--case-rtol", case_rtol, "NAME=RTOL: looser tolerance for one case (repeat)");
     std::vector<std::string> only;
-    double s6_atol = 0;
-    rc->add_option("--s6-atol", s6_atol, "compare mean S6 by absolute difference (DEM-regenerated packings)");
     rc->add_option("--only", only, "compare only these cases (repeat)");
     rc->add_option("--balance-max", balance_max, "heat balance must stay below this (round-off)")
         ->capture_default_str();
@@ -179,7 +177,7 @@ int main(int argc, char** argv) {
     if (si->parsed()) return snapinfo(si_in, si_snap, si_out);
     if (tb->parsed()) return gk::write_table(rows, tab_out, cmdline);
     if (rm->parsed()) return gk::regress_merge(reg_cases, reg_out);
-    if (rc->parsed()) return gk::regress_compare(expected, actual, rtol, case_rtol, balance_max, only, s6_atol);
+    if (rc->parsed()) return gk::regress_compare(expected, actual, rtol, case_rtol, balance_max, only);
     if (z->parsed()) return zs(ks, kg, phis, shape);
     return 2;
   });

@@ -173,7 +173,7 @@ int regress_merge(const std::vector<std::string>& cases, const std::string& out)
 
 RegressionReport compare_regression(const nlohmann::json& expected, const nlohmann::json& actual, double rtol,
                                     const std::vector<std::pair<std::string, double>>& case_rtol,
-                                    double balance_max, double s6_atol) {
+                                    double balance_max) {
   RegressionReport r;
   auto fail = [&](const std::string& s) { r.failures.push_back(s); r.lines.push_back("FAIL " + s); };
   const auto& ec = expected.at("cases");
@@ -207,16 +207,7 @@ RegressionReport compare_regression(const nlohmann::json& expected, const nlohma
     };
     value("grains", e.at("grains"), a.at("grains"));
     value("mean_phi_V", e.at("mean_phi_V"), a.at("mean_phi_V"));
-    if (s6_atol > 0) {
-      ++r.checked;
-      const double x = e.at("mean_S6").get<double>(), y = a.at("mean_S6").get<double>();
-      const std::string line = fmt::format("{}: mean_S6: expected {:.6g} got {:.6g} (abs {:.3g}, tol {:.3g})", name, x, y,
-                                           std::abs(y - x), s6_atol);
-      if (!(std::abs(y - x) <= s6_atol)) fail(line);
-      else r.lines.push_back("ok   " + line);
-    } else {
-      value("mean_S6", e.at("mean_S6"), a.at("mean_S6"));
-    }
+    value("mean_S6", e.at("mean_S6"), a.at("mean_S6"));
     const auto& es = e.at("solves");
     const auto& as = a.at("solves");
     if (es.size() != as.size()) {
@@ -240,7 +231,7 @@ RegressionReport compare_regression(const nlohmann::json& expected, const nlohma
 
 int regress_compare(const std::string& expected, const std::string& actual, double rtol,
                     const std::vector<std::string>& case_rtol, double balance_max,
-                    const std::vector<std::string>& only, double s6_atol) {
+                    const std::vector<std::string>& only) {
   std::vector<std::pair<std::string, double>> ct;
   for (const auto& c : case_rtol) {
     const auto [n, v] = split_assignment(c, "--case-rtol");
@@ -263,7 +254,7 @@ int regress_compare(const std::string& expected, const std::string& actual, doub
   }
   RegressionReport r;
   try {
-    r = compare_regression(e, a, rtol, ct, balance_max, s6_atol);
+    r = compare_regression(e, a, rtol, ct, balance_max);
   } catch (const nlohmann::json::exception& ex) {
     throw InputError(expected, "cases", std::string("malformed regression file: ") + ex.what(),
                      "regenerate it with make regress-update");

@@ -67,14 +67,14 @@ TEST(Regression, ToleranceIsRelative) {
   EXPECT_TRUE(gk::compare_regression(e, one_case(0.52, 1e-14), 1e-9, {{"a", 0.05}}, 1e-9).failures.empty());
 }
 
-TEST(Regression, DemS6AbsoluteTolerance) {
+// Mean S6 is compared by the same relative tolerance as every other value (the DEM regression
+// is exact now; the absolute S6 band it used is gone).
+TEST(Regression, MeanS6IsComparedRelatively) {
   const auto e = one_case(0.5, 1e-14);
   auto a = one_case(0.5, 1e-14);
-  a["cases"]["a"]["mean_S6"] = 4.9;  // 3.5 expected: 40 % off, 1.4 absolute
+  a["cases"]["a"]["mean_S6"] = 4.9;  // 3.5 expected: 40 % off (relative to the larger, 29 %)
   EXPECT_EQ(gk::compare_regression(e, a, 0.1, {}, 1e-9).failures.size(), 1u);
-  EXPECT_TRUE(gk::compare_regression(e, a, 0.1, {}, 1e-9, 1.5).failures.empty());
-  a["cases"]["a"]["mean_S6"] = 5.1;
-  EXPECT_EQ(gk::compare_regression(e, a, 0.1, {}, 1e-9, 1.5).failures.size(), 1u);
+  EXPECT_TRUE(gk::compare_regression(e, a, 0.3, {}, 1e-9).failures.empty());
 }
 
 TEST(Regression, HeatBalanceNullsAndCases) {

@@ -47,11 +47,13 @@ done < "$data/cases.tsv"
 "$bin/pipeline/gkpipe" regress-merge "${merge_args[@]}" --out "$work/actual.json" > /dev/null
 # The DEM expectation holds for the rank count it was made on (the domain split changes the
 # order of force sums, so another count gives another, equally valid, packing).
-ranks_of() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["mpi_ranks"])' "${1%.h5}.run.json"; }
+# mpi_ranks of a JSON file: expected_dem.json, or a packing's run sidecar X.run.json.
+ranks_in() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["mpi_ranks"])' "$1"; }
+ranks_of() { ranks_in "${1%.h5}.run.json"; }
 case "$mode" in
   check) "$bin/pipeline/gkpipe" regress-compare "$data/expected.json" "$work/actual.json" --rtol "$rtol" ;;
   dem)
-    want=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["mpi_ranks"])' "$data/expected_dem.json")
+    want=$(ranks_in "$data/expected_dem.json")
     got=$(ranks_of "$dem_packing")
     [ "$want" = "$got" ] || { echo "regress.sh: $dem_packing was made on $got rank(s), expected_dem.json on $want (fix: run the packer on $want)" >&2; exit 2; }
     "$bin/pipeline/gkpipe" regress-compare "$data/expected_dem.json" "$work/actual.json" --rtol "$rtol" "${only[@]}" ;;

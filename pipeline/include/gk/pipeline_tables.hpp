@@ -29,14 +29,12 @@ struct RegressionReport {
 };
 // Compares every value of `expected` with `actual`: relative difference <= rtol (per-case
 // override), nulls must match, heat balance of `actual` <= balance_max, same cases and solves.
-// s6_atol > 0 compares mean S6 by absolute difference instead (DEM-regenerated packings: S6 of
-// a few hundred interior grains scatters by more than any relative tolerance that still tests).
 RegressionReport compare_regression(const nlohmann::json& expected, const nlohmann::json& actual, double rtol,
                                     const std::vector<std::pair<std::string, double>>& case_rtol,
-                                    double balance_max, double s6_atol = 0);
+                                    double balance_max);
 int regress_compare(const std::string& expected, const std::string& actual, double rtol,
                     const std::vector<std::string>& case_rtol, double balance_max,
-                    const std::vector<std::string>& only = {}, double s6_atol = 0);
+                    const std::vector<std::string>& only = {});
 
 // "NAME=VALUE" -> pair; throws InputError when '=' is missing.
 std::pair<std::string, std::string> split_assignment(const std::string& s, const std::string& option);
