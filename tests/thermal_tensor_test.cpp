@@ -11,22 +11,16 @@
 #include <random>
 
 #include "cli_run.hpp"
+#include "tensor_test_configs.hpp"
 #include "gk/error.hpp"
 #include "gk/lattice.hpp"
 #include "gk/thermal_tensor.hpp"
 
 namespace {
 
-constexpr double kR = 1e-3;
-
-gk::ThermalConfig config(const std::vector<std::string>& sets = {}) {
-  std::vector<std::string> all = {"model.contact_radius=overlap", "solver.name=cholmod"};
-  all.insert(all.end(), sets.begin(), sets.end());
-  return gk::load_thermal_config("", all, gk::default_database_dir());
-}
-
-// Vacuum, lens contact circles, k_s = 1, no cylinders: a pair contact conducts 2 k_s r_cont.
-gk::ThermalConfig vacuum_config() { return config({"gas.name=vacuum", "model.contact_radius=lens", "material.k_s=1"}); }
+using gk::test::config;
+using gk::test::kR;
+using gk::test::vacuum_config;
 
 gk::Snapshot periodic_lattice(gk::LatticeKind kind, int cells, double gap) {
   gk::LatticeSpec s;
@@ -252,16 +246,13 @@ TEST(ThermalTensor, RefusesBondsAcrossHalfTheCell) {
   EXPECT_THROW(tensor(s, vacuum_config()), gk::InputError);
 }
 
-TEST(ThermalTensor, RefusesDomainsThatAreNotFullyPeriodic) {
-  const gk::Domain bed = gk::Domain::laterally_periodic_box(0, 1, 0, 1, 0, 1);
-  try {
-    gk::check_fully_periodic(bed, "bed.h5");
-    FAIL();
-  } catch (const gk::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("later step"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(gk::check_fully_periodic(gk::Domain::box(0, 1, 0, 1, 0, 1), "box.h5"), gk::InputError);
-  EXPECT_NO_THROW(gk::check_fully_periodic(gk::Domain::periodic_box(0, 1, 0, 1, 0, 1), "cell.h5"));
+TEST(ThermalTensor, AcceptsPeriodicCellsAndLaterallyPeriodicBedsOnly) {
+  EXPECT_EQ(gk::check_tensor_domain(gk::Domain::laterally_periodic_box(0, 1, 0, 1, 0, 1), "bed.h5"),
+            gk::TensorCell::LaterallyPeriodic);
+  EXPECT_THROW(gk::check_tensor_domain(gk::Domain::box(0, 1, 0, 1, 0, 1), "box.h5"), gk::InputError);
+  EXPECT_THROW(gk::check_tensor_domain(gk::Domain::cylinder(0, 0, 1, 0, 1), "cyl.h5"), gk::InputError);
+  EXPECT_EQ(gk::check_tensor_domain(gk::Domain::periodic_box(0, 1, 0, 1, 0, 1), "cell.h5"),
+            gk::TensorCell::FullyPeriodic);
 }
 
 TEST(ThermalTensorCli, PeriodicLatticeThenTensor) {
@@ -280,8 +271,9 @@ TEST(ThermalTensorCli, PeriodicLatticeThenTensor) {
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream json(dir + "/K.json");
   const nlohmann::json j = nlohmann::json::parse(json);
-  EXPECT_NEAR(j["K"][0][0].get<double>(), 0.04475493275, 1e-11);
-  EXPECT_NEAR(j["K"][2][2].get<double>(), 0.04475493275, 1e-11);
+  ASSERT_EQ(j["tensors"].size(), 1u);  // one entry per pressure
+  EXPECT_NEAR(j["tensors"][0]["K"][0][0].get<double>(), 0.04475493275, 1e-11);
+  EXPECT_NEAR(j["tensors"][0]["K"][2][2].get<double>(), 0.04475493275, 1e-11);
   EXPECT_TRUE(std::filesystem::exists(dir + "/K.h5"));
 
   // A bed between plates is refused with exit 2, naming the file, the field and the fix.

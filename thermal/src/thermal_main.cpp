@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     auto* solve = app.add_subcommand("solve", "solve the steady network of one packing snapshot");
     auto* tensor = app.add_subcommand(
-        "tensor", "effective conductivity tensor K of a fully periodic cell (homogenisation, three gradients)");
+        "tensor",
+        "effective conductivity tensor K of a fully periodic cell or a laterally periodic bed between plates "
+        "(homogenisation)");
     std::string packing, config, out, snapshot, solver, json_path, database = gk::default_database_dir();
     std::vector<std::string> sets;
     std::vector<double> pressures;
@@ -56,12 +58,13 @@ int main(int argc, char** argv) {
       c->add_flag("--allow-overlap", allow_overlap,
                   "accept overlaps beyond packing.max_overlap (artificial media); recorded in the provenance");
       c->add_flag("--quiet", quiet, "print only the JSON summary");
+      c->add_option("--pressures", pressures, "sweep: gas pressures in Pa, comma separated")->delimiter(',');
     }
     solve->add_option("--out", out, "result HDF5 file (an XDMF and a JSON file go next to it)")->required();
     tensor->add_option("--out", out, "result HDF5 file (a JSON file goes next to it)")->required();
-    solve->add_option("--pressures", pressures, "sweep: gas pressures in Pa, comma separated")->delimiter(',');
     solve->add_flag("--units", units, "store every unit (endpoints, kind, conductance, heat flow)");
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
+    tensor->add_flag("--progress", progress, "one line per pressure on stderr (default: on for a sweep)");
 
     auto* unit = app.add_subcommand("unit", "FEM contact unit of sec. 2.2: H_FEM, H_BOB and chi (eq. 2-4)");
     gk::fem::UnitGeometry ug;
@@ -162,13 +165,25 @@ int main(int argc, char** argv) {
       return 0;
     };
 
+    if (!pressures.empty()) cfg.sweep_pressures = pressures;
+    for (double p : cfg.sweep_pressures)
+      if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
+    if (!pressures.empty() && cfg.gas.is_vacuum())
+      throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
+    const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
+    // Stage lines on stderr, for long runs.
+    const auto progress_lines = [&](const char* tag, bool on) {
+      return on ? std::function<void(const std::string&)>(
+                      [tag](const std::string& l) { fmt::print(stderr, "[{}] {}\n", tag, l); })
+                : nullptr;
+    };
+
     if (*tensor) {
-      gk::check_fully_periodic(snap.container, packing);  // before any geometry
-      if (!cfg.sweep_pressures.empty())
-        throw gk::InputError(cfg.source, "sweep.pressures", "thermal tensor solves at one pressure (gas.pressure)",
-                             "drop the sweep, or run thermal tensor once per pressure with --set gas.pressure=P");
+      const gk::TensorCell cell = gk::check_tensor_domain(snap.container, packing);  // before any geometry
+      gk::check_tensor_config(cell, cfg);
       const gk::ThermalProblem problem(snap, cfg, packing);
-      const gk::TensorResult r = gk::solve_tensor(problem, cfg.pressure, packing);
+      const std::vector<gk::TensorResult> r =
+          gk::solve_tensor_sweep(problem, ps, packing, progress_lines("tensor", progress || (ps.size() > 1 && !quiet)));
       gk::write_tensor_result(out, problem, r, prov);
       return finish(gk::tensor_json(problem, r), gk::tensor_table(problem, r));
     }
@@ -178,18 +193,8 @@ int main(int argc, char** argv) {
                            "thermal solve needs plates; this snapshot is a fully periodic cell (" +
                                snap.container.describe() + ")",
                            "use thermal tensor for a periodic cell");
-    if (!pressures.empty()) cfg.sweep_pressures = pressures;
-    for (double p : cfg.sweep_pressures)
-      if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
-    if (!pressures.empty() && cfg.gas.is_vacuum())
-      throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
-
-    gk::ThermalProblem problem(snap, cfg, packing);
-    const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
-    auto results = problem.solve(ps, progress || snap.size() > 100000
-                                         ? std::function<void(const std::string&)>(
-                                               [](const std::string& l) { fmt::print(stderr, "[thermal] {}\n", l); })
-                                         : nullptr);
+    const gk::ThermalProblem problem(snap, cfg, packing);
+    auto results = problem.solve(ps, progress_lines("thermal", progress || snap.size() > 100000));
 
     gk::write_thermal_result(out, problem, results, prov);
     return finish(gk::summary_json(problem, results), gk::summary_table(problem, results));

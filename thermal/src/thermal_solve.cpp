@@ -65,7 +65,7 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
 }
 
 std::vector<SolveResult> ThermalProblem::solve(const std::vector<double>& pressures,
-                                               const std::function<void(const std::string&)>& progress) {
+                                               const std::function<void(const std::string&)>& progress) const {
   auto report = [&](const std::string& line) {
     if (progress) progress(line);
   };

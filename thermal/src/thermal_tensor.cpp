@@ -4,11 +4,13 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
 
+#include "gk/elapsed.hpp"
 #include "gk/error.hpp"
 
 namespace gk {
@@ -99,17 +101,18 @@ std::string describe_span(const WindingSpan& s) {
   return out;
 }
 
-// Jump right-hand sides b(G) for G = e_x, e_y, e_z: grain i's row collects
+// Jump right-hand sides b(G) for G = e_a of each axis a in `axes`: grain i's row collects
 // sum_j g_ij G . d_ij (from T_i - T_j = -G . d_ij + theta_i - theta_j and zero net heat).
 Eigen::MatrixXd jump_rhs(const ReducedNetwork& net, const std::vector<ContactUnit>& units,
-                         const std::vector<double>& g, const std::vector<Vec3>& d) {
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(net.unknowns()), 3);
+                         const std::vector<double>& g, const std::vector<Vec3>& d, const std::vector<int>& axes) {
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(net.unknowns()),
+                                            static_cast<Eigen::Index>(axes.size()));
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
     const int64_t a = net.unknown_of_grain[units[u].i], c = net.unknown_of_grain[units[u].j];
-    for (int k = 0; k < 3; ++k) {
-      if (a >= 0) b(a, k) += g[u] * d[u][k];
-      if (c >= 0) b(c, k) -= g[u] * d[u][k];
+    for (size_t k = 0; k < axes.size(); ++k) {
+      if (a >= 0) b(a, k) += g[u] * d[u][axes[k]];
+      if (c >= 0) b(c, k) -= g[u] * d[u][axes[k]];
     }
   }
   return b;
@@ -119,67 +122,136 @@ Eigen::MatrixXd jump_rhs(const ReducedNetwork& net, const std::vector<ContactUni
 // to j under the imposed gradient G and the periodic part theta.
 double bond_heat(double g, double g_dot_d, double theta_i, double theta_j) { return g * (-g_dot_d + theta_i - theta_j); }
 
+// d of a grain-plate unit: from the grain centre to the plate plane, along z.
+Vec3 plate_vector(double z_grain, double z_plate) { return {0, 0, z_plate - z_grain}; }
+
+// The z plate problem's fluctuation per unit nominal gradient: T_i = T_bottom + G_z (z_i - z_b + theta_i),
+// zero on both plates.
+double plate_fluctuation(double t, double t_bottom, double g_z, double z, double z_bottom) {
+  return (t - t_bottom) / g_z - (z - z_bottom);
+}
+
+// K_zz against a k_eff of thermal solve: K_zz / k_eff - 1.
+double relative_gap(double k_zz, double k_eff) { return k_zz / k_eff - 1; }
+
 [[noreturn]] void refuse_result(const std::string& file, const std::string& what, const std::string& fix) {
   throw InputError(file, "thermal tensor", what, fix);
 }
 
-}  // namespace
-
-void check_fully_periodic(const Domain& domain, const std::string& file) {
-  if (domain.periodic(0) && domain.periodic(1) && domain.periodic(2)) return;
-  const std::string later = domain.periodic(0) && domain.periodic(1)
-                                ? " Laterally periodic beds with plates (x, y periodic, z between plates) are a later "
-                                  "step: use thermal solve for their z conductivity."
-                                : "";
-  throw InputError(file, "container (periodic_x, periodic_y, periodic_z)",
-                   "thermal tensor needs a fully periodic cell (x, y and z periodic); this snapshot's domain is " +
-                       domain.describe() + "." + later,
-                   "write a fully periodic cell, e.g. packer lattice --periodic, or use thermal solve");
+// The gradients each cell takes by a jump problem: x, y, z (fully periodic) or x, y (plates at z).
+std::vector<int> jump_axes(TensorCell cell) {
+  return cell == TensorCell::FullyPeriodic ? std::vector<int>{0, 1, 2} : std::vector<int>{0, 1};
 }
 
-Vec3 network_mean_flux(const std::vector<double>& q, const std::vector<Vec3>& d, double volume) {
-  Vec3 sum{0, 0, 0};
-  for (size_t u = 0; u < q.size(); ++u)
-    for (int k = 0; k < 3; ++k) sum[k] += q[u] * d[u][k];
-  return {sum[0] / volume, sum[1] / volume, sum[2] / volume};
+// True when e_axis lies in the span of the windings.
+bool spans_axis(const WindingSpan& s, int axis) {
+  Eigen::Vector3d r = Eigen::Vector3d::Unit(axis);
+  for (int k = 0; k < s.rank; ++k) r -= s.basis.col(k).dot(r) * s.basis.col(k);
+  return r.norm() < 1e-6;
 }
 
-double tensor_asymmetry(const Eigen::Matrix3d& k) { return (k - k.transpose()).norm() / k.norm(); }
-
-TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const std::string& file) {
-  const Snapshot& s = problem.snapshot();
+// Bond vectors: pairs d_ij = x_j - x_i by the minimum image, plate units to their plate. A bond
+// of half a period or more has a second image just as near: the cell is too small to hold it once.
+std::vector<Vec3> unit_vectors(const Snapshot& s, const std::vector<ContactUnit>& units, const std::vector<double>& g,
+                               const std::string& file) {
   const Domain& domain = s.container;
-  check_fully_periodic(domain, file);
-  const std::vector<ContactUnit>& units = problem.units();
-  const ThermalConfig& cfg = problem.config();
-  TensorResult r;
-  r.pressure = pressure;
-  r.units = count_units(units);
-  const std::vector<double> g = problem.conductances(pressure, r.model);
-
-  // Bond vectors d_ij = x_j - x_i by the minimum image. A bond of half a period or more has a
-  // second image just as near: the cell is too small to hold it once.
   const Vec3 period = domain.lengths();
   std::vector<Vec3> d(units.size());
   for (size_t u = 0; u < units.size(); ++u) {
-    d[u] = domain.displacement(s.position[units[u].i], s.position[units[u].j]);
+    const ContactUnit& c = units[u];
+    if (c.is_wall()) {
+      d[u] = plate_vector(s.position[c.i][2], c.j == kBottomPlate ? domain.z_bottom : domain.z_top);
+      continue;
+    }
+    d[u] = domain.displacement(s.position[c.i], s.position[c.j]);
     for (int k = 0; k < 3; ++k)
-      if (g[u] > 0 && std::abs(d[u][k]) >= 0.5 * period[k] * (1 - 1e-12))
+      if (domain.periodic(k) && g[u] > 0 && std::abs(d[u][k]) >= 0.5 * period[k] * (1 - 1e-12))
         throw InputError(file, describe_unit(units, s, u),
                          fmt::format("the bond spans half the periodic length along {} ({:g} m): two images of one "
                                      "neighbour would both be bonds",
                                      "xyz"[k], period[k]),
                          "use a larger cell (more lattice cells along that axis)");
   }
+  return d;
+}
 
-  const WrappingClusters clusters = wrapping_clusters(s.size(), units, g, d, period);
-  if (clusters.all.rank < 3)
+// Mean flux (per unit gradient), grain-moment flux and nodal balance of one solve from its unit
+// heats q_u (i -> j); plates are no nodes.
+TensorAxisSolve axis_from_heat(const std::vector<ContactUnit>& units, const std::vector<double>& q,
+                               const std::vector<Vec3>& d, const std::vector<Vec3>& arm, size_t grains,
+                               double volume_times_gradient) {
+  std::vector<double> net_out(grains, 0.0);
+  double sum_abs = 0;
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (q[u] == 0) continue;
+    net_out[units[u].i] += q[u];
+    if (!units[u].is_wall()) net_out[units[u].j] -= q[u];
+    sum_abs += std::abs(q[u]);
+  }
+  TensorAxisSolve ax;
+  ax.mean_flux = network_mean_flux(q, d, volume_times_gradient);
+  ax.grain_moment_flux = network_mean_flux(q, arm, volume_times_gradient);
+  double sum_residual = 0;
+  for (double h : net_out) sum_residual += std::abs(h);
+  ax.heat_balance = sum_abs > 0 ? sum_residual / sum_abs : kNaN;
+  return ax;
+}
+
+// Refuses a column whose solve cannot be right; otherwise writes it into K.
+void take_column(TensorResult& r, int a, const TensorAxisSolve& ax, double limit, const std::string& solver,
+                 const std::string& where, const std::string& file) {
+  if (!(ax.heat_balance >= 0))
+    refuse_result(file, where + ": no bond carries heat", "check the packing and the conductances");
+  if (!(ax.residual <= limit))
+    refuse_result(file, fmt::format("{}: relative residual {:.3g} of the {} solve exceeds {:.1g}", where,
+                                    ax.residual, solver, limit),
+                  "try --solver cholmod, or a smaller solver.tolerance");
+  if (!(ax.heat_balance <= limit))
+    refuse_result(file, fmt::format("{}: heat balance {:.3g} (sum of nodal residuals / sum |q|) exceeds {:.1g}",
+                                    where, ax.heat_balance, limit),
+                  "with an iterative solver try --solver cholmod; a direct solve balances to round-off, so "
+                  "otherwise report the packing");
+  r.axes[a] = ax;
+  for (int k = 0; k < 3; ++k) {
+    r.k(k, a) = -ax.mean_flux[k];  // <q> = -K G with G = e_a
+    r.k_grain_moment(k, a) = -ax.grain_moment_flux[k];
+  }
+}
+
+// The refusal of a network whose clusters do not wrap around the cell along every jump axis.
+[[noreturn]] void refuse_percolation(TensorCell cell, const WindingSpan& span, double pressure,
+                                     const std::string& file) {
+  if (cell == TensorCell::FullyPeriodic)
     throw InputError(file, "position",
                      fmt::format("the bond network at {:g} Pa does not percolate in all three directions: its "
                                  "clusters wrap around the cell only along {}; no heat would cross the cell along "
                                  "the rest and K would be singular",
-                                 pressure, describe_span(clusters.all)),
+                                 pressure, describe_span(span)),
                      "check the packing and model.gap_cutoff (in a vacuum only contacts conduct)");
+  throw InputError(file, "position",
+                   fmt::format("the bond network at {:g} Pa does not wrap around the bed along both x and y: its "
+                               "clusters wrap around the periodic faces only along {}; with adiabatic plates no "
+                               "heat would cross the bed along the rest and K_xx or K_yy would be zero",
+                               pressure, describe_span(span)),
+                   "the grains must touch (or lie within model.gap_cutoff) across the periodic x and y faces: "
+                   "check the packing's box bounds and model.gap_cutoff (in a vacuum only contacts conduct)");
+}
+
+// The jump problems (homogenisation): T_i = G . x_i + theta_i, theta periodic, plates adiabatic
+// (their units carry no heat). One factorisation for every axis of `axes`.
+void solve_jump_columns(const ThermalProblem& problem, const std::vector<double>& g_all, const std::vector<Vec3>& d,
+                        const std::vector<Vec3>& arm, TensorResult& r, const std::string& file) {
+  const Snapshot& s = problem.snapshot();
+  const std::vector<ContactUnit>& units = problem.units();
+  const ThermalConfig& cfg = problem.config();
+  const std::vector<int> axes = jump_axes(r.cell);
+  std::vector<double> g = g_all;  // adiabatic plates: a plate unit conducts nothing here
+  for (size_t u = 0; u < units.size(); ++u)
+    if (units[u].is_wall()) g[u] = 0;
+
+  const WrappingClusters clusters = wrapping_clusters(s.size(), units, g, d, s.container.lengths());
+  for (int a : axes)
+    if (!spans_axis(clusters.all, a)) refuse_percolation(r.cell, clusters.all, r.pressure, file);
   // One theta per wrapping cluster is free: fix it by holding its reference grain at theta = 0.
   std::vector<HeldAt> held(s.size(), HeldAt::Free);
   for (size_t c = 0; c < clusters.reference.size(); ++c)
@@ -194,16 +266,16 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
   r.excluded_clusters = net.excluded_clusters;
   r.kept_grains = s.size() - net.excluded_grains;
 
-  const Eigen::MatrixXd b = jump_rhs(net, units, g, d);
+  const Eigen::MatrixXd b = jump_rhs(net, units, g, d, axes);
   std::unique_ptr<LinearSolver> solver = make_linear_solver(cfg.solver, net.unknowns(),
                                                             static_cast<size_t>(cfg.auto_amg_above), cfg.amg_tolerance);
   solver->analyse(net.matrix);
   solver->factorize(net.matrix);
-  const Eigen::MatrixXd x = solver->solve(b);  // three gradients, one factorisation
+  const Eigen::MatrixXd x = solver->solve(b);  // every jump gradient, one factorisation
   const Eigen::VectorXd residual = relative_residuals(net.matrix, x, b);
   r.solver = solver->name();
   r.timings = solver->timings();
-  r.factorizations = solver->factorizations();
+  r.factorizations += solver->factorizations();
 
   r.theta.assign(s.size(), Vec3{kNaN, kNaN, kNaN});
   r.included.assign(s.size(), 0);
@@ -211,52 +283,109 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
     if (net.kept(static_cast<int32_t>(i))) {
       r.included[i] = 1;
       const int64_t k = net.unknown_of_grain[i];
-      r.theta[i] = k >= 0 ? Vec3{x(k, 0), x(k, 1), x(k, 2)} : Vec3{0, 0, 0};
+      for (size_t c = 0; c < axes.size(); ++c) r.theta[i][axes[c]] = k >= 0 ? x(k, c) : 0.0;
     }
 
-  const double volume = domain.volume();
   const double limit = residual_limit(cfg.amg_tolerance);
   std::vector<double> q(units.size());
-  std::vector<Vec3> arm(units.size());  // contact points: r_i n_ij from i, r_j n_ij to j
-  for (size_t u = 0; u < units.size(); ++u)
-    for (int k = 0; k < 3; ++k) arm[u][k] = (units[u].r_i + units[u].r_j) * units[u].normal[k];
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> net_out(s.size(), 0.0);
-    double sum_abs = 0;
-    for (size_t u = 0; u < units.size(); ++u) {
-      q[u] = 0;
-      if (!net.active[u]) continue;
-      const ContactUnit& c = units[u];
-      q[u] = bond_heat(g[u], d[u][a], r.theta[c.i][a], r.theta[c.j][a]);
-      net_out[c.i] += q[u];
-      net_out[c.j] -= q[u];
-      sum_abs += std::abs(q[u]);
-    }
-    TensorAxisSolve& ax = r.axes[a];
-    ax.residual = residual[a];
-    ax.mean_flux = network_mean_flux(q, d, volume);
-    ax.grain_moment_flux = network_mean_flux(q, arm, volume);
-    double sum_residual = 0;
-    for (double h : net_out) sum_residual += std::abs(h);
-    ax.heat_balance = sum_abs > 0 ? sum_residual / sum_abs : kNaN;
-    const std::string where = fmt::format("the solve with G along {}", "xyz"[a]);
-    if (!(sum_abs > 0))
-      refuse_result(file, where + ": no bond carries heat", "check the packing and the conductances");
-    if (!(ax.residual <= limit))
-      refuse_result(file, fmt::format("{}: relative residual {:.3g} of the {} solve exceeds {:.1g}", where,
-                                      ax.residual, r.solver, limit),
-                    "try --solver cholmod, or a smaller solver.tolerance");
-    if (!(ax.heat_balance <= limit))
-      refuse_result(file, fmt::format("{}: heat balance {:.3g} (sum of nodal residuals / sum |q|) exceeds {:.1g}",
-                                      where, ax.heat_balance, limit),
-                    "with an iterative solver try --solver cholmod; a direct solve balances to round-off, so "
-                    "otherwise report the packing");
-    for (int k = 0; k < 3; ++k) {
-      r.k(k, a) = -ax.mean_flux[k];  // <q> = -K G with G = e_a
-      r.k_grain_moment(k, a) = -ax.grain_moment_flux[k];
-    }
+  for (size_t c = 0; c < axes.size(); ++c) {
+    const int a = axes[c];
+    for (size_t u = 0; u < units.size(); ++u)
+      q[u] = net.active[u] ? bond_heat(g[u], d[u][a], r.theta[units[u].i][a], r.theta[units[u].j][a]) : 0.0;
+    TensorAxisSolve ax = axis_from_heat(units, q, d, arm, s.size(), s.container.volume());
+    ax.residual = residual[static_cast<Eigen::Index>(c)];
+    take_column(r, a, ax, limit, r.solver, fmt::format("the solve with G along {}", "xyz"[a]), file);
   }
   r.bonds = static_cast<size_t>(std::count(net.active.begin(), net.active.end(), uint8_t{1}));
+}
+
+// The z column of a laterally periodic bed: the plate problem exactly as thermal solve runs it,
+// its mean flux over every active unit (grain-plate units included) per nominal gradient.
+void solve_plate_column(const ThermalProblem& problem, const std::vector<Vec3>& d, const std::vector<Vec3>& arm,
+                        TensorResult& r, const std::string& file) {
+  const Snapshot& s = problem.snapshot();
+  const Domain& domain = s.container;
+  const SolveResult z = problem.solve({r.pressure}).front();
+  const bool top_hot = domain.hot_plate == "top";
+  const double t_top = top_hot ? z.delta_t : 0.0, t_bottom = top_hot ? 0.0 : z.delta_t;
+  PlateColumn& pc = r.plate;
+  pc.nominal_gradient = nominal_gradient(t_bottom, t_top, domain.height());
+  TensorAxisSolve ax = axis_from_heat(problem.units(), z.unit_heat_flow, d, arm, s.size(),
+                                      domain.volume() * pc.nominal_gradient);
+  ax.residual = z.residual;
+  take_column(r, 2, ax, residual_limit(problem.config().amg_tolerance), z.solver, "the plate problem along z", file);
+  pc.k_eff_flux = z.k_eff_flux;
+  pc.k_eff_gradient = z.k_eff_gradient;
+  pc.flux_gap = relative_gap(r.k(2, 2), z.k_eff_flux);
+  pc.gradient_gap = relative_gap(r.k(2, 2), z.k_eff_gradient);
+  pc.plate_heat_balance = z.heat_balance;
+  pc.excluded_grains = z.excluded_grains;
+  pc.excluded_clusters = z.excluded_clusters;
+  pc.timings = z.timings;
+  ++r.factorizations;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (std::isfinite(z.temperature[i]))
+      r.theta[i][2] = plate_fluctuation(z.temperature[i], t_bottom, pc.nominal_gradient, s.position[i][2],
+                                        domain.z_bottom);
+    else
+      r.included[i] = 0;
+  }
+}
+
+}  // namespace
+
+TensorCell check_tensor_domain(const Domain& domain, const std::string& file) {
+  if (domain.periodic(0) && domain.periodic(1)) return domain.periodic(2) ? TensorCell::FullyPeriodic
+                                                                          : TensorCell::LaterallyPeriodic;
+  throw InputError(file, "container (periodic_x, periodic_y, periodic_z)",
+                   "thermal tensor needs a fully periodic cell (x, y and z periodic) or a laterally periodic bed "
+                   "(x and y periodic, plates at z); this snapshot's domain is " + domain.describe(),
+                   "write a fully periodic cell, e.g. packer lattice --periodic, or a box periodic along x and y; "
+                   "or use thermal solve for the conductivity between the plates");
+}
+
+void check_tensor_config(TensorCell cell, const ThermalConfig& config) {
+  if (cell == TensorCell::LaterallyPeriodic && config.boundary != BoundaryKind::Plates)
+    throw InputError(config.source, "boundary.kind",
+                     "the z column of a laterally periodic bed is the plate problem (plates at fixed temperatures); "
+                     "grain-layers holds grains instead",
+                     "use boundary.kind = plates (the default)");
+}
+
+Vec3 network_mean_flux(const std::vector<double>& q, const std::vector<Vec3>& d, double volume) {
+  Vec3 sum{0, 0, 0};
+  for (size_t u = 0; u < q.size(); ++u)
+    for (int k = 0; k < 3; ++k) sum[k] += q[u] * d[u][k];
+  return {sum[0] / volume, sum[1] / volume, sum[2] / volume};
+}
+
+double tensor_asymmetry(const Eigen::Matrix3d& k) { return (k - k.transpose()).norm() / k.norm(); }
+
+double nominal_gradient(double t_bottom, double t_top, double plate_separation) {
+  return (t_top - t_bottom) / plate_separation;
+}
+
+TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const std::string& file) {
+  const Snapshot& s = problem.snapshot();
+  TensorResult r;
+  r.cell = check_tensor_domain(s.container, file);
+  check_tensor_config(r.cell, problem.config());
+  r.pressure = pressure;
+  const std::vector<ContactUnit>& units = problem.units();
+  r.units = count_units(units);
+  auto t0 = std::chrono::steady_clock::now();
+  const std::vector<double> g = problem.conductances(pressure, r.model);
+  const std::vector<Vec3> d = unit_vectors(s, units, g, file);
+  std::vector<Vec3> arm(units.size());  // contact points: r_i n_ij from i, r_j n_ij to j (r_j = 0 at a plate)
+  for (size_t u = 0; u < units.size(); ++u)
+    for (int k = 0; k < 3; ++k) arm[u][k] = (units[u].r_i + units[u].r_j) * units[u].normal[k];
+  solve_jump_columns(problem, g, d, arm, r, file);
+  r.jump_s = seconds_since(t0);
+  if (r.cell == TensorCell::LaterallyPeriodic) {
+    t0 = std::chrono::steady_clock::now();
+    solve_plate_column(problem, d, arm, r, file);
+    r.plate_s = seconds_since(t0);
+  }
 
   if (!r.k.allFinite()) refuse_result(file, "K is not finite", "check the conductances (--units of thermal solve)");
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (r.k + r.k.transpose()));
@@ -270,6 +399,24 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
                   "check the packing: heat must run down every gradient");
   r.anisotropy = r.eigenvalues[2] / r.eigenvalues[0];
   return r;
+}
+
+std::vector<TensorResult> solve_tensor_sweep(const ThermalProblem& problem, const std::vector<double>& pressures,
+                                             const std::string& file,
+                                             const std::function<void(const std::string&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<TensorResult> out;
+  for (double p : pressures) {
+    out.push_back(solve_tensor(problem, p, file));
+    const TensorResult& r = out.back();
+    const double elapsed = seconds_since(start);
+    if (progress)
+      progress(fmt::format("tensor {}/{} (P = {:g} Pa): K_xx {:.6g}, K_yy {:.6g}, K_zz {:.6g} W/mK, {:.2f} s; "
+                           "elapsed {:.1f} s, ETA {:.1f} s",
+                           out.size(), pressures.size(), p, r.k(0, 0), r.k(1, 1), r.k(2, 2), r.jump_s + r.plate_s,
+                           elapsed, elapsed / out.size() * (pressures.size() - out.size())));
+  }
+  return out;
 }
 
 }  // namespace gk

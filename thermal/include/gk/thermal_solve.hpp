@@ -45,7 +45,7 @@ class ThermalProblem {
   // One solve per pressure; the pattern is analysed once and refactorised per pressure.
   // `progress` (optional) hears one line per finished stage, for long runs.
   std::vector<SolveResult> solve(const std::vector<double>& pressures,
-                                 const std::function<void(const std::string&)>& progress = {});
+                                 const std::function<void(const std::string&)>& progress = {}) const;
   const std::vector<ContactUnit>& units() const { return units_; }
   // Conductance of every unit at `pressure` by the configured model, checked: a NaN, infinite or
   // negative one is an InputError naming the unit (what every solve of this problem uses).

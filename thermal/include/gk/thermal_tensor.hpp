@@ -1,12 +1,17 @@
 #pragma once
-// The effective conductivity tensor of a fully periodic cell by homogenisation
-// (docs/thermal-model.md, "Conductivity tensor"): a mean temperature gradient G is imposed,
-// T_i = G . x_i + theta_i with theta periodic; the network's mean flux gives K by <q> = -K G.
-// Geometry (units, Domain) and physics (the conductance model) come from ThermalProblem, the
-// solve from LinearSolver: one factorisation for the three axes.
+// The effective conductivity tensor K by homogenisation (docs/thermal-model.md, "Conductivity
+// tensor"), on two kinds of cell:
+// - fully periodic: a mean temperature gradient G is imposed, T_i = G . x_i + theta_i with theta
+//   periodic, along x, y and z (three jump problems, one factorisation);
+// - laterally periodic between plates (x, y periodic): jump problems along x and y with adiabatic
+//   plates (one factorisation, two right-hand sides), and along z the plate problem of
+//   `thermal solve`, its flux per nominal gradient G_z = (T_top - T_bottom) / H.
+// The network's mean flux gives K by <q> = -K G. Geometry (units, Domain) and physics (the
+// conductance model) come from ThermalProblem, the solves from LinearSolver.
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,16 +20,32 @@
 
 namespace gk {
 
-// One imposed gradient G = e_axis (1 K/m).
+// One column of K: an imposed gradient G = e_axis (1 K/m), or the z plate problem per G_z.
 struct TensorAxisSolve {
-  Vec3 mean_flux{};            // <q> = sum_bonds q_ij d_ij / V, W/m^2
+  Vec3 mean_flux{};            // <q> per unit gradient: sum_units q_u d_u / (V G), W/m^2 per K/m
   Vec3 grain_moment_flux{};    // the same with the contact-point arms (r_i + r_j) n_ij
-  double heat_balance = 0;     // sum_i |net heat out of grain i| / sum_bonds |q_ij|
+  double heat_balance = 0;     // sum_i |net heat out of free grain i| / sum_units |q_u|
   double residual = 0;         // true relative residual of the linear solve
+};
+
+// What the cell is, and so how K's columns are found.
+enum class TensorCell { FullyPeriodic, LaterallyPeriodic };
+
+// The z plate problem of a laterally periodic bed, as `thermal solve` reports it.
+struct PlateColumn {
+  double k_eff_flux = 0;       // eq. 2-13 (equals K_zz to round-off)
+  double k_eff_gradient = 0;   // eq. 2-14 (NaN when the bed is too thin for the fit)
+  double gradient_gap = 0;     // K_zz / k_eff(2-14) - 1
+  double flux_gap = 0;         // K_zz / k_eff(2-13) - 1
+  double plate_heat_balance = 0;  // |H_in - H_out| / H_in, as thermal solve reports it
+  double nominal_gradient = 0;    // G_z = (T_top - T_bottom) / H, K/m
+  size_t excluded_grains = 0, excluded_clusters = 0;
+  SolverTimings timings;
 };
 
 struct TensorResult {
   double pressure = 0;             // Pa
+  TensorCell cell = TensorCell::FullyPeriodic;
   Eigen::Matrix3d k = Eigen::Matrix3d::Zero();  // W/mK; column a from G = e_a: K(:, a) = -<q>
   // The volume mean of the paper's grain tensor (eq. 4-2): the same sum with contact-point arms.
   Eigen::Matrix3d k_grain_moment = Eigen::Matrix3d::Zero();
@@ -33,37 +54,50 @@ struct TensorResult {
   double asymmetry = 0;            // ||K - K^T||_F / ||K||_F
   double anisotropy = 0;           // largest / smallest eigenvalue
   std::array<TensorAxisSolve, 3> axes;
-  // Network: grains in finite clusters (no loop around the cell) carry no mean heat and are left out.
+  // Jump network: grains in finite clusters (no loop around the cell) carry no mean heat and are left out.
   size_t bonds = 0, kept_grains = 0, kept_clusters = 0, excluded_grains = 0, excluded_clusters = 0;
   UnitCounts units;
   ModelStats model;
   std::string solver;
-  SolverTimings timings;
-  int factorizations = 0;          // of this tensor: 1
-  std::vector<Vec3> theta;         // per grain, K m (for G = e_x, e_y, e_z); NaN where excluded
-  std::vector<uint8_t> included;   // per grain
+  SolverTimings timings;           // of the jump problems
+  int factorizations = 0;          // fully periodic: 1; laterally periodic: 1 jump + 1 plate problem
+  PlateColumn plate;               // laterally periodic only
+  double jump_s = 0, plate_s = 0;  // wall time of the jump problems and of the z plate problem
+  std::vector<Vec3> theta;         // per grain, K m (per 1 K/m along x, y, z); NaN where excluded
+  std::vector<uint8_t> included;   // per grain: solved for in every column
 };
 
-// Throws gk::InputError (exit 2) unless x, y and z are all periodic: the tensor's cell must tile
-// space. `file` names the packing in the message.
-void check_fully_periodic(const Domain& domain, const std::string& file);
+// The cell kind of a domain; throws gk::InputError (exit 2) for anything else (a walled box, a
+// cylinder, one periodic lateral axis). `file` names the packing in the message.
+TensorCell check_tensor_domain(const Domain& domain, const std::string& file);
+// Throws gk::InputError unless the config's boundary suits the cell: the z column of a
+// laterally periodic bed is the plate problem (boundary.kind = plates).
+void check_tensor_config(TensorCell cell, const ThermalConfig& config);
 
-// K of the problem's fully periodic snapshot at gas pressure `pressure`. Refuses (InputError) a
-// network that does not percolate along all three directions, a cell so small that a bond spans
-// half of it, and a result that cannot be right (residual or heat balance above round-off, K not
-// finite or not positive definite).
+// K of the problem's snapshot at gas pressure `pressure`. Refuses (InputError) a network that
+// does not percolate along every jump axis, a cell so small that a bond spans half of it, and a
+// result that cannot be right (residual or heat balance above round-off, K not finite or not
+// positive definite).
 TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const std::string& packing_file);
+// K at every pressure (one factorisation per pressure and matrix); `progress` (optional) hears
+// one line per pressure with the elapsed time and an ETA.
+std::vector<TensorResult> solve_tensor_sweep(const ThermalProblem& problem, const std::vector<double>& pressures,
+                                             const std::string& packing_file,
+                                             const std::function<void(const std::string&)>& progress = {});
 
 // Tensor helpers, each one formula.
-// Mean heat flux density of a bond network: sum_u q_u d_u / V (W/m^2).
-Vec3 network_mean_flux(const std::vector<double>& bond_heat, const std::vector<Vec3>& bond_vector, double volume);
+// Mean heat flux density of a unit network: sum_u q_u d_u / V (W/m^2).
+Vec3 network_mean_flux(const std::vector<double>& unit_heat, const std::vector<Vec3>& unit_vector, double volume);
 // ||K - K^T||_F / ||K||_F.
 double tensor_asymmetry(const Eigen::Matrix3d& k);
+// The nominal gradient of the plate problem: G_z = (T_top - T_bottom) / H.
+double nominal_gradient(double t_bottom, double t_top, double plate_separation);
 
-// Result file (format "granular-keff/thermal-tensor"), written atomically; JSON and text summaries.
-void write_tensor_result(const std::string& path, const ThermalProblem& problem, const TensorResult& r,
+// Result file (format "granular-keff/thermal-tensor" v2, one group per pressure), written
+// atomically; JSON and text summaries.
+void write_tensor_result(const std::string& path, const ThermalProblem& problem, const std::vector<TensorResult>& r,
                          const ResultProvenance& prov);
-std::string tensor_json(const ThermalProblem& problem, const TensorResult& r);
-std::string tensor_table(const ThermalProblem& problem, const TensorResult& r);
+std::string tensor_json(const ThermalProblem& problem, const std::vector<TensorResult>& r);
+std::string tensor_table(const ThermalProblem& problem, const std::vector<TensorResult>& r);
 
 }  // namespace gk
