@@ -69,3 +69,8 @@ add_executable(thermal_tensor_test thermal_tensor_test.cpp)
 target_link_libraries(thermal_tensor_test PRIVATE gk_thermal gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(thermal_tensor_test thermal packer)
 gtest_discover_tests(thermal_tensor_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+# Issue 13, second step: the tensor of laterally periodic beds between plates.
+add_executable(thermal_tensor_lateral_test thermal_tensor_lateral_test.cpp)
+target_link_libraries(thermal_tensor_lateral_test PRIVATE gk_thermal gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(thermal_tensor_lateral_test thermal packer)
+gtest_discover_tests(thermal_tensor_lateral_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
