@@ -10,14 +10,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "gk/elapsed.hpp"
 #include "gk/import.hpp"
+#include "gk/lattice.hpp"
 #include "gk/network.hpp"
 #include "gk/packing.hpp"
 #include "gk/thermal_solve.hpp"
+#include "gk/thermal_tensor.hpp"
 
 namespace {
 
@@ -166,6 +169,63 @@ double cli_median_s(const std::string& thermal, const std::string& packing, int 
   return t[t.size() / 2];
 }
 
+// A laterally periodic bed of 4800 grains: 10 x 10 x 12 FCC cells (24 layers) of r = 1 mm,
+// centres moved by up to 10 um, radii varied by up to 2 %, each plate 2 um into the grain reaching
+// furthest towards it (the rest of the outer layer meets it through gas gaps).
+gk::Snapshot lateral_bed() {
+  gk::LatticeSpec spec;
+  spec.kind = gk::LatticeKind::FCC;
+  spec.gap = -2e-6;
+  spec.nx = spec.ny = 10;
+  spec.nz = 12;
+  spec.periodic = true;
+  gk::Snapshot s = gk::make_lattice(spec);
+  std::mt19937_64 rng(4800);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double lowest = 1, highest = -1;
+  for (size_t i = 0; i < s.size(); ++i) {
+    for (int k = 0; k < 3; ++k) s.position[i][k] += 1e-5 * u(rng);
+    s.radius[i] *= 1 + 0.02 * u(rng);
+    lowest = std::min(lowest, s.position[i][2] - s.radius[i]);
+    highest = std::max(highest, s.position[i][2] + s.radius[i]);
+  }
+  const gk::Vec3 l = s.container.lengths();
+  s.container = gk::Domain::laterally_periodic_box(0, l[0], 0, l[1], lowest + 2e-6, highest - 2e-6);
+  for (gk::Vec3& p : s.position) p = s.container.wrap(p);
+  return s;
+}
+
+// The x + y jump problems (one factorisation, two right-hand sides) against the z plate problem
+// on one bed, median of `repeats`: the goal is x + y < 2 z.
+void lateral_tensor_case(int repeats) {
+  const gk::Snapshot s = lateral_bed();
+  gk::PackingFile f;  // for trying `thermal tensor` on it (no command writes such a bed yet)
+  f.snapshots.push_back(s);
+  gk::write_packing("/tmp/gk_bench_lateral.h5", f);
+  auto cfg = gk::load_thermal_config("", {"solver.name=cholmod", "material.name=SiO2", "model.contact_radius=overlap"},
+                                     gk::default_database_dir());
+  const gk::ThermalProblem p(s, cfg, "bench");
+  std::vector<double> jump, plate;
+  gk::TensorResult r;
+  for (int k = 0; k < repeats; ++k) {
+    r = gk::solve_tensor(p, 1e5, "bench");
+    jump.push_back(r.jump_s);
+    plate.push_back(r.plate_s);
+  }
+  std::sort(jump.begin(), jump.end());
+  std::sort(plate.begin(), plate.end());
+  const double x_y = jump[jump.size() / 2], z = plate[plate.size() / 2];
+  fmt::print("thermal tensor, laterally periodic FCC bed of {} grains (/tmp/gk_bench_lateral.h5; cholmod, median of "
+             "{}):\n", s.size(), repeats);
+  fmt::print("  x + y jump problems (1 factorisation, 2 right-hand sides): {:.4f} s (factor {:.4f}, solve {:.4f})\n",
+             x_y, r.timings.factorize_s, r.timings.solve_s);
+  fmt::print("  z plate problem (thermal solve):                          {:.4f} s (factor {:.4f}, solve {:.4f})\n", z,
+             r.plate.timings.factorize_s, r.plate.timings.solve_s);
+  fmt::print("  ratio (x + y) / z = {:.2f}; goal: below 2 ({}); K_xx {:.6g} K_yy {:.6g} K_zz {:.6g} W/mK, "
+             "asymmetry {:.2e}\n",
+             x_y / z, x_y / z < 2 ? "met" : "NOT met", r.k(0, 0), r.k(1, 1), r.k(2, 2), r.asymmetry);
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   size_t pos = 0;
@@ -181,7 +241,7 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> sizes = {"5000", "1e5", "1e6"}, solvers = {"cholmod", "amg", "explicit"};
+  std::vector<std::string> sizes = {"5000", "1e5", "1e6", "tensor"}, solvers = {"cholmod", "amg", "explicit"};
   std::string thermal = "build/thermal/thermal";
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a];
@@ -189,7 +249,7 @@ int main(int argc, char** argv) {
     else if (k == "--solvers") solvers = split(argv[a + 1]);
     else if (k == "--thermal") thermal = argv[a + 1];
     else {
-      fmt::print(stderr, "usage: thermal_bench [--sizes 5000,1e5,1e6] [--solvers cholmod,amg,explicit] [--thermal BIN]\n");
+      fmt::print(stderr, "usage: thermal_bench [--sizes 5000,1e5,1e6,tensor] [--solvers cholmod,amg,explicit] [--thermal BIN]\n");
       return 2;
     }
   }
@@ -201,6 +261,10 @@ int main(int argc, char** argv) {
     gk::Snapshot s;
     std::string name;
     double budget = 120;
+    if (size == "tensor") {
+      lateral_tensor_case(5);
+      continue;
+    }
     if (size == "5000") {
       s = d40();
       name = "D40 dump 5000";
@@ -212,7 +276,7 @@ int main(int argc, char** argv) {
       name = "tiled box 1e6";
       budget = 60;
     } else {
-      fmt::print(stderr, "unknown size {} (5000, 1e5, 1e6)\n", size);
+      fmt::print(stderr, "unknown size {} (5000, 1e5, 1e6, tensor)\n", size);
       return 2;
     }
     std::vector<std::pair<std::string, Row>> rows;
