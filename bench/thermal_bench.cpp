@@ -170,8 +170,8 @@ double cli_median_s(const std::string& thermal, const std::string& packing, int 
 }
 
 // A laterally periodic bed of 4800 grains: 10 x 10 x 12 FCC cells (24 layers) of r = 1 mm,
-// centres moved by up to 10 um, radii varied by up to 2 %, each plate 2 um into the grain reaching
-// furthest towards it (the rest of the outer layer meets it through gas gaps).
+// centres moved by up to 10 um, radii varied by up to 2 %; the plates lie one radius beyond the
+// outer layers' planes and each outer grain is moved 2 um into its plate.
 gk::Snapshot lateral_bed() {
   gk::LatticeSpec spec;
   spec.kind = gk::LatticeKind::FCC;
@@ -180,18 +180,20 @@ gk::Snapshot lateral_bed() {
   spec.nz = 12;
   spec.periodic = true;
   gk::Snapshot s = gk::make_lattice(spec);
+  const double r = spec.radius, a_nn = 2 * r + spec.gap, layer = a_nn / std::sqrt(2.0);  // (001) layers
+  const double z_first = 0.5 * a_nn, z_last = z_first + (2 * spec.nz - 1) * layer;  // lattice shift a_nn / 2
+  const gk::Vec3 l = s.container.lengths();
+  s.container = gk::Domain::laterally_periodic_box(0, l[0], 0, l[1], z_first - r, z_last + r);
   std::mt19937_64 rng(4800);
   std::uniform_real_distribution<double> u(-1, 1);
-  double lowest = 1, highest = -1;
   for (size_t i = 0; i < s.size(); ++i) {
-    for (int k = 0; k < 3; ++k) s.position[i][k] += 1e-5 * u(rng);
+    gk::Vec3& p = s.position[i];
+    const int side = p[2] < z_first + 0.1 * r ? -1 : p[2] > z_last - 0.1 * r ? 1 : 0;
     s.radius[i] *= 1 + 0.02 * u(rng);
-    lowest = std::min(lowest, s.position[i][2] - s.radius[i]);
-    highest = std::max(highest, s.position[i][2] + s.radius[i]);
+    p = s.container.wrap({p[0] + 1e-5 * u(rng), p[1] + 1e-5 * u(rng), p[2] + 1e-5 * u(rng)});
+    if (side < 0) p[2] = s.container.z_bottom + s.radius[i] - 2e-6;
+    if (side > 0) p[2] = s.container.z_top - s.radius[i] + 2e-6;
   }
-  const gk::Vec3 l = s.container.lengths();
-  s.container = gk::Domain::laterally_periodic_box(0, l[0], 0, l[1], lowest + 2e-6, highest - 2e-6);
-  for (gk::Vec3& p : s.position) p = s.container.wrap(p);
   return s;
 }
 
