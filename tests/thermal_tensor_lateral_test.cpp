@@ -198,6 +198,13 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
         EXPECT_LT(std::abs(r.k(i, j)), 1e-12 * r.k(1, 1)) << i << j;
       }
   EXPECT_NEAR(r.plate.flux_gap, 0, 1e-12);
+  // A hot bottom plate reverses G_z and the heat: the same K.
+  gk::Snapshot hot_bottom = s;
+  hot_bottom.container.hot_plate = "bottom";
+  hot_bottom.container.cold_plate = "top";
+  const gk::TensorResult b = tensor(hot_bottom, c);
+  EXPECT_LT(b.plate.nominal_gradient, 0);
+  EXPECT_LT((b.k - r.k).norm(), 1e-12 * r.k.norm());
   // In a vacuum (contacts only, no x gap) K_xx = K_yy = nz g / H by the same sum.
   const gk::Snapshot t = sc_stack(n, nz, a, a);
   const gk::ThermalConfig v = vacuum_config();

@@ -310,6 +310,7 @@ void solve_plate_column(const ThermalProblem& problem, const std::vector<Vec3>& 
   const double t_top = top_hot ? z.delta_t : 0.0, t_bottom = top_hot ? 0.0 : z.delta_t;
   PlateColumn& pc = r.plate;
   pc.nominal_gradient = nominal_gradient(t_bottom, t_top, domain.height());
+  // K(:, z) = -<q> / G_z: the flux per unit nominal gradient, so V G_z divides the sum.
   TensorAxisSolve ax = axis_from_heat(problem.units(), z.unit_heat_flow, d, arm, s.size(),
                                       domain.volume() * pc.nominal_gradient);
   ax.residual = z.residual;
