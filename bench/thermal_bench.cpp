@@ -219,9 +219,9 @@ void lateral_tensor_case(int repeats) {
   const double x_y = jump[jump.size() / 2], z = plate[plate.size() / 2];
   fmt::print("thermal tensor, laterally periodic FCC bed of {} grains (/tmp/gk_bench_lateral.h5; cholmod, median of "
              "{}):\n", s.size(), repeats);
-  fmt::print("  x + y jump problems (1 factorisation, 2 right-hand sides): {:.4f} s (factor {:.4f}, solve {:.4f})\n",
+  fmt::print("  x + y jump problems (1 factorisation, 2 right-hand sides): {:.4f} s (last run: factor {:.4f}, solve {:.4f})\n",
              x_y, r.timings.factorize_s, r.timings.solve_s);
-  fmt::print("  z plate problem (thermal solve):                          {:.4f} s (factor {:.4f}, solve {:.4f})\n", z,
+  fmt::print("  z plate problem (thermal solve):                          {:.4f} s (last run: factor {:.4f}, solve {:.4f})\n", z,
              r.plate.timings.factorize_s, r.plate.timings.solve_s);
   fmt::print("  ratio (x + y) / z = {:.2f}; goal: below 2 ({}); K_xx {:.6g} K_yy {:.6g} K_zz {:.6g} W/mK, "
              "asymmetry {:.2e}\n",
