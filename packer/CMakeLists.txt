@@ -1,6 +1,6 @@
 add_library(gk_packer src/lattice.cpp src/import.cpp)
 target_include_directories(gk_packer PUBLIC include)
-target_link_libraries(gk_packer PUBLIC gk_io)
+target_link_libraries(gk_packer PUBLIC gk_io PRIVATE fmt::fmt)
 
 # DEM protocol through the LIGGGHTS library (Debian libliggghts-dev; headers in /usr/include/liggghts).
 find_library(LIGGGHTS_LIBRARY liggghts REQUIRED)

@@ -2,6 +2,8 @@
 // a message naming the option — never truncated ("1mm" read as 1) or accepted.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "cli_run.hpp"
 
 using gk::test::bin;
@@ -28,4 +30,19 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
     EXPECT_NE(r.output.find("error: "), std::string::npos) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
   }
+}
+
+// A LIGGGHTS dump of a `boundary p p f` run carries its container: import takes the periodic box
+// from it and refuses a --box that would put walls where the simulation had none.
+TEST(CliImport, PeriodicDumpBoxIsTheContainer) {
+  const std::string dump = ::testing::TempDir() + "gk_periodic.dump", out = ::testing::TempDir() + "gk_periodic.h5";
+  std::ofstream(dump) << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 10\n-5 5\n0 20\n"
+                         "ITEM: ATOMS id type x y z radius\n1 1 0.5 0 1 1\n2 1 8.5 0 1 1\n";
+  const auto refused = run(bin("packer/packer import " + dump + " --scale 1e-3 --box 0,0.01,-0.005,0.005 --out " + out));
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("drop --cylinder/--box"), std::string::npos) << refused.output;
+  const auto ok = run(bin("packer/packer import " + dump + " --scale 1e-3 --out " + out));
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  // The two grains touch across the x faces; a walled box would have no such contact.
+  EXPECT_NE(ok.output.find("periodic-box 10x10"), std::string::npos) << ok.output;
 }

@@ -204,6 +204,51 @@ TEST(Import, BadTablesAreNamed) {
   EXPECT_THROW(gk::read_liggghts_dump(d), gk::InputError);
 }
 
+TEST(Import, PeriodicDumpBoxBecomesTheDomainAndAtomsAreWrapped) {
+  const auto d = tmp("periodic.dump");
+  // Two grains touching across the x faces (one just outside the box, as dumps between
+  // re-neighbourings hold them), in mm.
+  std::ofstream(d) << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 10\n-5 5\n0 20\n"
+                      "ITEM: ATOMS id type x y z radius\n1 1 0.5 0 1 1\n2 1 10.5 0 3 1\n";
+  std::vector<gk::DumpBox> boxes;
+  auto frames = gk::read_liggghts_dump(d, 1e-3, &boxes);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_TRUE(boxes[0].present);
+  EXPECT_TRUE(boxes[0].periodic[0] && boxes[0].periodic[1] && !boxes[0].periodic[2]);
+  EXPECT_DOUBLE_EQ(boxes[0].upper[0], 0.010);
+  const gk::Domain dom = gk::periodic_domain_of_dump(boxes[0], 0, 0.020, d);
+  EXPECT_TRUE(dom.periodic(0) && dom.periodic(1) && dom.has_plates());
+  EXPECT_NEAR(dom.cross_section(), 1e-4, 1e-18);
+  // 0.5 mm and 10.5 mm are 10 mm apart raw but the same x by the minimum image.
+  EXPECT_NEAR(dom.distance(frames[0].position[0], frames[0].position[1]), 0.002, 1e-15);
+  EXPECT_NEAR(dom.wrap(frames[0].position[1])[0], 0.0005, 1e-15);
+}
+
+TEST(Import, DumpBoxesPeriodicAlongSomeAxesOnlyAreRefused) {
+  for (const std::string flags : {"pp ff ff", "ff ff pp", "ff pp pp"}) {
+    gk::DumpBox b;
+    b.present = true;
+    b.lower = {0, 0, 0};
+    b.upper = {1, 1, 1};
+    b.periodic = {flags[0] == 'p', flags[3] == 'p', flags[6] == 'p'};
+    try {
+      gk::periodic_domain_of_dump(b, 0, 1, "x.dump");
+      ADD_FAILURE() << flags << " accepted";
+    } catch (const gk::InputError& e) {
+      EXPECT_EQ(e.field(), "ITEM: BOX BOUNDS") << e.what();
+    }
+  }
+  const auto d = tmp("triclinic.dump");
+  std::ofstream(d) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz pp pp ff\n0 1 0\n0 1 0\n"
+                      "0 1 0\nITEM: ATOMS id x y z radius\n1 0 0 0 0.1\n";
+  try {
+    gk::read_liggghts_dump(d);
+    ADD_FAILURE() << "triclinic accepted";
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("triclinic"), std::string::npos) << e.what();
+  }
+}
+
 namespace {
 
 std::string write_text(const std::string& name, const std::string& text) {

@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/core.h>
+
 #include "gk/error.hpp"
 
 namespace gk {
@@ -23,9 +25,52 @@ bool parse_double(const std::string& tok, double& v) {
   return end != tok.c_str() && *end == '\0';
 }
 
+// "ITEM: BOX BOUNDS pp pp ff" and its three "lo hi" lines.
+DumpBox read_box_bounds(std::istream& f, const std::string& header, double scale, const std::string& path,
+                        size_t& lineno) {
+  const std::string where = "line " + std::to_string(lineno) + " (ITEM: BOX BOUNDS)";
+  std::istringstream hs(header.substr(std::string("ITEM: BOX BOUNDS").size()));
+  std::vector<std::string> flags;
+  for (std::string t; hs >> t;) flags.push_back(t);
+  if (flags.size() != 3)
+    throw InputError(path, where,
+                     flags.size() == 6 ? "a triclinic box (xy xz yz tilt factors) is not supported"
+                                       : "expected three boundary flags such as 'pp pp ff'",
+                     "dump an orthogonal box");
+  DumpBox box;
+  box.present = true;
+  for (int k = 0; k < 3; ++k) {
+    box.periodic[k] = flags[k] == "pp";
+    std::string line;
+    if (!std::getline(f, line)) throw InputError(path, where, "truncated box bounds");
+    ++lineno;
+    std::istringstream ls(line);
+    std::string lo, hi;
+    double v[2];
+    if (!(ls >> lo >> hi) || !parse_double(lo, v[0]) || !parse_double(hi, v[1]) || !(v[1] > v[0]))
+      throw InputError(path, "line " + std::to_string(lineno), "expected box bounds 'lo hi' with lo < hi");
+    box.lower[k] = v[0] * scale;
+    box.upper[k] = v[1] * scale;
+  }
+  return box;
+}
+
 }  // namespace
 
-std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale) {
+Domain periodic_domain_of_dump(const DumpBox& box, double z_bottom, double z_top, const std::string& path) {
+  const std::string field = "ITEM: BOX BOUNDS";
+  if (!box.periodic[0] || !box.periodic[1])
+    throw InputError(path, field,
+                     fmt::format("periodic along {}{}{} only: a domain is periodic along x and y (plates at the "
+                                 "bottom and top) or along all three axes",
+                                 box.periodic[0] ? "x" : "", box.periodic[1] ? "y" : "", box.periodic[2] ? "z" : ""),
+                     "use boundary p p f or p p p in LIGGGHTS");
+  if (box.periodic[2])
+    return Domain::periodic_box(box.lower[0], box.upper[0], box.lower[1], box.upper[1], box.lower[2], box.upper[2]);
+  return Domain::laterally_periodic_box(box.lower[0], box.upper[0], box.lower[1], box.upper[1], z_bottom, z_top);
+}
+
+std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale, std::vector<DumpBox>* boxes) {
   std::ifstream f = open_text(path);
   std::vector<Snapshot> frames;
   std::string line;
@@ -33,6 +78,7 @@ std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale) 
   long long timestep = 0;
   size_t natoms = 0;
   bool have_natoms = false;
+  DumpBox box;
   auto where = [&](size_t n) { return "line " + std::to_string(n); };
   while (std::getline(f, line)) {
     ++lineno;
@@ -46,7 +92,7 @@ std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale) 
       natoms = std::strtoull(line.c_str(), nullptr, 10);
       have_natoms = true;
     } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
-      for (int k = 0; k < 3 && std::getline(f, line); ++k) ++lineno;
+      box = read_box_bounds(f, line, scale, path, lineno);
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (!have_natoms) throw InputError(path, where(lineno), "ATOMS before NUMBER OF ATOMS");
       std::istringstream hs(line.substr(11));
@@ -90,7 +136,9 @@ std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale) 
       for (int32_t m : s.material) all_same &= (m == s.material.front());
       if (all_same) s.material.clear();
       frames.push_back(std::move(s));
+      if (boxes) boxes->push_back(box);
       have_natoms = false;
+      box = DumpBox{};
     }
   }
   if (frames.empty())

@@ -1,5 +1,6 @@
 // packer: makes packings (DEM run through LIGGGHTS, lattices), imports them into the project's
 // HDF5 format and describes them.
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <mpi.h>
@@ -256,16 +257,30 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*imp) {
-      if (!*o_cyl && !*o_box)
-        throw gk::InputError(in_file, "--cylinder/--box", "container not given",
-                             "pass --cylinder R [--center x,y] or --box xmin,xmax,ymin,ymax");
       gk::check_output_paths({{"input", in_file}},
                              {{"--out", out_imp}, {"XDMF beside --out", gk::xdmf_path_for(out_imp)}});
       if (format == "auto") format = (ends_with(in_file, ".dump") || ends_with(in_file, ".liggghts")) ? "dump" : "xyzr";
       std::vector<gk::Snapshot> snaps;
-      if (format == "dump") snaps = gk::read_liggghts_dump(in_file, scale);
+      std::vector<gk::DumpBox> boxes;
+      if (format == "dump") snaps = gk::read_liggghts_dump(in_file, scale, &boxes);
       else snaps.push_back(gk::read_xyzr(in_file, scale));
-      if (frames == "last" && snaps.size() > 1) snaps.erase(snaps.begin(), snaps.end() - 1);
+      boxes.resize(snaps.size());
+      if (frames == "last" && snaps.size() > 1) {
+        snaps.erase(snaps.begin(), snaps.end() - 1);
+        boxes.erase(boxes.begin(), boxes.end() - 1);
+      }
+      // A periodic dump box is the domain: the lateral container comes from the dump.
+      const auto periodic = [](const gk::DumpBox& b) { return b.periodic[0] || b.periodic[1] || b.periodic[2]; };
+      const bool dump_periodic = std::any_of(boxes.begin(), boxes.end(), periodic);
+      if (dump_periodic && (*o_cyl || *o_box))
+        throw gk::InputError(in_file, "ITEM: BOX BOUNDS",
+                             "the dump's box is periodic, so it is the container; --cylinder/--box would put walls "
+                             "where the simulation had none",
+                             "drop --cylinder/--box");
+      if (!dump_periodic && !*o_cyl && !*o_box)
+        throw gk::InputError(in_file, "--cylinder/--box", "container not given",
+                             "pass --cylinder R [--center x,y] or --box xmin,xmax,ymin,ymax (or import a dump with "
+                             "a periodic box)");
       gk::PackingFile f;
       f.provenance = gk::make_provenance("packer import", cmd);
       for (auto& s : snaps) {
@@ -275,8 +290,17 @@ int main(int argc, char** argv) {
           hi = std::max(hi, s.position[i][2] + s.radius[i]);
         }
         const double b = std::isnan(zb) ? lo : zb, t = std::isnan(zt) ? hi : zt;
-        s.container = *o_cyl ? gk::Container::cylinder(center[0], center[1], cyl_r, b, t)
-                             : gk::Container::box(box[0], box[1], box[2], box[3], b, t);
+        const gk::DumpBox& dump_box = boxes[&s - snaps.data()];
+        if (dump_periodic) {
+          s.container = gk::periodic_domain_of_dump(dump_box, b, t, in_file);
+          if (s.container.periodic(2) && (!std::isnan(zb) || !std::isnan(zt)))
+            throw gk::InputError(in_file, "--z-bottom/--z-top", "the dump's box is periodic along z: it has no plates",
+                                 "drop --z-bottom/--z-top");
+          for (gk::Vec3& p : s.position) p = s.container.wrap(p);  // dumps may hold atoms just outside the box
+        } else {
+          s.container = *o_cyl ? gk::Container::cylinder(center[0], center[1], cyl_r, b, t)
+                               : gk::Container::box(box[0], box[1], box[2], box[3], b, t);
+        }
         s.dem = dem;
         gk::check_overlaps(s, overlap, in_file);
       }

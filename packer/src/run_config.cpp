@@ -164,6 +164,9 @@ void read_grains(const Reader& r, RunConfig& c) {
   if (c.r_max() > 0.5) throw InputError(f, "grains.radius", "radius above 0.5 m", "radii are in metres (2.3 mm grains: 0.00115)");
 }
 
+// Shortest periodic length, in grain diameters, a periodic-box accepts.
+constexpr double kLeastPeriodicDiameters = 4;
+
 void read_container(const Reader& r, RunConfig& c) {
   const std::string& f = r.file();
   const std::string kind = r.text("container", "kind", "cylinder");
@@ -175,15 +178,22 @@ void read_container(const Reader& r, RunConfig& c) {
     require_positive(f, "container.diameter", diameter);
     if (diameter <= d) throw InputError(f, "container.diameter", "smaller than one grain", "make it several grain diameters");
     c.container = Domain::cylinder(0, 0, diameter / 2, 0, c.height);
-  } else if (kind == "box") {
+  } else if (kind == "box" || kind == "periodic-box") {
+    const bool periodic = kind == "periodic-box";
     const double size_x = r.number("container", "size_x", 0), size_y = r.number("container", "size_y", 0);
     require_positive(f, "container.size_x", size_x);
     require_positive(f, "container.size_y", size_y);
-    if (size_x <= d) throw InputError(f, "container.size_x", "smaller than one grain", "make it several grain diameters");
-    if (size_y <= d) throw InputError(f, "container.size_y", "smaller than one grain", "make it several grain diameters");
-    c.container = Domain::box(-size_x / 2, size_x / 2, -size_y / 2, size_y / 2, 0, c.height);
+    // A periodic length must hold a grain and its neighbour shell once: the DEM's neighbour
+    // list and the stages' minimum-image bonds need more than two diameters.
+    const double least = periodic ? kLeastPeriodicDiameters * d : d;
+    const std::string need = periodic ? "at most " + std::to_string(int(kLeastPeriodicDiameters)) + " grain diameters"
+                                      : "smaller than one grain";
+    if (size_x <= least) throw InputError(f, "container.size_x", need, "make it several grain diameters");
+    if (size_y <= least) throw InputError(f, "container.size_y", need, "make it several grain diameters");
+    c.container = periodic ? Domain::laterally_periodic_box(-size_x / 2, size_x / 2, -size_y / 2, size_y / 2, 0, c.height)
+                           : Domain::box(-size_x / 2, size_x / 2, -size_y / 2, size_y / 2, 0, c.height);
   } else {
-    throw InputError(f, "container.kind", "unknown kind '" + kind + "'", "use cylinder or box");
+    throw InputError(f, "container.kind", "unknown kind '" + kind + "'", "use cylinder, box or periodic-box");
   }
   if (c.height <= d) throw InputError(f, "container.height", "lower than one grain", "make it several grain diameters");
   const double needed = c.count * c.mean_grain_volume() / (kDensestFraction * c.cross_section());

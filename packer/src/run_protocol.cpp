@@ -86,7 +86,9 @@ class Protocol {
   void header(const std::string& data_file) {
     s_.command("atom_style granular");
     s_.command("atom_modify map array");
-    s_.command("boundary f f f");
+    // A periodic-box is LIGGGHTS `boundary p p f`: grains leave through one side face and
+    // re-enter through the opposite one; the plates stay the only walls.
+    s_.command(container_.periodic(0) ? "boundary p p f" : "boundary f f f");
     s_.command("newton off");
     s_.command("communicate single vel yes");
     s_.command("units si");
@@ -97,8 +99,12 @@ class Protocol {
       const double m = 2 * c_.r_max() + c_.amplitude;
       const Vec3 len = container_.lengths();
       const double xy = std::max(len[0], len[1]) / 2;
-      s_.command(fmt::format("region gk_domain block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box", -xy - m,
-                             xy + m, -xy - m, xy + m, -m - c_.amplitude, domain_top()));
+      // Periodic axes: the simulation box is the period itself.
+      const Domain& d = container_;
+      const double x0 = d.periodic(0) ? d.x_min : -xy - m, x1 = d.periodic(0) ? d.x_max : xy + m;
+      const double y0 = d.periodic(1) ? d.y_min : -xy - m, y1 = d.periodic(1) ? d.y_max : xy + m;
+      s_.command(fmt::format("region gk_domain block {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} units box", x0, x1,
+                             y0, y1, -m - c_.amplitude, domain_top()));
       s_.command("create_box 1 gk_domain");
     } else {
       s_.command("read_data " + data_file);
@@ -130,7 +136,11 @@ class Protocol {
   // Inserted centres keep this far from the lateral wall.
   double insertion_margin() const { return 1.05 * c_.r_max(); }
   double insertion_top() const {
-    const double area = container_.inner_cross_section(insertion_margin());
+    // The insertion block keeps the margin from periodic faces too (insert/pack does not check
+    // overlaps across them), so its area is the walled box's.
+    const Domain& d = container_;
+    const double m = insertion_margin();
+    const double area = d.periodic(0) ? (d.x_max - d.x_min - 2 * m) * (d.y_max - d.y_min - 2 * m) : d.inner_cross_section(m);
     return insertion_bottom() + c_.count * c_.mean_grain_volume() / (c_.insertion_fraction * area) + 2 * c_.r_max();
   }
 
@@ -139,7 +149,7 @@ class Protocol {
     const Domain& d = container_;
     if (d.is_cylinder()) {
       s_.command(fmt::format("fix gk_side all {} zcylinder {:.10g} 0 0", w, d.radius));
-    } else {
+    } else if (!d.periodic(0)) {
       s_.command(fmt::format("fix gk_xlo all {} xplane {:.10g}", w, d.x_min));
       s_.command(fmt::format("fix gk_xhi all {} xplane {:.10g}", w, d.x_max));
       s_.command(fmt::format("fix gk_ylo all {} yplane {:.10g}", w, d.y_min));

@@ -27,3 +27,9 @@ target_link_libraries(packer_steady_test PRIVATE gk_io nlohmann_json::nlohmann_j
 add_dependencies(packer_steady_test packer)
 gtest_discover_tests(packer_steady_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)
+# container.kind = "periodic-box" through LIGGGHTS on 2 ranks (300 grains, about 10 s).
+add_executable(packer_periodic_test run_periodic_test.cpp)
+target_link_libraries(packer_periodic_test PRIVATE gk_io nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(packer_periodic_test packer)
+gtest_discover_tests(packer_periodic_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace gk_test {
@@ -18,6 +19,13 @@ inline std::string slurp(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// `text` with its first `from` replaced by `to` (a config edit); throws if `from` is missing.
+inline std::string edit(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("the config has no '" + from + "'");
+  return text.replace(at, from.size(), to);
 }
 
 }  // namespace gk_test

@@ -73,6 +73,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "grains.number_fractions"},
         BadCase{"unknown_stage", "material = \"glass\"", "material = \"glass\"\nstop_after = \"shake\"", "run.stop_after"},
         BadCase{"unknown_kind", "kind = \"box\"", "kind = \"sphere\"", "container.kind"},
+        // 4 diameters = 9.2 mm: a period must hold a grain's neighbour shell once.
+        BadCase{"periodic_box_too_narrow", "kind = \"box\"\nsize_x = 0.0322", "kind = \"periodic-box\"\nsize_x = 0.0092",
+                "container.size_x"},
         BadCase{"wrong_type", "count = 3000", "count = \"many\"", "grains.count"},
         BadCase{"steady_with_durations", "durations = [0.4]", "durations = [0.4]\nuntil_steady = true\nfirst_duration = 0.5\nmax_duration = 4",
                 "vibrate.durations"},
@@ -112,6 +115,23 @@ TEST(RunConfig, SmallConfigIsValidAndDerivesTheProtocol) {
   // Rayleigh time of 2.3 mm glass at 5 MPa, as LIGGGHTS' fix check/timestep/gran computes it
   // (a step of 2e-5 s was reported as 14.396 % of it).
   EXPECT_NEAR(2e-5 / gk::rayleigh_time(c, 5e6), 0.14396122, 1e-6);
+}
+
+TEST(RunConfig, PeriodicBoxIsPeriodicAlongXAndYWithPlates) {
+  const gk::RunConfig c =
+      gk::parse_run_config(replace(small_config(), "kind = \"box\"", "kind = \"periodic-box\""), kPath);
+  EXPECT_TRUE(c.container.periodic(0));
+  EXPECT_TRUE(c.container.periodic(1));
+  EXPECT_FALSE(c.container.periodic(2));
+  EXPECT_TRUE(c.container.has_plates());
+  EXPECT_EQ(c.container.kind_name(), "periodic-box");
+  EXPECT_NEAR(c.cross_section(), 0.0322 * 0.0322, 1e-15);
+  // Just above four diameters (9.2 mm) is accepted.
+  const gk::RunConfig narrow = gk::parse_run_config(
+      replace(replace(small_config(), "kind = \"box\"\nsize_x = 0.0322", "kind = \"periodic-box\"\nsize_x = 0.0093"),
+              "count = 3000", "count = 500"),
+      kPath);
+  EXPECT_NEAR(narrow.container.lengths()[0], 0.0093, 1e-15);
 }
 
 TEST(RunConfig, PolyDisperseConfigsAreAccepted) {

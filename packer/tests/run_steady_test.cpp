@@ -20,13 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using gk_test::bin;
+using gk_test::edit;
 using gk_test::slurp;
 
-std::string edit(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at == std::string::npos) throw std::runtime_error("small.toml has no '" + from + "'");
-  return text.replace(at, from.size(), to);
-}
 
 std::string number(double v) {
   std::ostringstream o;
