@@ -40,7 +40,7 @@ ORDERED_S6 := 8
 # Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
-.PHONY: demo bench paper figures report regress-update demo-files paper-files figures-files report-files chi chi-files
+.PHONY: demo bench paper paper-periodic paper-periodic-files figures report regress-update demo-files paper-files figures-files report-files chi chi-files
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
@@ -116,6 +116,7 @@ else
 $(error PAPER_SCALE must be full or small (got '$(PAPER_SCALE)'))
 endif
 GEOMS := D30_H75 D40_H60 D50_H25
+FIG := $(PAPER)/figures
 # DEM seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
 # Three for D40 and D50 (the ordering targets and the D50-vs-D30 claims), one for D30: a 5000-grain
 # run to 16 s costs 900-1450 s on one shared core, so 3 x 3 would not fit `make paper`'s 2 h.
@@ -140,10 +141,19 @@ snapshot_list = python3 -c 'import json, sys; n = len(json.load(open(sys.argv[1]
   print("SNAPS_" + sys.argv[2] + " := " + " ".join(str(k) for k in range(1, n)))'
 $(PAPER)/%/snapshots.mk: $(PAPER)/%/packing.h5
 	@$(snapshot_list) $(<:.h5=.run.json) $* > $@.tmp && mv $@.tmp $@
+# make paper-periodic (below): D40 on laterally periodic beds, P40_H60 (same grains, seeds and
+# cross-section, no side wall); its cases sit beside the cylinders in $(PAPER).
+PAPER_SEEDS_P40_H60 ?= 1 2 3
+PERIODIC_CASES := $(foreach n,$(call seeds_of,P40_H60),P40_H60_seed$(n))
+D40_CASES := $(filter D40_H60_%,$(PAPER_CASES))
+$(foreach c,$(PERIODIC_CASES),$(eval $(call PACK_RULE,$(PAPER)/$(c)/packing.h5,$(PAPER_PACK_DIR)/P40_H60.toml,--seed $(call case_seed,$(c)))))
 ifneq ($(filter paper-files figures-files report-files,$(MAKECMDGOALS)),)
 -include $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/snapshots.mk)
 endif
-$(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call SNAP_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
+ifneq ($(filter paper-periodic-files,$(MAKECMDGOALS)),)
+-include $(foreach c,$(D40_CASES) $(PERIODIC_CASES),$(PAPER)/$(c)/snapshots.mk)
+endif
+$(foreach c,$(PAPER_CASES) $(PERIODIC_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call SNAP_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
 PAPER_SNAP_DIRS := $(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
 PAPER_SNAP_OUT := $(foreach d,$(PAPER_SNAP_DIRS),$(call SNAP_OUTPUTS,$(d)))
 $(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(PAPER_SNAP_OUT)))
@@ -154,7 +164,6 @@ $(PAPER)/tables/vibration_seeds.tsv: $(PAPER)/tables/vibration.tsv scripts/seed_
 
 # k_eff of the D40 packings with chi from our FEM table beside the paper's fit (issue 11): the
 # same snapshots solved again with model.chi = "fem" (one directory per snapshot, chi_fem/).
-D40_CASES := $(filter D40_H60_%,$(PAPER_CASES))
 define CHI_FEM_RULES
 $(1)/chi_fem/thermal.json: $(2) $(PAPER_THERMAL) $(DB) $(CHI_TABLE) $(THERMAL_SRC) | $(THERMAL)
 	@mkdir -p $$(@D)
@@ -167,6 +176,33 @@ endef
 $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call CHI_FEM_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s)))))
 CHI_ROWS := $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s) $(c)_chifem=$(PAPER)/$(c)/s$(s)/chi_fem))
 $(eval $(call TABLE_RULE,$(PAPER)/tables/chi_d40.tsv,$(CHI_ROWS),$(foreach r,$(CHI_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json thermal.json))))
+
+# The wall effect (issue 13): every snapshot of the periodic beds also gets its bulk conductivity
+# tensor K at the study's pressures (thermal tensor: x, y jump problems, z between the plates);
+# tables of both bed kinds per snapshot, and wall_effect.py sets cylinder against periodic bed
+# (means and sd over seeds) with K, its eigenvalues and anisotropy.
+define CONDUCTIVITY_RULE
+$(1)/conductivity.json: $(2) $(PAPER_THERMAL) $(DB) $(THERMAL_SRC) | $(THERMAL)
+	@mkdir -p $(1)
+	$(THERMAL) tensor $(2) --snapshot $(3) --config $(PAPER_THERMAL) --out $(1)/conductivity.h5 --json $$@ --quiet > $(1)/conductivity.log
+endef
+$(foreach c,$(PERIODIC_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call CONDUCTIVITY_RULE,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s)))))
+WALL_CASES := $(D40_CASES) $(PERIODIC_CASES)
+WALL_DIRS := $(foreach c,$(WALL_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
+PERIODIC_DIRS := $(foreach c,$(PERIODIC_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/wall_beds.tsv,$(foreach c,$(WALL_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(foreach d,$(WALL_DIRS),$(call SNAP_OUTPUTS,$(d)))))
+$(PAPER)/tables/wall_effect.tsv: $(PAPER)/tables/wall_beds.tsv $(addsuffix /conductivity.json,$(PERIODIC_DIRS)) scripts/wall_effect.py scripts/claims.py
+	python3 scripts/wall_effect.py $(PAPER)/tables/wall_beds.tsv $@ $(PAPER)/tables/wall_effect.md $(PERIODIC_DIRS)
+	@$(PROV) $@ $(PAPER)/tables/wall_beds.tsv $(addsuffix /conductivity.json,$(PERIODIC_DIRS))
+$(FIG)/fig_wall_effect.png: $(PAPER)/tables/wall_effect.tsv scripts/fig_wall_effect.gp scripts/plot.sh scripts/common.gp
+	PLOT_RUN="make paper-periodic PAPER_SCALE=$(PAPER_SCALE): D40 cylinder seeds $(subst $() ,+,$(call seeds_of,D40_H60)), periodic P40 seeds $(subst $() ,+,$(call seeds_of,P40_H60)); git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  scripts/plot.sh scripts/fig_wall_effect.gp $@ $(PAPER)
+paper-periodic-files: $(PAPER)/tables/wall_effect.tsv $(FIG)/fig_wall_effect.png
+# make paper-periodic: the D40 cylinders of make paper (made here if missing) and the periodic
+# beds, then tables/wall_effect.{tsv,md} and figures/fig_wall_effect.png.
+paper-periodic: build
+	@start=$$(date +%s); $(MAKE) --no-print-directory paper-periodic-files PAPER_SCALE=$(PAPER_SCALE) && \
+	  echo "paper-periodic ($(PAPER_SCALE)): $(PAPER)/tables/wall_effect.md ($$(( $$(date +%s) - start )) s this invocation)"
 
 # alpha(P) of Fig. 7a: a tiny SC lattice of 2.3 mm SiO2 grains (contacts and gaps) in helium,
 # 1 Pa ... 1e5 Pa; alpha_mean is the mean over its units.
@@ -231,7 +267,6 @@ paper: build
 
 # ---------------------------------------------------------------------------------------------
 # make figures: gnuplot PNGs from the tables and maps.
-FIG := $(PAPER)/figures
 # Maps of the first seed: every D40 snapshot (Figs. 6, 8) and the last of each geometry (Fig. 9).
 D40_MAPS := $(foreach s,$(SNAPS_$(call MAP_CASE,D40_H60)),$(PAPER)/$(call MAP_CASE,D40_H60)/s$(s)/map.csv)
 LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv)
