@@ -6,3 +6,6 @@ target_link_libraries(fem_unit_bench PRIVATE gk_thermal fmt::fmt)
 
 add_subdirectory(structure)
 add_subdirectory(packer)
+
+add_executable(bob_continuity bob_continuity.cpp)
+target_link_libraries(bob_continuity PRIVATE gk_thermal fmt::fmt)

@@ -1,10 +1,15 @@
 // Every formula of the paper against values computed by hand (the paper's numbering; corrections in docs/thermal-model.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "gk/bob_formulas.hpp"
 #include "gk/chi_provider.hpp"
+#include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 #include "gk/thermal_config.hpp"
 
@@ -225,4 +230,105 @@ TEST(Config, ComparisonConventionsAndTheirBadCombinations) {
   EXPECT_EQ(refused_field({"gas.name=vacuum"}), "");  // cylinders=auto: original BOB, 2 k_s r_cont
   EXPECT_EQ(refused_field({"model.chi=0.71", "model.cylinders=off"}), "model.chi");
   EXPECT_EQ(refused_field({"model.chi=0.71", "model.name=liggghts-contact"}), "model.chi");
+}
+
+namespace {
+// One equal-sphere pair (or sphere-plate unit) of radius r through the configured modified-bob
+// model, overlap d (> 0 contact, < 0 gap -d); contact radius Hertz from the overlap as given.
+struct OneUnit {
+  explicit OneUnit(std::vector<std::string> sets) {
+    sets.push_back("model.contact_radius=overlap");
+    cfg = gk::load_thermal_config("", sets, gk::default_database_dir());
+    model = gk::make_conductance_model(cfg, gk::Snapshot{}, "test");
+  }
+  // Conductances of the units with overlaps d (one call: the model runs its loop in parallel).
+  std::vector<double> g(bool wall, double r, const std::vector<double>& d) const {
+    std::vector<gk::ContactUnit> units(d.size());
+    for (size_t k = 0; k < d.size(); ++k) {
+      gk::ContactUnit& u = units[k];
+      u.j = wall ? gk::kBottomPlate : 1;
+      u.r_i = r;
+      u.r_j = wall ? 0 : r;
+      u.r_eff = wall ? 2 * r : r;
+      u.overlap = d[k];
+      u.kind = wall ? (d[k] > 0 ? gk::UnitKind::WallContact : gk::UnitKind::WallGap)
+                    : (d[k] > 0 ? gk::UnitKind::PairContact : gk::UnitKind::PairGap);
+    }
+    gk::ModelStats st;
+    return model->conductances(units, cfg.pressure, st);
+  }
+  double g(bool wall, double r, double d) const { return g(wall, r, std::vector<double>{d})[0]; }
+  gk::ThermalConfig cfg;
+  std::unique_ptr<gk::ConductanceModel> model;
+};
+}  // namespace
+
+TEST(ModifiedBobUnit, TouchingValueByHand) {  // eq. 2-1 at h = 0, 2-3, 2-5, 2-6 ... 2-10
+  // SiO2 (k_s 1.38, 60.08 g/mol) in helium at 293.15 K (k_g 0.149668, gamma 13.2388), r 1.15 mm.
+  // Touching: L_f = 2 r (1 - 2/pi) (pair) or r (1 - 2/pi) (plate), k'_g = k_g / (1 + 2 gamma Kn),
+  // alpha = k_s / k'_g, H = pi k'_g r_ij ln alpha^2, chi = 1.3121 alpha^-0.19,
+  // g = 1 / (1/H + n r / (pi k_s chi^2 r^2)) with n = 2 cylinders (pair) or 1 (plate).
+  //   1e5 Pa: pair alpha 9.27795 chi 0.859312 g 1.0406501e-3; plate alpha 9.33552 g 2.0754551e-3
+  //   10 Pa:  pair alpha 584.886 chi 0.391042 g 8.4534366e-5; plate alpha 1160.55 g 1.0051776e-4
+  const double r = 1.15e-3;
+  const OneUnit p5({"gas.pressure=1e5"}), p1({"gas.pressure=10"});
+  EXPECT_NEAR(p5.g(false, r, 0.0) / 1.0406501e-3, 1, 1e-6);
+  EXPECT_NEAR(p5.g(true, r, 0.0) / 2.0754551e-3, 1, 1e-6);
+  EXPECT_NEAR(p1.g(false, r, 0.0) / 8.4534366e-5, 1, 1e-6);
+  EXPECT_NEAR(p1.g(true, r, 0.0) / 1.0051776e-4, 1, 1e-6);
+}
+
+// Gap to contact through h = 0 (see "Gap to contact" in docs/thermal-model.md): with chi from
+// eq. 2-5 the contact branch starts where the touching gap ends (both f -> ln alpha^2, L_f of
+// eq. 2-9 at r_cont = 0 is eq. 2-10 at h = 0), so no jump, and every contact conducts more
+// than every gap of the same unit except on the gap branch's plateau f = ln alpha^2
+// (h < r_ij / (alpha^2 - 1)), where the only change with h is the Smoluchowski k'_g rising with
+// L_f: a gap there conducts up to 3.4e-4 (plate) / 0.44e-4 (pair) more than the touching unit at
+// 1e5 Pa (3e-6 at 10 Pa), and a contact overtakes that within d = 1 um.
+TEST(ModifiedBobUnit, ContactJoinsTheTouchingGap) {
+  const double r = 1.15e-3;
+  struct Case {
+    std::vector<std::string> sets;
+    double plateau_pair, plateau_plate;  // measured max over gaps of g(h) / g(0) - 1
+  };
+  const std::vector<Case> cases = {
+      {{"gas.pressure=1e5"}, 4.43e-5, 3.37e-4},  // alpha ~ 9.3
+      {{"gas.pressure=10"}, 2.90e-6, 3.13e-6},   // alpha ~ 585 (pair), 1160 (plate)
+      {{"model.smoluchowski=false", "gas.conductivity=0.0138"}, 0, 0},    // alpha 100
+      {{"model.smoluchowski=false", "gas.conductivity=0.00138"}, 0, 0},   // alpha 1000
+      {{"model.smoluchowski=false", "gas.conductivity=0.000138"}, 0, 0},  // alpha 1e4
+  };
+  for (const auto& c : cases)
+    for (bool wall : {false, true}) {
+      const OneUnit m(c.sets);
+      const std::string what = c.sets.back() + (wall ? " plate" : " pair");
+      // one call per unit kind: 0, 1e-16, 1 um, then the gaps, then the contacts
+      const double r_ij = wall ? 2 * r : r;
+      std::vector<double> d = {0, 1e-16, 1e-6};
+      const size_t first_gap = d.size();
+      for (double h = 0.5 * r_ij; h > 1e-9 * r_ij; h /= 1.02) d.push_back(-h);
+      const size_t first_contact = d.size();
+      for (double x = 1e-14; x < 2e-5; x *= 1.5) d.push_back(x);
+      const auto g = m.g(wall, r, d);
+      const double g0 = g[0];
+      EXPECT_NEAR(g[1] / g0, 1, 1e-6) << what;  // no jump at h = 0
+      double rise = 0;
+      for (size_t k = first_gap; k < first_contact; ++k) rise = std::max(rise, g[k] / g0 - 1);
+      EXPECT_NEAR(rise, wall ? c.plateau_plate : c.plateau_pair, 0.05 * rise + 1e-9) << what;
+      EXPECT_GT(g[first_contact], g0 * (1 - 1e-12)) << what;
+      for (size_t k = first_contact + 1; k < d.size(); ++k) EXPECT_GT(g[k], g[k - 1]) << what << " d " << d[k];
+      EXPECT_GT(g[2], g0 * (1 + rise)) << what;  // a 1 um overlap beats every gap
+    }
+}
+
+TEST(ModifiedBobUnit, PlateGapAgainstPairContactIsNoJump) {
+  // SiO2 / He, 1e5 Pa, r = 1 mm: a plate unit (r_iw = 2 r, one cylinder) 0.4 mm from the plate
+  // conducts 1.0989e-3 W/K, more than a grain pair overlapping by 2 um (0.9059e-3): two unit
+  // kinds, not a gap and a contact of one unit. The same plate contact conducts 1.8049e-3.
+  const OneUnit m({"gas.pressure=1e5"});
+  const double r = 1e-3;
+  EXPECT_NEAR(m.g(true, r, -0.4e-3) / 1.0989e-3, 1, 1e-4);
+  EXPECT_NEAR(m.g(false, r, 2e-6) / 0.9059e-3, 1, 1e-4);
+  EXPECT_NEAR(m.g(true, r, 2e-6) / 1.8049e-3, 1, 1e-4);
+  EXPECT_NEAR(m.g(false, r, -0.2e-3) / 0.5500e-3, 1, 1e-3);  // the pair 0.2 r apart
 }
