@@ -69,3 +69,7 @@ add_executable(thermal_tensor_test thermal_tensor_test.cpp)
 target_link_libraries(thermal_tensor_test PRIVATE gk_thermal gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(thermal_tensor_test thermal packer)
 gtest_discover_tests(thermal_tensor_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+# Every shipped config parses (packer and thermal).
+add_executable(shipped_configs_test shipped_configs_test.cpp)
+target_link_libraries(shipped_configs_test PRIVATE gk_thermal gk_packer_run GTest::gtest_main)
+gtest_discover_tests(shipped_configs_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
