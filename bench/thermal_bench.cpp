@@ -226,6 +226,9 @@ void lateral_tensor_case(int repeats) {
   fmt::print("  ratio (x + y) / z = {:.2f}; goal: below 2 ({}); K_xx {:.6g} K_yy {:.6g} K_zz {:.6g} W/mK, "
              "asymmetry {:.2e}\n",
              x_y / z, x_y / z < 2 ? "met" : "NOT met", r.k(0, 0), r.k(1, 1), r.k(2, 2), r.asymmetry);
+  if (r.bulk.valid)
+    fmt::print("  bulk (interior slab): K_xx {:.6g} K_yy {:.6g} K_zz {:.6g} W/mK (= k_eff(2-14) {:.6g}), asymmetry {:.2e}\n",
+               r.bulk.k(0, 0), r.bulk.k(1, 1), r.bulk.k(2, 2), r.plate.k_eff_gradient, r.bulk.asymmetry);
 }
 
 std::vector<std::string> split(const std::string& s) {

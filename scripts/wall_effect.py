@@ -6,13 +6,14 @@ the same grains and cross-section (P40_H60_seedN), snapshot by snapshot and pres
 
 BEDS.tsv is the gkpipe table of both bed kinds' snapshots (k_eff by eqs. 2-13 and 2-14, S6,
 phi_V). Each PERIODIC_SNAPSHOT_DIR holds snapshot.json and conductivity.json (thermal tensor: the
-bulk tensor K at every pressure). Rows of OUT.tsv: one per (snapshot label, pressure) with means
+tensor at every pressure: K_bulk over the interior slab, K over the whole bed). Rows of OUT.tsv: one per (snapshot label, pressure) with means
 and sample sd over seeds of both beds, the wall effect on k_eff (2-14)
 
     wall_effect_pct = 100 (k_cylinder / k_periodic - 1)
 
-with its 95 % interval (below), and K of the periodic beds: diagonal, lateral mean
-K_lat = (K_xx + K_yy) / 2, K_zz / K_lat, eigenvalue ratio and asymmetry. OUT.md holds the tables
+with its 95 % interval (below), and the bulk tensor K_bulk of the periodic beds: diagonal,
+lateral mean K_lat = (K_xx + K_yy) / 2, K_zz / K_lat, eigenvalue ratio and asymmetry, and what
+the plate layers cost the whole-bed tensor, 100 (K_aa / K_bulk,aa - 1) for a = x and z. OUT.md holds the tables
 of the report and the verdicts.
 
 Interval of the wall effect: the ratio of two means over independent seeds; its relative
@@ -30,7 +31,8 @@ from claims import T975, finite, geometry_of, mean_sd, num, read_tsv  # noqa: E4
 
 CYLINDER, PERIODIC = "D40_H60", "P40_H60"
 BED_QUANTITIES = ["mean_S6", "mean_phi_V", "ordered_fraction", "k_eff_flux", "k_eff_gradient"]
-K_QUANTITIES = ["K_xx", "K_yy", "K_zz", "K_lat", "K_zz_over_lat", "eigen_ratio", "asymmetry", "K_zz_vs_keff_2_14_pct"]
+K_QUANTITIES = ["K_xx", "K_yy", "K_zz", "K_lat", "K_zz_over_lat", "eigen_ratio", "asymmetry",
+                "K_xx_whole_vs_bulk_pct", "K_zz_whole_vs_bulk_pct"]
 REPORT_PRESSURES = [10.0, 100000.0]
 
 
@@ -51,21 +53,24 @@ def ratio_interval(mc, sc, nc, mp, sp, np_):
 
 
 def solves_of(conductivity):
-    """The per-pressure entries of a thermal tensor JSON (a sweep, or one solve)."""
-    return conductivity.get("solves") or [conductivity]
+    """The per-pressure entries of a thermal tensor JSON (one per pressure of the sweep)."""
+    return conductivity["tensors"]
 
 
 def k_facts(solve):
-    """Derived K quantities of one solve: diagonal, lateral mean, anisotropy, eigen ratio."""
-    k = solve["K"]
+    """Derived quantities of one pressure's bulk tensor K_bulk: diagonal, lateral mean, anisotropy,
+    eigen ratio, and the whole-bed K against it. A bed too thin for a bulk slab has no K_bulk: nan."""
+    if "K_bulk" not in solve:
+        return {q: math.nan for q in K_QUANTITIES}
+    k, whole = solve["K_bulk"], solve["K"]
     kxx, kyy, kzz = k[0][0], k[1][1], k[2][2]
     lat = 0.5 * (kxx + kyy)
-    ev = sorted(solve.get("eigenvalues", [math.nan] * 3))
-    keff = num(solve.get("k_eff_gradient"))
+    ev = sorted(solve.get("bulk_eigenvalues", [math.nan] * 3))
     return {"K_xx": kxx, "K_yy": kyy, "K_zz": kzz, "K_lat": lat, "K_zz_over_lat": kzz / lat if lat else math.nan,
             "eigen_ratio": ev[2] / ev[0] if finite(*ev) and ev[0] > 0 else math.nan,
-            "asymmetry": num(solve.get("asymmetry")),
-            "K_zz_vs_keff_2_14_pct": 100 * (kzz / keff - 1) if finite(keff) and keff else math.nan}
+            "asymmetry": num(solve.get("bulk_asymmetry")),
+            "K_xx_whole_vs_bulk_pct": 100 * (whole[0][0] / kxx - 1) if kxx else math.nan,
+            "K_zz_whole_vs_bulk_pct": 100 * (whole[2][2] / kzz - 1) if kzz else math.nan}
 
 
 def read_tensors(dirs):
@@ -157,16 +162,17 @@ def interval(r):
 def markdown(rows):
     out = ["Cylinder D40/H60 against the laterally periodic bed of the same 5000 grains and cross-section "
            "(P40/H60), mean ± sd over seeds. Wall effect = k_eff (2-14) of the cylinder over that of the "
-           "periodic bed, minus 1, with its 95 % interval. K: the periodic bed's bulk tensor "
-           "(thermal tensor), K_lat = (K_xx + K_yy) / 2.", ""]
+           "periodic bed, minus 1, with its 95 % interval. K: the periodic bed's bulk tensor over the "
+           "interior slab of eq. 2-14 (thermal tensor K_bulk, plate layers left out), K_lat = (K_xx + K_yy) / 2; "
+           "'whole/bulk' is what the plate layers cost the whole-bed K_xx.", ""]
     for p in REPORT_PRESSURES:
         rs = [r for r in rows if abs(r["pressure_Pa"] - p) <= 1e-6 * p]
         if not rs:
             continue
         out += [f"**{p:g} Pa**", "",
                 "| snapshot | seeds cyl/per | S6 cyl | S6 per | k_eff 2-14 cyl W/mK | k_eff 2-14 per W/mK | wall effect | "
-                "K_xx | K_yy | K_zz | K_zz / K_lat | K asym. |",
-                "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                "K_xx | K_yy | K_zz | K_zz / K_lat | K asym. | K_xx whole/bulk |",
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for r in rs:
             out.append(f"| {r['label']} | {r['seeds_cylinder']}/{r['seeds_periodic']} | "
                        f"{pm(r['mean_S6_cylinder'], r['mean_S6_cylinder_sd'], '.2f')} | "
@@ -175,7 +181,8 @@ def markdown(rows):
                        f"{pm(r['k_eff_gradient_periodic'], r['k_eff_gradient_periodic_sd'], '.4f')} | {interval(r)} | "
                        f"{pm(r['K_xx'], r['K_xx_sd'], '.4f')} | {pm(r['K_yy'], r['K_yy_sd'], '.4f')} | "
                        f"{pm(r['K_zz'], r['K_zz_sd'], '.4f')} | {pm(r['K_zz_over_lat'], r['K_zz_over_lat_sd'], '.3f')} | "
-                       f"{format(r['asymmetry'], '.1e') if finite(r['asymmetry']) else 'nan'} |")
+                       f"{format(r['asymmetry'], '.1e') if finite(r['asymmetry']) else 'nan'} | "
+                       f"{pm(r['K_xx_whole_vs_bulk_pct'], r['K_xx_whole_vs_bulk_pct_sd'], '+.1f')} % |")
         out.append("")
     out += verdicts(rows)
     return "\n".join(out) + "\n"

@@ -197,6 +197,30 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
       if (i != j) {
         EXPECT_LT(std::abs(r.k(i, j)), 1e-12 * r.k(1, 1)) << i << j;
       }
+  // Over the interior slab, x: each of the N_in layers inside sends n^2 g_x ax^2 per 1 K/m
+  // through a slab of volume A (z_b - z_a), so K_bulk,xx = N_in g_x ax / (a (z_b - z_a)); y
+  // likewise. Along z the bulk is the pair series alone, K_zz = g_c / ax, where the whole bed adds
+  // two plate contacts (eq. 2-14's bin centres stand 1 bin width apart where the layers stand a
+  // apart: w / a - 1 = -1.7e-4 here).
+  ASSERT_TRUE(r.bulk.valid);
+  const gk::InteriorSlab& slab = r.bulk.slab;
+  int inside = 0;
+  for (int k = 0; k < nz; ++k) {
+    const double z = kR - 2e-6 + k * a;
+    inside += z >= slab.z_a && z <= slab.z_b;
+  }
+  ASSERT_EQ(inside, 4);  // 6 bins: the two outer layers sit in the plate bins
+  const double thick = slab.z_b - slab.z_a;
+  EXPECT_NEAR(r.bulk.k(0, 0) / (inside * g_x * ax / (a * thick)), 1, 1e-10);
+  EXPECT_NEAR(r.bulk.k(1, 1) / (inside * g_c * a / (ax * thick)), 1, 1e-10);
+  const double w_over_a = slab.width / a;
+  EXPECT_NEAR(r.bulk.k(2, 2) / (g_c / ax * w_over_a), 1, 1e-10);
+  EXPECT_NEAR(r.bulk.k(2, 2) / r.plate.k_eff_gradient, 1, 1e-12);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (i != j) {
+        EXPECT_LT(std::abs(r.bulk.k(i, j)), 1e-12 * r.bulk.k(1, 1)) << i << j;
+      }
   EXPECT_NEAR(r.plate.flux_gap, 0, 1e-12);
   // A hot bottom plate reverses G_z and the heat: the same K.
   gk::Snapshot hot_bottom = s;
@@ -213,6 +237,71 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
   expect_balanced(w, 1e-12);
   EXPECT_NEAR(w.k(0, 0) / (nz * g / t.container.height()), 1, 1e-10);
   EXPECT_NEAR(w.k(1, 1) / (nz * g / t.container.height()), 1, 1e-10);
+}
+
+TEST(ThermalTensorBulk, SlabPartClipsSegmentsToTheSlab) {
+  // slab 1 <= z <= 3; by hand: the fraction of the segment inside, times d
+  auto expect_part = [](double z, gk::Vec3 d, gk::Vec3 want) {
+    const gk::Vec3 got = gk::slab_part(z, d, 1.0, 3.0);
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(got[k], want[k]) << "z " << z << " component " << k;
+  };
+  expect_part(1.5, {2, 0, 1}, {2, 0, 1});              // inside
+  expect_part(0.0, {0, 0, 2}, {0, 0, 1});              // enters at z = 1
+  expect_part(2.5, {1, 1, 1}, {0.5, 0.5, 0.5});        // leaves at z = 3
+  expect_part(0.0, {4, 0, 4}, {2, 0, 2});              // crosses the whole slab
+  expect_part(4.0, {0, 0, -4}, {0, 0, -2});            // downwards
+  expect_part(2.0, {1, 0, 0}, {1, 0, 0});              // horizontal, inside
+  expect_part(0.5, {1, 0, 0}, {0, 0, 0});              // horizontal, outside
+  expect_part(3.5, {0, 0, 1}, {0, 0, 0});              // above
+}
+
+TEST(ThermalTensorBulk, TensorFromMeansInvertsTheGradients) {
+  Eigen::Matrix3d k;
+  k << 2, 0.1, -0.3, 0.2, 1.5, 0.05, -0.1, 0.4, 3;
+  Eigen::Matrix3d g;  // the gradient columns of a laterally periodic bed: e_x, e_y with a dT/dz, and (0, 0, G_z)
+  g << 1, 0, 0, 0, 1, 0, 0.02, -0.03, -7;
+  const Eigen::Matrix3d flux = -k * g;
+  EXPECT_LT((gk::tensor_from_means(flux, g) - k).norm(), 1e-14 * k.norm());
+}
+
+TEST(ThermalTensorBulk, RandomBedBulkIsSymmetricAndKzzIsEq214) {
+  const gk::Snapshot s = random_bed(5, 8, 0.01, 0.02, 20261215);
+  const gk::TensorResult r = tensor(s, config());
+  ASSERT_TRUE(r.bulk.valid);
+  // Every horizontal plane carries the plates' heat Q, so the slab mean of q_z is Q / A and,
+  // divided by eq. 2-14's gradient, K_zz is k_eff (2-14) to round-off.
+  EXPECT_NEAR(r.bulk.k(2, 2) / r.plate.k_eff_gradient, 1, 1e-10);
+  std::printf("random bed bulk (slab %.4g..%.4g mm of %.4g): K_xx %.6g K_yy %.6g K_zz %.6g W/mK, asymmetry %.3g; "
+              "whole bed K_xx %.6g K_zz %.6g; dT/dz of the x, y problems %.3g %.3g\n",
+              r.bulk.slab.z_a * 1e3, r.bulk.slab.z_b * 1e3, s.container.height() * 1e3, r.bulk.k(0, 0),
+              r.bulk.k(1, 1), r.bulk.k(2, 2), r.bulk.asymmetry, r.k(0, 0), r.k(2, 2), r.bulk.gradient(2, 0),
+              r.bulk.gradient(2, 1));
+  EXPECT_LT(r.bulk.asymmetry, 0.01);
+  EXPECT_GT(r.bulk.asymmetry, 1e-8);  // a real bed: not round-off
+  // The whole bed averages the lateral bonds over the plate layers too, where the grains reach
+  // only one neighbour layer: its K_xx is lower.
+  EXPECT_GT(r.bulk.k(0, 0), r.k(0, 0));
+  EXPECT_GT(r.bulk.eigenvalues[0], 0);
+}
+
+TEST(ThermalTensorBulk, BulkDoesNotDependOnTheBedHeight) {
+  // The same jittered FCC at 40 and 400 layers: the whole bed's K_xx and K_zz move with the
+  // plates' share (1 / height), the bulk's do not; and the bulk of a cubic structure is isotropic.
+  const gk::ThermalConfig c = config();
+  std::vector<gk::TensorResult> r;
+  for (int layers : {40, 400}) r.push_back(tensor(random_bed(3, layers, 0.01, 0.02, 5), c));
+  for (const auto& t : r) ASSERT_TRUE(t.bulk.valid);
+  const double whole_xx = r[0].k(0, 0) / r[1].k(0, 0) - 1, bulk_xx = r[0].bulk.k(0, 0) / r[1].bulk.k(0, 0) - 1;
+  const double whole_zz = r[0].k(2, 2) / r[1].k(2, 2) - 1, bulk_zz = r[0].bulk.k(2, 2) / r[1].bulk.k(2, 2) - 1;
+  const double iso = r[1].bulk.k(0, 0) / r[1].bulk.k(2, 2) - 1;
+  std::printf("40 vs 400 layers, K / K(400) - 1: whole bed xx %.3g zz %.3g; bulk xx %.3g zz %.3g; bulk at 400 "
+              "layers K_xx / K_zz - 1 = %.3g, K_yy / K_zz - 1 = %.3g\n",
+              whole_xx, whole_zz, bulk_xx, bulk_zz, iso, r[1].bulk.k(1, 1) / r[1].bulk.k(2, 2) - 1);
+  EXPECT_LT(std::abs(bulk_xx), 0.01);
+  EXPECT_LT(std::abs(bulk_zz), 0.01);
+  EXPECT_LT(std::abs(bulk_xx), 0.5 * std::abs(whole_xx));
+  EXPECT_LT(std::abs(bulk_zz), 0.5 * std::abs(whole_zz));
+  EXPECT_LT(std::abs(iso), 0.01);
 }
 
 TEST(ThermalTensorLateral, SweepSolvesEveryPressure) {
@@ -272,6 +361,8 @@ TEST(ThermalTensorLateralCli, SweepThenRefusals) {
   EXPECT_EQ(j["tensors"][1]["cell"], "laterally-periodic");
   EXPECT_NEAR(j["tensors"][1]["kzz_vs_k_eff_flux"].get<double>(), 0, 1e-10);
   EXPECT_LT(j["tensors"][0]["K"][2][2].get<double>(), j["tensors"][1]["K"][2][2].get<double>());
+  EXPECT_NEAR(j["tensors"][1]["K_bulk"][2][2].get<double>() / j["tensors"][1]["k_eff_gradient"].get<double>(), 1, 1e-10);
+  EXPECT_EQ(j["tensors"][1]["slab"].size(), 2u);
   {  // the HDF5 file: one group per pressure, the same K as the JSON line
     const gk::h5::Handle f = gk::h5::open_read(dir + "/K.h5");
     EXPECT_EQ(gk::h5::get_int(f.id(), "format_version"), 2);

@@ -34,12 +34,18 @@ class Interval(unittest.TestCase):
         self.assertTrue(math.isnan(lo) and math.isnan(hi))
 
     def test_k_facts(self):
-        f = W.k_facts({"K": [[1.0, 0.01, 0], [0.01, 1.2, 0], [0, 0, 1.65]], "eigenvalues": [0.99, 1.2, 1.65],
-                       "asymmetry": 1e-3, "k_eff_gradient": 1.5})
+        f = W.k_facts({"K_bulk": [[1.0, 0.01, 0], [0.01, 1.2, 0], [0, 0, 1.65]], "bulk_eigenvalues": [0.99, 1.2, 1.65],
+                       "bulk_asymmetry": 1e-3, "K": [[0.95, 0, 0], [0, 1.1, 0], [0, 0, 1.5]]})
         self.assertAlmostEqual(f["K_lat"], 1.1)
         self.assertAlmostEqual(f["K_zz_over_lat"], 1.5)
         self.assertAlmostEqual(f["eigen_ratio"], 1.65 / 0.99)
-        self.assertAlmostEqual(f["K_zz_vs_keff_2_14_pct"], 10.0)
+        self.assertAlmostEqual(f["K_xx_whole_vs_bulk_pct"], -5.0)
+        self.assertAlmostEqual(f["K_zz_whole_vs_bulk_pct"], 100 * (1.5 / 1.65 - 1))
+        self.assertAlmostEqual(f["asymmetry"], 1e-3)
+
+    def test_no_bulk_tensor_is_nan_not_the_whole_bed(self):
+        f = W.k_facts({"K": [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]})
+        self.assertTrue(all(math.isnan(v) for v in f.values()))
 
 
 class WholeScript(unittest.TestCase):
@@ -62,8 +68,9 @@ class WholeScript(unittest.TestCase):
                     with open(os.path.join(sd, "snapshot.json"), "w") as f:
                         json.dump({"label": label}, f)
                     with open(os.path.join(sd, "conductivity.json"), "w") as f:
-                        json.dump({"solves": [{"pressure": 1e5, "K": [[1.0, 0, 0], [0, 1.0, 0], [0, 0, kzz]],
-                                               "eigenvalues": [1.0, 1.0, kzz], "asymmetry": 1e-3}]}, f)
+                        json.dump({"tensors": [{"pressure": 1e5, "K_bulk": [[1.0, 0, 0], [0, 1.0, 0], [0, 0, kzz]],
+                                                "K": [[0.9, 0, 0], [0, 0.9, 0], [0, 0, 0.9 * kzz]],
+                                                "bulk_eigenvalues": [1.0, 1.0, kzz], "bulk_asymmetry": 1e-3}]}, f)
                     dirs.append(sd)
             out, md = os.path.join(d, "w.tsv"), os.path.join(d, "w.md")
             r = subprocess.run([sys.executable, os.path.join(SCRIPTS, "wall_effect.py"), beds, out, md] + dirs,

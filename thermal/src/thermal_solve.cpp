@@ -260,16 +260,27 @@ void ThermalProblem::post_process(const std::vector<double>& g, const std::vecto
   r.k_eff_gradient = (heat / area) / std::abs(r.gradient);
 }
 
-double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,
-                       const std::vector<uint8_t>& included) {
+InteriorSlab interior_slab(const Snapshot& s) {
   double d_mean = 0;
   for (double r : s.radius) d_mean += 2 * r;
   d_mean /= s.size();
   // Bins of one mean diameter, stretched to tile the plate gap exactly so that the fit is the
   // same for a packing and its mirror image.
-  const double z0 = s.container.z_bottom, height = s.container.height();
-  const int nbins = std::max(1, static_cast<int>(std::lround(height / d_mean)));
-  const double width = height / nbins;
+  const double height = s.container.height();
+  InteriorSlab slab;
+  slab.bins = std::max(1, static_cast<int>(std::lround(height / d_mean)));
+  slab.width = height / slab.bins;
+  slab.z_a = s.container.z_bottom + slab.width;
+  slab.z_b = s.container.z_bottom + (slab.bins - 1) * slab.width;
+  return slab;
+}
+
+double fitted_gradient(const Snapshot& s, const std::vector<double>& temp,
+                       const std::vector<uint8_t>& included) {
+  const InteriorSlab slab = interior_slab(s);
+  const double z0 = s.container.z_bottom;
+  const int nbins = slab.bins;
+  const double width = slab.width;
   std::vector<double> sum(nbins, 0.0);
   std::vector<size_t> count(nbins, 0);
   for (size_t i = 0; i < s.size(); ++i) {

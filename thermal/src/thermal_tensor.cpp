@@ -1,6 +1,7 @@
 #include "gk/thermal_tensor.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -197,6 +198,16 @@ TensorAxisSolve axis_from_heat(const std::vector<ContactUnit>& units, const std:
   return ax;
 }
 
+// Mean flux over the interior slab: sum_u q_u (part of d_u in the slab) / (A (z_b - z_a)); a
+// unit's segment starts at grain i (its far end by the minimum image, or on its plate).
+Vec3 slab_mean_flux(const Snapshot& s, const std::vector<ContactUnit>& units, const std::vector<double>& q,
+                    const std::vector<Vec3>& d, const InteriorSlab& slab) {
+  std::vector<Vec3> part(units.size());
+  for (size_t u = 0; u < units.size(); ++u)
+    part[u] = q[u] == 0 ? Vec3{0, 0, 0} : slab_part(s.position[units[u].i][2], d[u], slab.z_a, slab.z_b);
+  return network_mean_flux(q, part, s.container.cross_section() * (slab.z_b - slab.z_a));
+}
+
 // Refuses a column whose solve cannot be right; otherwise writes it into K.
 void take_column(TensorResult& r, int a, const TensorAxisSolve& ax, double limit, const std::string& solver,
                  const std::string& where, const std::string& file) {
@@ -293,6 +304,8 @@ void solve_jump_columns(const ThermalProblem& problem, const std::vector<double>
     for (size_t u = 0; u < units.size(); ++u)
       q[u] = net.active[u] ? bond_heat(g[u], d[u][a], r.theta[units[u].i][a], r.theta[units[u].j][a]) : 0.0;
     TensorAxisSolve ax = axis_from_heat(units, q, d, arm, s.size(), s.container.volume());
+    if (r.cell == TensorCell::LaterallyPeriodic && !r.bulk.slab.empty())
+      ax.slab_flux = slab_mean_flux(s, units, q, d, r.bulk.slab);
     ax.residual = residual[static_cast<Eigen::Index>(c)];
     take_column(r, a, ax, limit, r.solver, fmt::format("the solve with G along {}", "xyz"[a]), file);
   }
@@ -313,10 +326,12 @@ void solve_plate_column(const ThermalProblem& problem, const std::vector<Vec3>& 
   // K(:, z) = -<q> / G_z: the flux per unit nominal gradient, so V G_z divides the sum.
   TensorAxisSolve ax = axis_from_heat(problem.units(), z.unit_heat_flow, d, arm, s.size(),
                                       domain.volume() * pc.nominal_gradient);
+  if (!r.bulk.slab.empty()) ax.slab_flux = slab_mean_flux(s, problem.units(), z.unit_heat_flow, d, r.bulk.slab);
   ax.residual = z.residual;
   take_column(r, 2, ax, residual_limit(problem.config().amg_tolerance), z.solver, "the plate problem along z", file);
   pc.k_eff_flux = z.k_eff_flux;
   pc.k_eff_gradient = z.k_eff_gradient;
+  pc.interior_gradient = z.gradient;
   pc.flux_gap = relative_gap(r.k(2, 2), z.k_eff_flux);
   pc.gradient_gap = relative_gap(r.k(2, 2), z.k_eff_gradient);
   pc.plate_heat_balance = z.heat_balance;
@@ -333,7 +348,65 @@ void solve_plate_column(const ThermalProblem& problem, const std::vector<Vec3>& 
   }
 }
 
+// Eigenvalues, principal directions, asymmetry and anisotropy of a tensor.
+struct TensorShape {
+  Eigen::Vector3d eigenvalues;
+  Eigen::Matrix3d principal;
+  double asymmetry, anisotropy;
+};
+TensorShape shape_of(const Eigen::Matrix3d& k) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (k + k.transpose()));
+  return {eig.eigenvalues(), eig.eigenvectors(), tensor_asymmetry(k), eig.eigenvalues()[2] / eig.eigenvalues()[0]};
+}
+
+// The bulk tensor over the interior slab. Gradients: along x and y the jump problems impose
+// e_x, e_y exactly (theta is periodic, so its mean lateral gradient vanishes; a linear fit of a
+// periodic field would not give zero) and theta may add a mean dT/dz, fitted like eq. 2-14; the
+// plate problem's field is laterally periodic, so its mean gradient is (0, 0, dT/dz of eq. 2-14).
+// So K_zz = k_eff (2-14) once the slab carries the plates' heat Q / A (every plane does).
+void bulk_tensor(const Snapshot& s, TensorResult& r) {
+  BulkTensor& b = r.bulk;
+  if (b.slab.empty() || !std::isfinite(r.plate.interior_gradient)) return;
+  std::vector<double> theta(s.size());
+  for (int a = 0; a < 2; ++a) {
+    for (size_t i = 0; i < s.size(); ++i) theta[i] = r.theta[i][a];
+    const double dz = fitted_gradient(s, theta, r.included);
+    if (!std::isfinite(dz)) return;
+    b.gradient(a, a) = 1;
+    b.gradient(2, a) = dz;
+  }
+  b.gradient(2, 2) = r.plate.interior_gradient;
+  for (int a = 0; a < 3; ++a) b.flux.col(a) = as_eigen(r.axes[a].slab_flux);
+  b.k = tensor_from_means(b.flux, b.gradient);
+  if (!b.k.allFinite()) return;
+  const TensorShape sh = shape_of(b.k);
+  b.eigenvalues = sh.eigenvalues;
+  b.principal = sh.principal;
+  b.asymmetry = sh.asymmetry;
+  b.anisotropy = sh.anisotropy;
+  b.valid = sh.eigenvalues[0] > 0;
+}
+
 }  // namespace
+
+Vec3 slab_part(double z, const Vec3& d, double z_a, double z_b) {
+  double t0 = 0, t1 = 1;  // the segment is z + t d_z, 0 <= t <= 1
+  if (d[2] == 0) {
+    if (z < z_a || z > z_b) return {0, 0, 0};
+  } else {
+    double ta = (z_a - z) / d[2], tb = (z_b - z) / d[2];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (!(t1 > t0)) return {0, 0, 0};
+  }
+  const double f = t1 - t0;
+  return {f * d[0], f * d[1], f * d[2]};
+}
+
+Eigen::Matrix3d tensor_from_means(const Eigen::Matrix3d& flux, const Eigen::Matrix3d& gradient) {
+  return -flux * gradient.inverse();
+}
 
 TensorCell check_tensor_domain(const Domain& domain, const std::string& file) {
   if (domain.periodic(0) && domain.periodic(1)) return domain.periodic(2) ? TensorCell::FullyPeriodic
@@ -380,25 +453,27 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
   std::vector<Vec3> arm(units.size());  // contact points: r_i n_ij from i, r_j n_ij to j (r_j = 0 at a plate)
   for (size_t u = 0; u < units.size(); ++u)
     for (int k = 0; k < 3; ++k) arm[u][k] = (units[u].r_i + units[u].r_j) * units[u].normal[k];
+  if (r.cell == TensorCell::LaterallyPeriodic) r.bulk.slab = interior_slab(s);
   solve_jump_columns(problem, g, d, arm, r, file);
   r.jump_s = seconds_since(t0);
   if (r.cell == TensorCell::LaterallyPeriodic) {
     t0 = std::chrono::steady_clock::now();
     solve_plate_column(problem, d, arm, r, file);
     r.plate_s = seconds_since(t0);
+    bulk_tensor(s, r);
   }
 
   if (!r.k.allFinite()) refuse_result(file, "K is not finite", "check the conductances (--units of thermal solve)");
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (r.k + r.k.transpose()));
-  r.eigenvalues = eig.eigenvalues();
-  r.principal = eig.eigenvectors();
-  r.asymmetry = tensor_asymmetry(r.k);
+  const TensorShape sh = shape_of(r.k);
+  r.eigenvalues = sh.eigenvalues;
+  r.principal = sh.principal;
+  r.asymmetry = sh.asymmetry;
   if (!(r.eigenvalues[0] > 0))
     refuse_result(file,
                   fmt::format("K is not positive definite (eigenvalues {:.6g}, {:.6g}, {:.6g} W/mK)", r.eigenvalues[0],
                               r.eigenvalues[1], r.eigenvalues[2]),
                   "check the packing: heat must run down every gradient");
-  r.anisotropy = r.eigenvalues[2] / r.eigenvalues[0];
+  r.anisotropy = sh.anisotropy;
   return r;
 }
 

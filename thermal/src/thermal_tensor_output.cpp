@@ -64,6 +64,24 @@ void write_tensor_group(hid_t file, const Snapshot& s, const ThermalConfig& cfg,
     h5::set_attr(t.id(), "plate_heat_balance", r.plate.plate_heat_balance);
     h5::set_attr(t.id(), "nominal_gradient", r.plate.nominal_gradient);
     h5::set_attr(t.id(), "plate_excluded_grains", static_cast<int64_t>(r.plate.excluded_grains));
+    h5::set_attr(t.id(), "bulk_valid", static_cast<int64_t>(r.bulk.valid));
+    h5::set_attr(t.id(), "slab_z_a", r.bulk.slab.z_a);
+    h5::set_attr(t.id(), "slab_z_b", r.bulk.slab.z_b);
+    if (r.bulk.valid) {
+      h5::set_attr(t.id(), "bulk_asymmetry", r.bulk.asymmetry);
+      h5::set_attr(t.id(), "bulk_anisotropy", r.bulk.anisotropy);
+      h5::write(t.id(), "K_bulk", rows_of(r.bulk.k), 3);
+      h5::write_unit(t.id(), "K_bulk", "W/mK; over the interior slab slab_z_a..slab_z_b: K = -F G^-1");
+      h5::write(t.id(), "bulk_eigenvalues",
+                std::vector<double>(r.bulk.eigenvalues.data(), r.bulk.eigenvalues.data() + 3));
+      h5::write_unit(t.id(), "bulk_eigenvalues", "W/mK, of (K_bulk + K_bulk^T)/2, ascending");
+      h5::write(t.id(), "bulk_principal_directions", rows_of(r.bulk.principal), 3);
+      h5::write_unit(t.id(), "bulk_principal_directions", "columns: unit vectors, in eigenvalue order");
+      h5::write(t.id(), "bulk_mean_flux", rows_of(r.bulk.flux), 3);
+      h5::write_unit(t.id(), "bulk_mean_flux", "W/m^2; column a: slab mean flux of problem a (x, y per 1 K/m)");
+      h5::write(t.id(), "bulk_mean_gradient", rows_of(r.bulk.gradient), 3);
+      h5::write_unit(t.id(), "bulk_mean_gradient", "K/m; column a: slab mean gradient of problem a");
+    }
   }
   h5::write(t.id(), "K", rows_of(r.k), 3);
   h5::write_unit(t.id(), "K", "W/mK");
@@ -150,6 +168,14 @@ std::string tensor_json(const ThermalProblem& p, const std::vector<TensorResult>
       t["kzz_vs_k_eff_gradient"] = r.plate.gradient_gap;
       t["kzz_vs_k_eff_flux"] = r.plate.flux_gap;
       t["plate_heat_balance"] = r.plate.plate_heat_balance;
+      t["slab"] = {r.bulk.slab.z_a, r.bulk.slab.z_b};
+      if (r.bulk.valid) {  // else absent: a bed too thin for an interior slab
+        t["K_bulk"] = json_matrix(r.bulk.k);
+        t["bulk_eigenvalues"] = {r.bulk.eigenvalues[0], r.bulk.eigenvalues[1], r.bulk.eigenvalues[2]};
+        t["bulk_principal_directions"] = json_matrix(r.bulk.principal);
+        t["bulk_asymmetry"] = r.bulk.asymmetry;
+        t["bulk_anisotropy"] = r.bulk.anisotropy;
+      }
     }
     j["tensors"].push_back(t);
   }
@@ -182,6 +208,17 @@ std::string tensor_block(const TensorResult& r) {
                      lateral && a == 2 ? std::string("plate problem along z")
                                        : fmt::format("G along {}", "xyz"[a]),
                      r.axes[a].heat_balance, r.axes[a].residual);
+  if (lateral && r.bulk.valid) {
+    matrix(fmt::format("K_bulk (interior slab z = {:.6g} .. {:.6g} m, plate layers left out)", r.bulk.slab.z_a,
+                       r.bulk.slab.z_b)
+               .c_str(),
+           r.bulk.k);
+    s += fmt::format("bulk eigenvalues {:.8g} {:.8g} {:.8g} W/mK; anisotropy {:.6g}; asymmetry {:.2e}\n",
+                     r.bulk.eigenvalues[0], r.bulk.eigenvalues[1], r.bulk.eigenvalues[2], r.bulk.anisotropy,
+                     r.bulk.asymmetry);
+  } else if (lateral) {
+    s += "K_bulk: none (the bed is too thin for an interior slab: fewer than 4 bins of one mean diameter)\n";
+  }
   if (lateral)
     s += fmt::format("K_zz {:.8g} W/mK; k_eff(2-13) {:.8g} (K_zz / k_eff - 1 = {:.2e}); k_eff(2-14) {:.8g} "
                      "(K_zz / k_eff - 1 = {:.2e}); plate heat balance {:.2e}\n",
@@ -216,14 +253,20 @@ std::string tensor_table(const ThermalProblem& p, const std::vector<TensorResult
   // One row per pressure.
   s += fmt::format("{:>10} {:>12} {:>12} {:>12} {:>11} {:>11} {:>11} {:>9} {:>9} {:>9}{}\n", "P/Pa", "K_xx", "K_yy",
                    "K_zz", "K_xy", "K_xz", "K_yz", "aniso.", "asym.", "balance",
-                   lateral ? fmt::format(" {:>12} {:>9}", "k_eff(2-14)", "Kzz/2-14") : "");
+                   lateral ? fmt::format(" {:>12} {:>9} {:>12} {:>12} {:>12}", "k_eff(2-14)", "Kzz/2-14", "bulk K_xx",
+                                         "bulk K_yy", "bulk K_zz")
+                           : "");
   for (const TensorResult& r : results) {
     double balance = 0;
     for (const TensorAxisSolve& a : r.axes) balance = std::max(balance, a.heat_balance);
     s += fmt::format("{:>10.4g} {:>12.7g} {:>12.7g} {:>12.7g} {:>11.3e} {:>11.3e} {:>11.3e} {:>9.5g} {:>9.2e} {:>9.2e}{}\n",
                      r.pressure, r.k(0, 0), r.k(1, 1), r.k(2, 2), r.k(0, 1), r.k(0, 2), r.k(1, 2), r.anisotropy,
                      r.asymmetry, balance,
-                     lateral ? fmt::format(" {:>12.7g} {:>+9.2e}", r.plate.k_eff_gradient, r.plate.gradient_gap) : "");
+                     lateral ? fmt::format(" {:>12.7g} {:>+9.2e}", r.plate.k_eff_gradient, r.plate.gradient_gap) +
+                                   (r.bulk.valid ? fmt::format(" {:>12.7g} {:>12.7g} {:>12.7g}", r.bulk.k(0, 0),
+                                                               r.bulk.k(1, 1), r.bulk.k(2, 2))
+                                                 : fmt::format(" {:>12} {:>12} {:>12}", "n/a", "n/a", "n/a"))
+                             : "");
   }
   return s;
 }

@@ -84,9 +84,20 @@ double residual_limit(double iterative_tolerance);
 void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
                     const std::string& file);
 
+// The bed's interior for eq. 2-14 and the bulk tensor: bins of about one mean diameter
+// (H / round(H / d_mean)) tile the plate gap; the bins touching a plate are left out, so the
+// interior is z_a = z_bottom + width .. z_b = z_top - width (empty, z_b <= z_a, below 3 bins).
+struct InteriorSlab {
+  int bins = 0;        // bins over the whole gap
+  double width = 0;    // m
+  double z_a = 0, z_b = 0;
+  bool empty() const { return !(z_b > z_a); }
+};
+InteriorSlab interior_slab(const Snapshot& s);
+
 // Eq. 2-14 helper: slope of bin-mean temperature against bin centre height over the `included`
-// grains; bins of about one mean diameter (H / round(H / d_mean)) between the container plates,
-// the bin touching each plate dropped. Returns NaN with fewer than two usable bins.
+// grains, in the bins of interior_slab (the bin touching each plate dropped). Returns NaN with
+// fewer than two usable bins.
 double fitted_gradient(const Snapshot& s, const std::vector<double>& temperature,
                        const std::vector<uint8_t>& included);
 

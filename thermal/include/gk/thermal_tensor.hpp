@@ -24,8 +24,24 @@ namespace gk {
 struct TensorAxisSolve {
   Vec3 mean_flux{};            // <q> per unit gradient: sum_units q_u d_u / (V G), W/m^2 per K/m
   Vec3 grain_moment_flux{};    // the same with the contact-point arms (r_i + r_j) n_ij
+  // Laterally periodic: mean flux over the interior slab, each unit's segment clipped to it
+  // (per unit imposed gradient for x, y; W/m^2 of the plate problem for z).
+  Vec3 slab_flux{};
   double heat_balance = 0;     // sum_i |net heat out of free grain i| / sum_units |q_u|
   double residual = 0;         // true relative residual of the linear solve
+};
+
+// The bulk tensor of a laterally periodic bed: flux and gradient averaged over the interior
+// slab of eq. 2-14 (the bins touching a plate left out), K = -F G^-1.
+struct BulkTensor {
+  bool valid = false;          // false on a bed too thin for an interior slab (under 4 bins)
+  InteriorSlab slab;
+  Eigen::Matrix3d flux = Eigen::Matrix3d::Zero();      // columns: slab mean flux of each problem
+  Eigen::Matrix3d gradient = Eigen::Matrix3d::Zero();  // columns: slab mean gradient of each problem
+  Eigen::Matrix3d k = Eigen::Matrix3d::Zero();         // W/mK
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d principal = Eigen::Matrix3d::Zero();
+  double asymmetry = 0, anisotropy = 0;
 };
 
 // What the cell is, and so how K's columns are found.
@@ -39,6 +55,7 @@ struct PlateColumn {
   double flux_gap = 0;         // K_zz / k_eff(2-13) - 1
   double plate_heat_balance = 0;  // |H_in - H_out| / H_in, as thermal solve reports it
   double nominal_gradient = 0;    // G_z = (T_top - T_bottom) / H, K/m
+  double interior_gradient = 0;   // the fitted dT/dz of eq. 2-14, K/m
   size_t excluded_grains = 0, excluded_clusters = 0;
   SolverTimings timings;
 };
@@ -62,6 +79,7 @@ struct TensorResult {
   SolverTimings timings;           // of the jump problems
   int factorizations = 0;          // fully periodic: 1; laterally periodic: 1 jump + 1 plate problem
   PlateColumn plate;               // laterally periodic only
+  BulkTensor bulk;                 // laterally periodic only
   double jump_s = 0, plate_s = 0;  // wall time of the jump problems and of the z plate problem
   std::vector<Vec3> theta;         // per grain, K m (per 1 K/m along x, y, z); NaN where excluded
   std::vector<uint8_t> included;   // per grain: solved for in every column
@@ -88,6 +106,11 @@ std::vector<TensorResult> solve_tensor_sweep(const ThermalProblem& problem, cons
 // Tensor helpers, each one formula.
 // Mean heat flux density of a unit network: sum_u q_u d_u / V (W/m^2).
 Vec3 network_mean_flux(const std::vector<double>& unit_heat, const std::vector<Vec3>& unit_vector, double volume);
+// The part of the segment from height z along d that lies in the slab z_a <= z <= z_b, as a
+// vector (a flux tube's share of the slab's volume integral of q).
+Vec3 slab_part(double z, const Vec3& d, double z_a, double z_b);
+// K = -F G^-1 from the mean fluxes F and mean gradients G (columns: one problem each).
+Eigen::Matrix3d tensor_from_means(const Eigen::Matrix3d& flux, const Eigen::Matrix3d& gradient);
 // ||K - K^T||_F / ||K||_F.
 double tensor_asymmetry(const Eigen::Matrix3d& k);
 // The nominal gradient of the plate problem: G_z = (T_top - T_bottom) / H.
