@@ -3,7 +3,8 @@
 # the periodic bed's bulk K_xx, K_yy, K_zz at 10 Pa and 1e5 Pa (means over seeds, error bars
 # their sd). Bottom: the wall effect k_cyl / k_per - 1 with its 95 % interval, and mean S6.
 load scriptdir.'/common.gp'
-set multiplot layout 2,2
+# margins leave the foot line (common.gp) below the bottom row's x labels
+set multiplot layout 2,2 margins 0.07, 0.98, 0.11, 0.95 spacing 0.08, 0.12
 f = data.'/tables/wall_effect.tsv'
 sd(c) = (column(c) == column(c)) ? column(c) : 0
 tx(t) = (t > 0) ? t : 0.75
@@ -24,8 +25,11 @@ do for [p in "10 100000"] {
 }
 set ylabel "k_cyl / k_per - 1 / %"; set title "wall effect on k_eff (2-14), 95 % interval"
 set key left bottom
-plot prow(f, 10) using (tx(column('vibration_s'))):(column('wall_effect_pct')):(column('wall_effect_lo')):(column('wall_effect_hi')) w yerrorlines pt 7 t "10 Pa", \
-     prow(f, 100000) using (tx(column('vibration_s'))):(column('wall_effect_pct')):(column('wall_effect_lo')):(column('wall_effect_hi')) w yerrorlines pt 5 t "1e5 Pa", \
+# the effect as points and lines (one seed has no interval), the interval as bars where there is one
+plot prow(f, 10) using (tx(column('vibration_s'))):(column('wall_effect_pct')) w lp pt 7 lc 1 t "10 Pa", \
+     prow(f, 10) using (tx(column('vibration_s'))):(column('wall_effect_pct')):(column('wall_effect_lo')):(column('wall_effect_hi')) w yerrorbars pt 7 lc 1 notitle, \
+     prow(f, 100000) using (tx(column('vibration_s'))):(column('wall_effect_pct')) w lp pt 5 lc 2 t "1e5 Pa", \
+     prow(f, 100000) using (tx(column('vibration_s'))):(column('wall_effect_pct')):(column('wall_effect_lo')):(column('wall_effect_hi')) w yerrorbars pt 5 lc 2 notitle, \
      0 w l lc rgb "black" notitle
 set ylabel "mean interior S6"; set title "ordering: mean S6 (sd over seeds)"
 set key left top
