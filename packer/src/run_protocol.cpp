@@ -236,6 +236,10 @@ class Protocol {
     s.sim_time = sim_time;
     s_.gather(s.id, s.position, s.radius);
     s.container = container_;
+    // LIGGGHTS wraps atoms into a periodic box only when it re-neighbours: in between, a centre
+    // may sit a little outside it (1.5 um past the y face in one 5000-grain run), which the
+    // packing format refuses. Wrap it as the format wants (no-op without periodic axes).
+    for (Vec3& p : s.position) p = s.container.wrap(p);
     double top = 0;
     for (size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position[i][2] + s.radius[i]);
     s.container.z_top = z_top > 0 ? z_top : top;  // no plate: the free surface
