@@ -1,27 +1,40 @@
-// Times radical cells (phi_V) and 12-neighbour S6 on jittered FCC packings; each size runs in
-// a child process so its peak resident memory is its own.
+// The structure stage on jittered FCC packings, phase by phase: analyse_structure (the one
+// neighbour query, the checks, the radical cells, the bond order S6, the per-grain fields),
+// then STRUCTURE.h5 written and phi_V / S6 mapped as `structure analyse` and `structure map`
+// do. Each size runs in a child process, so its peak resident memory and CPU time are its own.
+// At 10^6 grains it prints whether issue 13's goal is met: analyse_structure (the scope of the
+// 19.96 s measured before the one neighbour query: cells, neighbours, S6) below 20 s wall and
+// the child's peak below 1.5 GiB. Wall times depend on the machine's load (printed).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include "gk/bond_order.hpp"
 #include "gk/elapsed.hpp"
+#include "gk/grid_map.hpp"
 #include "gk/lattice.hpp"
-#include "gk/neighbours.hpp"
-#include "gk/voronoi.hpp"
+#include "gk/provenance.hpp"
+#include "gk/statistics.hpp"
+#include "gk/structure.hpp"
+#include "gk/structure_io.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr double kGoalSeconds = 20, kGoalMiB = 1.5 * 1024;
+constexpr size_t kGoalGrains = 1000000;
 
 // FCC with about n grains, every centre displaced by up to 5 % of the radius.
 gk::Snapshot jittered_fcc(size_t n) {
@@ -38,54 +51,111 @@ gk::Snapshot jittered_fcc(size_t n) {
   return s;
 }
 
-// Child: one size; prints a table row (memory is added by the parent).
-int run_case(size_t n) {
+// CPU seconds of all threads of this process so far: on a loaded machine the wall times of a
+// niced bench say more about the load than about the code.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// The columns a child prints (the parent adds CPU, memory and the verdict).
+const char* kHeader = "%10s %6s %6s %7s %6s %6s %8s %6s %6s %8s %8s %9s  %s\n";
+
+// Child: one size. Prints one row of phase times (s), and its analyse and stage wall times on
+// fd 3 for the parent.
+int run_case(size_t n, const std::string& dir) {
   const gk::Snapshot s = jittered_fcc(n);
+  gk::StructurePhases ph;
+  const double cpu0 = process_cpu_seconds();
+  const gk::StructureResult r = gk::analyse_structure(s, {}, "bench", &ph);
+  const double analyse_cpu = process_cpu_seconds() - cpu0;
+
   auto t0 = Clock::now();
-  const gk::PowerCells cells = gk::radical_cells(s);
-  const double t_cells = gk::seconds_since(t0);
+  const std::string out = dir + "/structure.h5";
+  gk::write_structure(out, s, r, gk::make_provenance("structure_bench", ""), "bench", "0");
+  const double t_write = gk::seconds_since(t0);
+
   t0 = Clock::now();
-  const gk::NeighbourTable table = gk::build_neighbours(s.container, s.position, s.radius, 0.5);
-  const double t_nb = gk::seconds_since(t0);
-  t0 = Clock::now();
-  const gk::BondOrder bo = gk::bond_order(s.position, table, 0.7);
-  const double t_s6 = t_nb + gk::seconds_since(t0);
-  double phi = 0, s6 = 0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (std::isfinite(cells.volume[i])) phi += 4.0 / 3.0 * M_PI * 1e-9 / cells.volume[i];
-    s6 += bo.s6[i];
-  }
-  std::printf("%10zu %12.2f %12.2f %12.2f %12.2f %10.4f %8.3f", s.size(), t_cells, t_nb, t_s6, t_cells + t_s6,
-              phi / s.size(), s6 / s.size());
+  const gk::MapGrid grid = gk::make_map_grid(s.container, gk::mean_diameter(s.radius));
+  std::vector<gk::FieldMap> maps;
+  maps.push_back(gk::bin_field(grid, s.container, s.position, r.grains.phi_v, {}, "phi_V"));
+  maps.push_back(gk::bin_field(grid, s.container, s.position, gk::as_doubles(r.grains.s6), {}, "S6"));
+  gk::write_maps_h5(dir + "/map.h5", grid, maps, gk::make_provenance("structure_bench", ""));
+  const double t_maps = gk::seconds_since(t0);
+
+  const double stage = ph.total + t_write + t_maps;
+  std::printf("%10zu %6.2f %6.2f %7.2f %6.2f %6.2f %8.2f %6.2f %6.2f %8.2f", s.size(), ph.neighbours,
+              ph.checks, ph.cells, ph.bond_order, ph.per_grain, ph.total, t_write, t_maps, stage);
   std::fflush(stdout);
-  return 0;
+  const std::string report = fmt::format("{} {:.6f} {:.6f} {:.6f}\n", s.size(), ph.total, stage, analyse_cpu);
+  return write(3, report.data(), report.size()) == ssize_t(report.size()) ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"phi_V (radical cells) + S6 on jittered FCC packings: time and peak memory per size"};
+  CLI::App app{"structure stage (analyse, write, map) on jittered FCC packings: phase times and peak memory"};
   std::vector<size_t> sizes{100000, 1000000};
   app.add_option("sizes", sizes, "grain counts (default 100000 1000000)")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  std::printf("%10s %12s %12s %12s %12s %10s %8s %12s %8s\n", "grains", "cells/s", "neighbours/s",
-              "nb+S6/s", "total/s",
-              "<phi_V>", "<S6>", "peak/MiB", "N^p");
-  double prev_n = 0, prev_t = 0;
+
+  double load[1] = {0};
+  getloadavg(load, 1);
+  std::printf("load average %.2f on %u cores at the start (wall times grow with it; CPU does not)\n", load[0],
+              std::thread::hardware_concurrency());
+  std::printf("phases in s; stage = analyse + write "
+              "+ maps; CPU (user + sys) and peak of the whole child, packing generation included\n");
+  std::printf(kHeader, "grains", "nbrs", "checks", "cells", "S6", "grain", "analyse", "write", "maps", "stage",
+              "CPU", "peak/MiB", "goal (10^6 grains: analyse < 20 s, peak < 1.5 GiB)");
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("structure_bench.{}", getpid());
+  std::filesystem::create_directories(dir);
+  int rc = 0;
+  std::string goal = "goal: below 20 s and 1.5 GiB at 10^6 grains: not measured (no size >= 10^6)";
   for (size_t n : sizes) {
     std::fflush(stdout);
+    int fd[2];
+    if (pipe(fd) != 0) return 1;
     const pid_t pid = fork();
-    if (pid == 0) _exit(run_case(n));
+    if (pid == 0) {
+      close(fd[0]);
+      dup2(fd[1], 3);
+      _exit(run_case(n, dir.string()));
+    }
+    close(fd[1]);
+    char buf[256] = {};
+    const ssize_t got = read(fd[0], buf, sizeof buf - 1);
+    close(fd[0]);
     int status = 0;
     rusage ru{};
-    const auto t0 = Clock::now();
     wait4(pid, &status, 0, &ru);
-    const double wall = gk::seconds_since(t0);
-    // Cost exponent between successive sizes (whole child, lattice generation included).
-    const std::string slope = prev_n > 0 ? fmt::format("{:.2f}", std::log(wall / prev_t) / std::log(n / prev_n)) : "-";
-    std::printf(" %12.0f %8s\n", ru.ru_maxrss / 1024.0, slope.c_str());
-    prev_n = double(n), prev_t = wall;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return 1;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || got <= 0) {
+      std::printf("\nsize %zu failed\n", n);
+      rc = 1;
+      break;
+    }
+    size_t grains = 0;
+    double analyse = 0, stage = 0, analyse_cpu = 0;
+    std::sscanf(buf, "%zu %lf %lf %lf", &grains, &analyse, &stage, &analyse_cpu);
+    const double cpu = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+    const double peak = ru.ru_maxrss / 1024.0;
+    std::string verdict = "-";
+    if (grains >= kGoalGrains) {
+      const bool time_ok = analyse < kGoalSeconds, memory_ok = peak < kGoalMiB;
+      verdict = time_ok && memory_ok ? "met"
+                                     : fmt::format("NOT met ({}{}{})", time_ok ? "" : "time",
+                                                   time_ok || memory_ok ? "" : ", ", memory_ok ? "" : "memory");
+      goal = fmt::format(
+          "goal: below 20 s ({}: analyse {:.2f} s wall, {:.2f} s CPU of all threads; stage {:.2f} s), "
+          "below 1.5 GiB ({}: peak {:.3f} GiB)",
+          time_ok ? "met" : "not met", analyse, analyse_cpu, stage, memory_ok ? "met" : "not met", peak / 1024);
+    }
+    std::printf(" %8.2f %9.0f  %s\n", cpu, peak, verdict.c_str());
   }
-  return 0;
+  double load_end[1] = {0};
+  getloadavg(load_end, 1);
+  std::printf("load average %.2f at the end\n%s\n", load_end[0], goal.c_str());
+  std::filesystem::remove_all(dir);
+  return rc;
 }

@@ -1,9 +1,11 @@
 #include "gk/structure.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
 #include "gk/bond_order.hpp"
+#include "gk/elapsed.hpp"
 #include "gk/error.hpp"
 #include "gk/neighbours.hpp"
 #include "gk/statistics.hpp"
@@ -72,35 +74,53 @@ void check_linked_overlaps(const Snapshot& s, const NeighbourTable& table, const
   check_plate_overlaps(s, limit, source);
 }
 
+namespace {
+
+// The radical cells of a snapshot: periodic copies along periodic axes, wall images elsewhere.
+PowerCells cells_of(const Snapshot& s, const StructureOptions& o) {
+  // A periodic axis has no wall: its cells close through periodic copies, not mirrors.
+  const Container& c = s.container;
+  if (!c.any_periodic()) return radical_cells(s, o.image_depth_diameters);
+  return periodic_radical_cells(
+      s.position, s.radius,
+      PeriodicBox{{c.x_min, c.y_min, c.z_bottom}, {c.x_max, c.y_max, c.z_top}, c.periodic_axes},
+      o.image_depth_diameters);
+}
+
+}  // namespace
+
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
-                                  const std::string& source) {
+                                  const std::string& source, StructurePhases* phases) {
+  const auto t_start = std::chrono::steady_clock::now();
+  StructurePhases ph;
   check_input(s, source);
   const size_t n = s.size();
+  auto t0 = std::chrono::steady_clock::now();
   const NeighbourTable table = build_neighbours(s.container, s.position, s.radius, o.gap_epsilon);
+  ph.neighbours = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   check_distinct_centres(s, table, source);
   check_linked_overlaps(s, table, o.overlap, source);
+  ph.checks = seconds_since(t0);
 
   StructureResult res;
   res.options = o;
   GrainStructure& g = res.grains;
+  t0 = std::chrono::steady_clock::now();
   {
-    // A periodic axis has no wall: its cells close through periodic copies, not mirrors.
-    const Container& c = s.container;
-    PowerCells cells = c.any_periodic()
-                           ? periodic_radical_cells(s.position, s.radius,
-                                                    PeriodicBox{{c.x_min, c.y_min, c.z_bottom},
-                                                                {c.x_max, c.y_max, c.z_top},
-                                                                c.periodic_axes},
-                                                    o.image_depth_diameters)
-                           : radical_cells(s, o.image_depth_diameters);
+    PowerCells cells = cells_of(s, o);
     g.volume = std::move(cells.volume);
     g.faces = std::move(cells.faces);
     g.cell_flags = std::move(cells.flags);
   }
+  ph.cells = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   BondOrder bo = bond_order(s.position, table, o.s6_threshold);
   g.s6 = std::move(bo.s6);
   g.q6 = std::move(bo.q6);
+  ph.bond_order = seconds_since(t0);
 
+  t0 = std::chrono::steady_clock::now();
   g.phi_v.resize(n);
   g.near_wall.resize(n);
   g.interior.resize(n);
@@ -141,6 +161,9 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
   gl.ordered_fraction = masked_mean(ordered, g.interior).mean;
   gl.mean_coordination = masked_mean(as_doubles(g.contacts), g.interior).mean;
   gl.mean_gap_neighbours = masked_mean(as_doubles(g.gap_neighbours), g.interior).mean;
+  ph.per_grain = seconds_since(t0);
+  ph.total = seconds_since(t_start);
+  if (phases) *phases = ph;
   return res;
 }
 

@@ -53,10 +53,22 @@ struct StructureResult {
   StructureGlobals globals;
 };
 
+// Wall seconds of the phases of analyse_structure, in the order they run; `total` is the whole call.
+struct StructurePhases {
+  double neighbours = 0;  // the one neighbour query (12 nearest + thermal links)
+  double checks = 0;      // coincident centres, pair and plate overlaps
+  double cells = 0;       // wall images or periodic copies + CGAL regular triangulation + volumes
+  double bond_order = 0;  // q6, S6
+  double per_grain = 0;   // phi_V, contacts, exclusions and global means
+  double total = 0;
+};
+
 // Throws gk::InputError (naming `source` and the field) for fewer than 13 grains, non-finite
-// positions or radii, coincident centres, and overlaps beyond `o.overlap`.
+// positions or radii, coincident centres, and overlaps beyond `o.overlap`. `phases`, when
+// given, receives the phase times.
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o = {},
-                                  const std::string& source = "");
+                                  const std::string& source = "",
+                                  StructurePhases* phases = nullptr);
 
 // Centre distance to the nearest wall: plates and lateral wall.
 double wall_distance(const Container& c, const Vec3& p);
