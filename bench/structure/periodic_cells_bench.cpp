@@ -1,13 +1,16 @@
-// Times periodic radical cells (CGAL periodic triangulation and explicit images) against the
-// walled radical_cells on the same grains: jittered FCC, then as many uniformly random centres.
-// Not a test: run `build/bench/structure/periodic_cells_bench [cells per side]` (default 29:
-// 97 556 grains).
+// Times the two routes of periodic radical cells in a periodic cube, CGAL's periodic
+// triangulation (P3RT3) and explicit images in the plain triangulation, against the walled
+// radical_cells on the same grains: jittered FCC, then as many uniformly random centres, for
+// every size asked. The ratio P3RT3 / images is what PeriodicRoute::Auto's choice rests on.
+// Not a test: run `build/bench/structure/periodic_cells_bench [cells per side ...]` (default
+// 14 19 24 29: 10 976 to 97 556 grains).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gk/elapsed.hpp"
@@ -43,39 +46,59 @@ gk::Snapshot uniform(gk::Snapshot s) {
   return s;
 }
 
+// Seconds to compute the cells, and the summed volume of the finite ones.
 template <class F>
-void time(const char* what, F f) {
+std::pair<double, double> timed(F f) {
   const auto t0 = std::chrono::steady_clock::now();
   const gk::PowerCells c = f();
+  const double seconds = gk::seconds_since(t0);
   double total = 0;
   for (double v : c.volume) total += std::isfinite(v) ? v : 0;
-  std::printf("%-34s %8.2f s   sum of volumes %.12g m^3\n", what, gk::seconds_since(t0), total);
+  return {seconds, total};
+}
+
+// One row: the three timings, the ratio, and how far each periodic route's cells are from
+// tiling the box.
+double run(const char* set, const gk::Snapshot& s) {
+  const gk::Container& c = s.container;
+  gk::PeriodicBox box;
+  box.hi = {c.x_max, c.y_max, c.z_top};
+  const auto walls = timed([&] { return gk::radical_cells(s); });
+  const auto p3 = timed([&] {
+    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Periodic);
+  });
+  const auto images = timed([&] {
+    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Images);
+  });
+  const double ratio = p3.first / images.first;
+  std::printf("%8zu %-8s %8.2f %8.2f %8.2f %8.2f %10.1e %10.1e\n", s.size(), set, walls.first, p3.first,
+              images.first, ratio, p3.second / c.volume() - 1, images.second / c.volume() - 1);
   std::fflush(stdout);
+  return ratio;
 }
 
 }  // namespace
 
-void run(const gk::Snapshot& s) {
-  const gk::Container& c = s.container;
-  std::printf("%zu grains, box volume %.12g m^3\n", s.size(), c.volume());
-  gk::PeriodicBox box;
-  box.hi = {c.x_max, c.y_max, c.z_top};
-  time("radical_cells (walls)", [&] { return gk::radical_cells(s); });
-  time("periodic, CGAL P3RT3", [&] {
-    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Periodic);
-  });
-  time("periodic, explicit images", [&] {
-    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Images);
-  });
-  box.periodic = {true, true, false};
-  time("lateral periodic + plates, images", [&] {
-    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Auto);
-  });
-}
-
 int main(int argc, char** argv) {
-  const gk::Snapshot s = periodic_fcc(argc > 1 ? std::atoi(argv[1]) : 29);
-  run(s);
-  run(uniform(s));
+  std::vector<int> sides;
+  for (int a = 1; a < argc; ++a) sides.push_back(std::atoi(argv[a]));
+  if (sides.empty()) sides = {14, 19, 24, 29};
+  double load[1] = {0};
+  getloadavg(load, 1);
+  std::printf("load average %.2f at the start; times in s, ratio = P3RT3 / images\n", load[0]);
+  std::printf("%8s %-8s %8s %8s %8s %8s %10s %10s\n", "grains", "set", "walls", "P3RT3", "images", "ratio",
+              "tiling P3", "tiling img");
+  double ratio_min = 1e300, ratio_max = 0;
+  for (int n : sides) {
+    const gk::Snapshot s = periodic_fcc(n);
+    for (double r : {run("fcc", s), run("uniform", uniform(s))})
+      ratio_min = std::min(ratio_min, r), ratio_max = std::max(ratio_max, r);
+  }
+  double load_end[1] = {0};
+  getloadavg(load_end, 1);
+  std::printf("load average %.2f at the end\n", load_end[0]);
+  std::printf("P3RT3 / images between %.2f and %.2f: %s\n", ratio_min, ratio_max,
+              ratio_min > 1 ? "images faster for every size (what PeriodicRoute::Auto takes)"
+                            : "P3RT3 faster for some size: revisit PeriodicRoute::Auto");
   return 0;
 }

@@ -1,5 +1,5 @@
-// Radical cells in a (partly) periodic box: CGAL's periodic triangulation for a periodic cube,
-// explicit periodic copies plus wall mirrors in the plain triangulation for every other box.
+// Radical cells in a (partly) periodic box: explicit periodic copies plus wall mirrors in the
+// plain triangulation, or on request CGAL's periodic triangulation for a periodic cube.
 #include "gk/voronoi_periodic.hpp"
 
 #include "gk/domain.hpp"
@@ -135,14 +135,6 @@ Axes checked_axes(const PeriodicBox& box) {
 
 }  // namespace
 
-bool dense_for_periodic_cube(const std::vector<Vec3>& centre, double side) {
-  constexpr int g = 14;  // 3 (side/g)^2 < side^2/64 needs g > 8 sqrt(3) = 13.9
-  std::vector<uint8_t> filled(g * g * g, 0);
-  auto bin = [&](double x) { return std::clamp(int(x / side * g), 0, g - 1); };
-  for (const auto& p : centre) filled[(bin(p[0]) * g + bin(p[1])) * g + bin(p[2])] = 1;
-  return std::all_of(filled.begin(), filled.end(), [](uint8_t f) { return f != 0; });
-}
-
 PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
                                   const std::vector<double>& radius, const PeriodicBox& box,
                                   double image_depth_diameters, PeriodicRoute route) {
@@ -156,20 +148,23 @@ PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
   std::vector<double> weight(radius.size());
   for (size_t i = 0; i < radius.size(); ++i) weight[i] = radius[i] * radius[i];
 
-  if (route != PeriodicRoute::Images && is_periodic_cube(a)) {
+  // Auto takes explicit images for every box, periodic cubes included: periodic_cells_bench
+  // measures CGAL's Periodic_3_regular_triangulation_3 2.2-2.3 times slower than explicit images
+  // on the same periodic cube (55 296 grains, jittered FCC and uniform, one run; at 97 556
+  // grains 4.7-5.8 s against 1.4-2.2 s, most of it P3RT3's insertion), and P3RT3 needs a set
+  // dense enough for its 1-sheeted covering besides. The Periodic route stays as a cross-check.
+  if (route == PeriodicRoute::Periodic) {
+    if (!is_periodic_cube(a))
+      throw InputError("", "box", "CGAL's periodic triangulation takes fully periodic cubes only",
+                       "use PeriodicRoute::Auto (explicit images)");
     std::vector<Vec3> in_cube = centre;  // CGAL's domain is [0, side)^3
     for (auto& p : in_cube)
       for (int axis = 0; axis < 3; ++axis)
         p[axis] = wrap_coordinate(p[axis] - a.lo[axis], 0, a.length[axis]);
-    if (route == PeriodicRoute::Periodic || dense_for_periodic_cube(in_cube, a.length[0]))
-      if (auto cells = periodic_cube_power_cells(in_cube, weight, a.length[0])) return *cells;
-    if (route == PeriodicRoute::Periodic)
-      throw InputError("", "position",
-                       "CGAL's periodic triangulation needs more grains for this box, or a weight "
-                       "spread below side^2/64", "use PeriodicRoute::Auto (explicit images)");
-  } else if (route == PeriodicRoute::Periodic) {
-    throw InputError("", "box", "CGAL's periodic triangulation takes fully periodic cubes only",
-                     "use PeriodicRoute::Auto (explicit images)");
+    if (auto cells = periodic_cube_power_cells(in_cube, weight, a.length[0])) return *cells;
+    throw InputError("", "position",
+                     "CGAL's periodic triangulation needs more grains for this box, or a weight "
+                     "spread below side^2/64", "use PeriodicRoute::Auto (explicit images)");
   }
   // At least one radius deep: the doubling in cells_by_images must start above zero.
   const double r_max = *std::max_element(radius.begin(), radius.end());

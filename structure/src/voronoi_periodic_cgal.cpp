@@ -88,7 +88,7 @@ std::optional<PowerCells> periodic_cube_power_cells(const std::vector<Vec3>& cen
     points.emplace_back(Gt::Point_3(centre[i][0], centre[i][1], centre[i][2]), weight[i] - *w_min);
   // Large-set insertion: CGAL starts from dummy points in the 1-sheeted covering and removes
   // them at the end (0.05 s at 500 grains, 1.2 s filling the 27-sheeted covering first; but
-  // 3-12 s when the set is too sparse to keep that covering: see dense_for_periodic_cube).
+  // 3-12 s when the set is too sparse to keep that covering).
   P3RT3 rt(points.begin(), points.end(), Gt::Iso_cuboid_3(0, 0, 0, side, side, side), Gt(), true);
   points.clear();
   points.shrink_to_fit();

@@ -87,24 +87,37 @@ const double kPi = M_PI;
 
 TEST(PeriodicCells, FccEveryGrainHasTheRhombicDodecahedron) {
   const double phi = kPi / (3 * std::sqrt(2.0));
-  const Grains small = fcc(3);  // 108 grains: too few for CGAL's 1-sheeted cover, images
+  const Grains small = fcc(3);  // 108 grains
   ASSERT_EQ(small.position.size(), 108u);
   expect_lattice_cells(small, cells(small), phi, 12);
   expect_lattice_cells(small, cells(small, PeriodicRoute::Images), phi, 12);
-  const Grains large = fcc(5);  // 500 grains: CGAL's periodic triangulation
+  const Grains large = fcc(5);  // 500 grains: CGAL's periodic triangulation can take them
   expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), phi, 12);
   expect_lattice_cells(large, cells(large, PeriodicRoute::Images), phi, 12);
 }
 
 TEST(PeriodicCells, ScEveryGrainHasTheCube) {
-  const Grains small = sc({4, 4, 4});  // CGAL's 1-sheeted cover needs 7^3 or more: images
-  EXPECT_FALSE(gk::dense_for_periodic_cube(small.position, small.box.hi[0]));
+  const Grains small = sc({4, 4, 4});  // CGAL's 1-sheeted cover needs 7^3 or more
   expect_lattice_cells(small, cells(small), kPi / 6, 6);
   const Grains large = sc({8, 8, 8});
   expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), kPi / 6, 6);
-  const Grains dense = sc({14, 14, 14});  // Auto takes CGAL's route
-  EXPECT_TRUE(gk::dense_for_periodic_cube(dense.position, dense.box.hi[0]));
+  const Grains dense = sc({14, 14, 14});
   expect_lattice_cells(dense, cells(dense), kPi / 6, 6);
+}
+
+// Auto takes explicit images even where CGAL's periodic triangulation could run (a dense
+// periodic cube): periodic_cells_bench measures P3RT3 about 2.2 times slower. The same cells as
+// the Images route (to round-off only: which cell of CGAL's an edge is visited from, and so the
+// order the faces add up in, follows the cells' addresses, which differ from call to call).
+TEST(PeriodicCells, AutoTakesImagesOnADensePeriodicCube) {
+  const Grains g = jittered(sc({14, 14, 14}), 0.2, {0.9 * kR, kR}, 17);
+  const auto automatic = cells(g), images = cells(g, PeriodicRoute::Images);
+  for (size_t i = 0; i < g.position.size(); ++i)
+    EXPECT_NEAR(automatic.volume[i] / images.volume[i], 1.0, 1e-13) << i;
+  EXPECT_EQ(automatic.faces, images.faces);
+  EXPECT_EQ(automatic.flags, images.flags);
+  const auto p3 = cells(g, PeriodicRoute::Periodic);  // CGAL can take this set
+  for (size_t i = 0; i < g.position.size(); ++i) EXPECT_NEAR(p3.volume[i] / automatic.volume[i], 1.0, 1e-10) << i;
 }
 
 TEST(PeriodicCells, BccEveryGrainHasTheTruncatedOctahedron) {

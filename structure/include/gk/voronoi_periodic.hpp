@@ -16,7 +16,7 @@ struct PeriodicBox {
 };
 
 enum class PeriodicRoute {
-  Auto,      // CGAL's periodic triangulation where it applies, explicit images elsewhere
+  Auto,      // Images for every box: periodic_cells_bench measures P3RT3 ~2.2x slower
   Periodic,  // Periodic_3_regular_triangulation_3 only; throws InputError where it cannot run
   Images,    // periodic copies (and wall mirrors) in a plain Regular_triangulation_3
 };
@@ -32,12 +32,6 @@ PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
                                   const std::vector<double>& radius, const PeriodicBox& box,
                                   double image_depth_diameters = 3.0,
                                   PeriodicRoute route = PeriodicRoute::Auto);
-
-// Whether every one of 14^3 sub-cubes of [0, side)^3 holds a centre: then every point is
-// within sqrt(3) side/14 of a centre, so every empty orthosphere (weights shifted to >= 0) is
-// smaller than side/8, and CGAL's periodic triangulation stays in its 1-sheeted covering.
-// Auto takes the CGAL route only then (a set that fails that covering costs CGAL seconds).
-bool dense_for_periodic_cube(const std::vector<Vec3>& centre, double side);
 
 // The CGAL route: a fully periodic cube [0, side)^3, centres inside it. Empty when P3RT3
 // cannot take the set: a weight spread of side^2/64 or more, or too few grains for CGAL's
