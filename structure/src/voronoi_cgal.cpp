@@ -69,28 +69,42 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
     return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
   };
   std::vector<Vec3> ring;
-  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    const auto vi = e->first->vertex(e->second), vj = e->first->vertex(e->third);
-    const uint32_t i = vi->info(), j = vj->info();
-    if (i >= n && j >= n) continue;  // face between two images
-    ring.clear();
-    bool unbounded = false;
-    uint8_t bad = 0;
-    auto cc = rt.incident_cells(*e), done = cc;
-    do {
-      if (rt.is_infinite(cc)) {
-        unbounded = true;
-      } else {
-        ring.push_back(cc->info().centre);
-        bad |= cc->info().flags;
+  // Every finite edge once with the ring of cells around it, in the order of CGAL's
+  // finite_edges() (so the volumes add up in the same order, bit for bit): cells in storage
+  // order, edges (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each, an edge taken at the incident
+  // cell first in storage. finite_edges() circulates around every edge of every cell to find
+  // that cell, and the ring needed a second circulation; here one circulation does both.
+  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c)
+    for (int a = 0; a < 3; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        const auto vi = c->vertex(a), vj = c->vertex(b);
+        if (rt.is_infinite(vi) || rt.is_infinite(vj)) continue;
+        const uint32_t i = vi->info(), j = vj->info();
+        if (i >= n && j >= n) continue;  // face between two images
+        ring.clear();
+        bool unbounded = false, first_cell = true;
+        uint8_t bad = 0;
+        auto cc = rt.incident_cells(c, a, b), done = cc;
+        do {
+          const Regular::Cell_handle h = cc;
+          if (h < c) {  // taken at that cell
+            first_cell = false;
+            break;
+          }
+          if (rt.is_infinite(h)) {
+            unbounded = true;
+          } else {
+            ring.push_back(h->info().centre);
+            bad |= h->info().flags;
+          }
+        } while (++cc != done);
+        if (!first_cell) continue;
+        if (unbounded) bad |= kCellUnbounded;
+        if (i < n) out.flags[i] |= bad;
+        if (j < n) out.flags[j] |= bad;
+        if (unbounded) continue;
+        power_face::add_face(out, end(i), end(j), ring);
       }
-    } while (++cc != done);
-    if (unbounded) bad |= kCellUnbounded;
-    if (i < n) out.flags[i] |= bad;
-    if (j < n) out.flags[j] |= bad;
-    if (unbounded) continue;
-    power_face::add_face(out, end(i), end(j), ring);
-  }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))
       out.volume[i] = std::numeric_limits<double>::quiet_NaN();
