@@ -1,22 +1,43 @@
 #include "gk/bond_order.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "gk/parallel.hpp"
 
 namespace gk {
 
+// Y_6m(u) = N_m D_m(z) (x + i y)^m for a unit vector u = (x, y, z): the associated Legendre
+// function P_6^m(cos theta) = (-1)^m sin^m theta d^m P_6 / dz^m (Condon-Shortley phase) with
+// sin^m theta e^{i m phi} = (x + i y)^m, so no trigonometry and no special function per bond
+// (std::sph_legendre took 17 % of the structure stage at 10^6 grains). D_m = (-1)^m d^m P_6/dz^m,
+// N_m = sqrt(13 / (4 pi) (6 - m)! / (6 + m)!).
 Q6 spherical_harmonics_6(const Vec3& u) {
-  const double theta = std::acos(std::clamp(u[2], -1.0, 1.0));
-  const double rho = std::hypot(u[0], u[1]);
-  // e^{i phi} without trigonometry; on the pole every m > 0 term vanishes anyway.
-  const std::complex<double> e_phi = rho > 0 ? std::complex<double>(u[0] / rho, u[1] / rho) : 1.0;
+  static const std::array<double, 7> norm = [] {
+    std::array<double, 7> n{};
+    for (int m = 0; m <= 6; ++m) {
+      double ratio = 1;  // (6 - m)! / (6 + m)!
+      for (int k = 6 - m + 1; k <= 6 + m; ++k) ratio /= k;
+      n[m] = std::sqrt(13.0 / (4 * M_PI) * ratio);
+    }
+    return n;
+  }();
+  const double z = std::clamp(u[2], -1.0, 1.0), z2 = z * z;
+  const std::array<double, 7> d = {
+      (((231 * z2 - 315) * z2 + 105) * z2 - 5) / 16,
+      -21.0 / 8 * ((33 * z2 - 30) * z2 + 5) * z,
+      105.0 / 8 * ((33 * z2 - 18) * z2 + 1),
+      -315.0 / 2 * (11 * z2 - 3) * z,
+      945.0 / 2 * (11 * z2 - 1),
+      -10395 * z,
+      10395};
+  const std::complex<double> xy(u[0], u[1]);
   Q6 y;
-  std::complex<double> e_mphi = 1.0;
-  for (unsigned m = 0; m <= 6; ++m) {
-    y[m] = std::sph_legendre(6, m, theta) * e_mphi;  // Y_6m(theta, phi)
-    e_mphi *= e_phi;
+  std::complex<double> power = 1.0;  // (x + i y)^m
+  for (int m = 0; m <= 6; ++m) {
+    y[m] = norm[m] * d[m] * power;
+    power *= xy;
   }
   return y;
 }

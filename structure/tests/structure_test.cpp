@@ -221,10 +221,12 @@ TEST(RadicalCells, BinaryMixtureTilesTheBoxAndFavoursLargeGrains) {
 }
 
 TEST(BondOrder, HarmonicsAgreeWithBoost) {
+  // closed forms of P_6^m against boost::math::spherical_harmonic (acos, atan2, its own Legendre)
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0, 1);
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < 53; ++k) {
     gk::Vec3 v = {n(rng), n(rng), n(rng)};
+    if (k >= 50) v = std::array<gk::Vec3, 3>{{{0, 0, 1}, {0, 0, -1}, {0, 1, 0}}}[k - 50];  // poles, equator
     const double len = std::hypot(v[0], v[1], v[2]);
     for (auto& x : v) x /= len;
     const auto y = gk::spherical_harmonics_6(v);
