@@ -6,11 +6,14 @@ The bulk tensor of every laterally periodic seed (PAPER_DIR/P40_H60_seedN) at it
 K_bulk, its eigenvalue ratio and asymmetry, and the whole-bed K_xx, K_zz from conductivity.json
 (thermal tensor). A markdown table on stdout.
 """
-import csv
 import glob
 import json
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from claims import read_tsv  # noqa: E402
+from wall_effect import k_facts  # noqa: E402
 
 PRESSURES = (10.0, 100000.0)
 
@@ -19,12 +22,13 @@ def main(argv):
     if len(argv) < 4:
         sys.stderr.write(__doc__)
         return 2
-    with open(argv[1]) as f:
-        rows = {(r["case"], r["label"], float(r["pressure_Pa"])): r
-                for r in csv.DictReader((l for l in f if not l.startswith("#")), delimiter="\t")}
-    print("| bed | snapshot | S6 | S6≥8 | φ_V | P / Pa | K_bulk xx | yy | zz (= k_eff 2-14) | K_zz / K_lat | "
-          "eigenvalue ratio | bulk asym. | whole-bed K_xx, K_zz |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    if not os.path.isfile(argv[1]):
+        sys.stderr.write(f"{argv[1]}: BEDS.tsv: no such file (fix: make paper-periodic writes tables/wall_beds.tsv)\n")
+        return 2
+    rows = {(r["case"], r["label"], float(r["pressure_Pa"])): r for r in read_tsv(argv[1])}
+    out = ["| bed | snapshot | S6 | S6≥8 | φ_V | P / Pa | K_bulk xx | yy | zz (= k_eff 2-14) | K_zz / K_lat | "
+          "eigenvalue ratio | bulk asym. | whole-bed K_xx, K_zz |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for seed in argv[3:]:
         case = f"P40_H60_seed{seed}"
         snaps = sorted(glob.glob(os.path.join(argv[2], case, "s*", "conductivity.json")),
@@ -41,13 +45,16 @@ def main(argv):
                 p = float(t["pressure"])
                 if p not in PRESSURES or "K_bulk" not in t:
                     continue
-                r = rows[(case, label, p)]
-                k, w, ev = t["K_bulk"], t["K"], t["bulk_eigenvalues"]
-                lat = (k[0][0] + k[1][1]) / 2
-                print(f"| seed {seed} | {label} | {float(r['mean_S6']):.2f} | {100 * float(r['ordered_fraction']):.1f} % | "
-                      f"{float(r['mean_phi_V']):.4f} | {p:g} | {k[0][0]:.4f} | {k[1][1]:.4f} | {k[2][2]:.4f} | "
-                      f"{k[2][2] / lat:.3f} | {max(ev) / min(ev):.3f} | {t['bulk_asymmetry']:.1e} | "
-                      f"{w[0][0]:.4f}, {w[2][2]:.4f} |")
+                if (case, label, p) not in rows:
+                    sys.stderr.write(f"{argv[1]}: no row {case} {label} at {p:g} Pa (fix: regenerate it with the same "
+                                     "seeds)\n")
+                    return 2
+                r, k, w = rows[(case, label, p)], k_facts(t), t["K"]
+                out.append(f"| seed {seed} | {label} | {float(r['mean_S6']):.2f} | {100 * float(r['ordered_fraction']):.1f} % | "
+                           f"{float(r['mean_phi_V']):.4f} | {p:g} | {k['K_xx']:.4f} | {k['K_yy']:.4f} | {k['K_zz']:.4f} | "
+                           f"{k['K_zz_over_lat']:.3f} | {k['eigen_ratio']:.3f} | {k['asymmetry']:.1e} | "
+                           f"{w[0][0]:.4f}, {w[2][2]:.4f} |")
+    print("\n".join(out))  # only once every seed was found: no half table on a refusal
     return 0
 
 
