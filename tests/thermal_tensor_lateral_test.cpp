@@ -284,6 +284,21 @@ TEST(ThermalTensorBulk, RandomBedBulkIsSymmetricAndKzzIsEq214) {
   EXPECT_GT(r.bulk.eigenvalues[0], 0);
 }
 
+TEST(ThermalTensorBulk, AThinBedHasNoBulkAndSaysWhy) {
+  // 4 (001) layers: H = 3.1 d, 3 bins: a one-bin slab and no eq. 2-14 fit (it needs two
+  // bins); the whole-bed K is still there.
+  const gk::Snapshot s = random_bed(3, 4, 0.01, 0.02, 4);
+  const gk::ThermalProblem p(s, config(), "bed");
+  const gk::TensorResult r = gk::solve_tensor(p, 1e5, "bed");
+  EXPECT_FALSE(r.bulk.valid);
+  EXPECT_EQ(r.bulk.slab.bins, 3);
+  EXPECT_TRUE(std::isnan(r.plate.k_eff_gradient));
+  EXPECT_NE(r.bulk.absent_reason.find("too thin"), std::string::npos) << r.bulk.absent_reason;
+  EXPECT_NE(gk::tensor_table(p, {r}).find("K_bulk: none (the bed is too thin"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(gk::tensor_json(p, {r}))["tensors"][0].count("K_bulk"), 0u);
+  EXPECT_GT(r.k(0, 0), 0);
+}
+
 TEST(ThermalTensorBulk, BulkDoesNotDependOnTheBedHeight) {
   // The same jittered FCC at 40 and 400 layers: the whole bed's K_xx and K_zz move with the
   // plates' share (1 / height), the bulk's do not; and the bulk of a cubic structure is isotropic.

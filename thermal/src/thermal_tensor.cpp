@@ -366,6 +366,7 @@ TensorShape shape_of(const Eigen::Matrix3d& k) {
 // So K_zz = k_eff (2-14) once the slab carries the plates' heat Q / A (every plane does).
 void bulk_tensor(const Snapshot& s, TensorResult& r) {
   BulkTensor& b = r.bulk;
+  b.absent_reason = "the bed is too thin for an interior slab and its fit (fewer than 4 bins of one mean diameter)";
   if (b.slab.empty() || !std::isfinite(r.plate.interior_gradient)) return;
   std::vector<double> theta(s.size());
   for (int a = 0; a < 2; ++a) {
@@ -378,6 +379,7 @@ void bulk_tensor(const Snapshot& s, TensorResult& r) {
   b.gradient(2, 2) = r.plate.interior_gradient;
   for (int a = 0; a < 3; ++a) b.flux.col(a) = as_eigen(r.axes[a].slab_flux);
   b.k = tensor_from_means(b.flux, b.gradient);
+  b.absent_reason = "K_bulk is not finite";
   if (!b.k.allFinite()) return;
   const TensorShape sh = shape_of(b.k);
   b.eigenvalues = sh.eigenvalues;
@@ -385,6 +387,8 @@ void bulk_tensor(const Snapshot& s, TensorResult& r) {
   b.asymmetry = sh.asymmetry;
   b.anisotropy = sh.anisotropy;
   b.valid = sh.eigenvalues[0] > 0;
+  b.absent_reason = b.valid ? "" : fmt::format("K_bulk is not positive definite (smallest eigenvalue {:.6g} W/mK)",
+                                               sh.eigenvalues[0]);
 }
 
 }  // namespace

@@ -217,7 +217,7 @@ std::string tensor_block(const TensorResult& r) {
                      r.bulk.eigenvalues[0], r.bulk.eigenvalues[1], r.bulk.eigenvalues[2], r.bulk.anisotropy,
                      r.bulk.asymmetry);
   } else if (lateral) {
-    s += "K_bulk: none (the bed is too thin for an interior slab: fewer than 4 bins of one mean diameter)\n";
+    s += "K_bulk: none (" + r.bulk.absent_reason + ")\n";
   }
   if (lateral)
     s += fmt::format("K_zz {:.8g} W/mK; k_eff(2-13) {:.8g} (K_zz / k_eff - 1 = {:.2e}); k_eff(2-14) {:.8g} "

@@ -34,7 +34,8 @@ struct TensorAxisSolve {
 // The bulk tensor of a laterally periodic bed: flux and gradient averaged over the interior
 // slab of eq. 2-14 (the bins touching a plate left out), K = -F G^-1.
 struct BulkTensor {
-  bool valid = false;          // false on a bed too thin for an interior slab (under 4 bins)
+  bool valid = false;
+  std::string absent_reason;   // why not valid: a bed too thin for the slab and its fit, or K not positive definite
   InteriorSlab slab;
   Eigen::Matrix3d flux = Eigen::Matrix3d::Zero();      // columns: slab mean flux of each problem
   Eigen::Matrix3d gradient = Eigen::Matrix3d::Zero();  // columns: slab mean gradient of each problem
