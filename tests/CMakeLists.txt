@@ -79,3 +79,7 @@ gtest_discover_tests(thermal_tensor_lateral_test WORKING_DIRECTORY ${CMAKE_SOURC
 add_executable(shipped_configs_test shipped_configs_test.cpp)
 target_link_libraries(shipped_configs_test PRIVATE gk_thermal gk_packer_run GTest::gtest_main)
 gtest_discover_tests(shipped_configs_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+add_executable(thermal_fem_cell_test thermal_fem_cell_test.cpp)
+target_link_libraries(thermal_fem_cell_test PRIVATE gk_thermal GTest::gtest_main)
+gtest_discover_tests(thermal_fem_cell_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -9,6 +9,7 @@
 
 #include "gk/bob_formulas.hpp"
 #include "gk/chi_provider.hpp"
+#include "gk/composite_bounds.hpp"
 #include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 #include "gk/thermal_config.hpp"
@@ -331,4 +332,21 @@ TEST(ModifiedBobUnit, PlateGapAgainstPairContactIsNoJump) {
   EXPECT_NEAR(m.g(false, r, 2e-6) / 0.9059e-3, 1, 1e-4);
   EXPECT_NEAR(m.g(true, r, 2e-6) / 1.8049e-3, 1, 1e-4);
   EXPECT_NEAR(m.g(false, r, -0.2e-3) / 0.5500e-3, 1, 1e-3);  // the pair 0.2 r apart
+}
+
+TEST(HashinShtrikman, HandValues) {
+  // k_s = 10, k_g = 1, phi = 0.74 (FCC): upper 10 - 3 * 0.26 * 10 * 9 / (30 - 0.74 * 9) = 6.992288,
+  // lower 1 + 3 * 0.74 * 9 / (3 + 0.26 * 9) = 4.741573.
+  EXPECT_NEAR(gk::hashin_shtrikman_upper(10, 1, 0.74), 6.992288, 1e-6);
+  EXPECT_NEAR(gk::hashin_shtrikman_lower(10, 1, 0.74), 4.741573, 1e-6);
+  // The phases' order does not matter: swapping them swaps the fractions.
+  EXPECT_DOUBLE_EQ(gk::hashin_shtrikman_upper(1, 10, 0.26), gk::hashin_shtrikman_upper(10, 1, 0.74));
+  // Vacuum: upper 2 phi k_s / (3 - phi), lower 0.
+  EXPECT_NEAR(gk::hashin_shtrikman_upper(1, 0, 0.74), 2 * 0.74 / 2.26, 1e-15);
+  EXPECT_EQ(gk::hashin_shtrikman_lower(1, 0, 0.74), 0.0);
+  // Homogeneous and pure limits.
+  EXPECT_DOUBLE_EQ(gk::hashin_shtrikman_upper(2, 2, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(gk::hashin_shtrikman_lower(2, 2, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(gk::hashin_shtrikman_upper(10, 1, 1.0), 10.0);
+  EXPECT_DOUBLE_EQ(gk::hashin_shtrikman_lower(10, 1, 0.0), 1.0);
 }

@@ -19,7 +19,11 @@ add_library(gk_thermal
   src/fem_unit_solve.cpp
   src/fem_unit_output.cpp
   src/fem_chi_table.cpp
-  src/chi_provider.cpp)
+  src/chi_provider.cpp
+  src/composite_bounds.cpp
+  src/fem_cell_mesh.cpp
+  src/fem_cell_solve.cpp
+  src/fem_cell_output.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)
