@@ -23,7 +23,7 @@ DB := configs/materials.toml configs/gases.toml
 # changes. A stamp made for the first time gets an old date, so existing outputs are adopted.
 STAMPS := $(BIN)/pipeline_stamps
 STAMP_SRC_packer := io packer/src packer/include structure/src structure/include  # the packer links gk_structure (S6 per snapshot)
-STAMP_SRC_thermal := io thermal/src thermal/include
+STAMP_SRC_thermal := io thermal  # thermal/src, thermal/include and the FEM side thermal/fem
 STAMP_SRC_structure := io structure/src structure/include
 STAMP_SRC_gkpipe := io pipeline/src pipeline/include
 PACKER_SRC := $(STAMPS)/packer.sha

@@ -32,13 +32,19 @@ add_dependencies(overlap_test packer thermal structure)
 gtest_discover_tests(overlap_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
 
 add_executable(thermal_fem_unit_test thermal_fem_unit_test.cpp)
-target_link_libraries(thermal_fem_unit_test PRIVATE gk_thermal GTest::gtest_main)
+target_link_libraries(thermal_fem_unit_test PRIVATE gk_fem GTest::gtest_main)
 gtest_discover_tests(thermal_fem_unit_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(thermal_chi_table_test thermal_chi_table_test.cpp)
-target_link_libraries(thermal_chi_table_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
+target_link_libraries(thermal_chi_table_test PRIVATE gk_fem gk_packer GTest::gtest_main)
 add_dependencies(thermal_chi_table_test thermal)
 gtest_discover_tests(thermal_chi_table_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+# Issue 21: the light thermal loads no FEM library; unit / chi-table forward to thermal-fem.
+add_executable(thermal_fem_split_test thermal_fem_split_test.cpp)
+target_link_libraries(thermal_fem_split_test PRIVATE GTest::gtest_main)
+add_dependencies(thermal_fem_split_test thermal thermal-fem)
+gtest_discover_tests(thermal_fem_split_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
 
 add_executable(cli_options_test cli_options_test.cpp)
 target_link_libraries(cli_options_test PRIVATE GTest::gtest_main)

@@ -15,17 +15,17 @@ add_library(gk_thermal
   src/thermal_output.cpp
   src/thermal_tensor.cpp
   src/thermal_tensor_output.cpp
-  src/fem_unit_mesh.cpp
-  src/fem_unit_solve.cpp
-  src/fem_unit_output.cpp
-  src/fem_chi_table.cpp
   src/chi_provider.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs")
 find_package(OpenMP REQUIRED)
 target_link_libraries(gk_thermal PUBLIC gk_io Eigen3::Eigen gk::cholmod gk::hypre MPI::MPI_CXX OpenMP::OpenMP_CXX
-  PRIVATE gk::gmsh gk::getfem tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+
+# FEM commands: thermal/fem (gk_fem, thermal-fem). The light thermal sees only their list.
+add_subdirectory(fem)
 
 add_executable(thermal src/thermal_main.cpp)
-target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR})
+target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR} fem/include)
 target_link_libraries(thermal PRIVATE gk_thermal fmt::fmt)
+add_dependencies(thermal thermal-fem)  # it runs thermal-fem for unit / chi-table

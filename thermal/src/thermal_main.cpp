@@ -2,18 +2,18 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <chrono>
-#include <cmath>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <sstream>
+#include <vector>
 
 #include "gk/atomic_file.hpp"
 #include "gk/cli_main.hpp"
 #include "gk/cli_parse.hpp"
-#include "gk/chi_table.hpp"
-#include "gk/elapsed.hpp"
 #include "gk/error.hpp"
-#include "gk/fem_unit.hpp"
+#include "gk/fem_commands.hpp"
 #include "gk/path_guard.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
@@ -24,16 +24,29 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Outputs are written at the end: a missing directory must stop the run before the work.
-void require_parent_dir(const std::string& path, const std::string& option) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent))
-    throw gk::InputError(path, option, "directory " + parent.string() + " does not exist", "create it first");
+// `thermal unit ...` and `thermal chi-table ...` run in thermal-fem, the executable beside this
+// one (the FEM stack loads only there): execv with the arguments unchanged, so the output, the
+// messages and the provenance are those of thermal. Returns only when thermal-fem is missing.
+int forward_to_fem(int argc, char** argv) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path fem = (ec ? fs::path(argv[0]) : self).parent_path() / gk::fem::kExecutable;
+  std::vector<char*> args(argv, argv + argc);
+  args.push_back(nullptr);
+  execv(fem.c_str(), args.data());
+  const std::string why = std::strerror(errno);
+  fmt::print(stderr, "error: thermal {} runs in {}, expected beside thermal at {}: {} (fix: build it with make build, or "
+                     "install it next to thermal)\n",
+             argv[1], gk::fem::kExecutable, fem.string(), why);
+  return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1)
+    for (const gk::fem::CommandInfo& c : gk::fem::kCommands)
+      if (std::strcmp(argv[1], c.name) == 0) return forward_to_fem(argc, argv);
   return gk::guarded_main([&]() -> int {
     CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
     app.require_subcommand(1);
@@ -66,73 +79,9 @@ int main(int argc, char** argv) {
     solve->add_flag("--progress", progress, "stage lines on stderr (default: on above 1e5 grains)");
     tensor->add_flag("--progress", progress, "one line per pressure on stderr (default: on for a sweep)");
 
-    auto* unit = app.add_subcommand("unit", "FEM contact unit of sec. 2.2: H_FEM, H_BOB and chi (eq. 2-4)");
-    gk::fem::UnitGeometry ug;
-    double tolerance = 1e-3;
-    int max_refinements = 4;
-    std::string unit_json_path;
-    unit->add_option("--alpha", ug.alpha, "k_s / k_g")->required();
-    auto* opt_rc = unit->add_option("--contact-radius", ug.contact_radius, "r_cont / r_c (contacting unit)");
-    auto* opt_h = unit->add_option("--gap", ug.gap, "h / r_c (separated unit)");
-    opt_rc->excludes(opt_h);
-    unit->add_option("--tolerance", tolerance, "refine until H_FEM changes by less than this (relative)");
-    unit->add_option("--max-refinements", max_refinements, "uniform refinements of the base mesh at most");
-    unit->add_option("--json", unit_json_path, "also write the JSON line here");
-    gk::fem::MeshOptions mesh_opt;
-    unit->add_option("--neck-size", mesh_opt.neck_size_factor, "element size at the neck / neck scale");
-    unit->add_option("--growth", mesh_opt.growth, "element size growth per unit distance from the neck");
-
-    auto* table = app.add_subcommand("chi-table", "FEM units over the paper's grid; fit chi = a alpha^b (Fig. 3)");
-    gk::fem::ChiGrid grid;
-    std::string table_out;
-    table->add_option("--out", table_out, "table HDF5 file (OUT.units.tsv and OUT.fit.tsv go next to it)")->required();
-    table->add_option("--alphas", grid.alphas, "alphas, comma separated")->delimiter(',');
-    table->add_option("--contact-radii", grid.contact_radii, "r_cont / r_c, comma separated")->delimiter(',');
-    table->add_option("--gaps", grid.gaps, "h / r_c, comma separated")->delimiter(',');
-    table->add_option("--tolerance", grid.tolerance, "refine until H_FEM changes by less than this");
+    // The FEM commands run in thermal-fem (forwarded above); listed here for --help.
+    for (const gk::fem::CommandInfo& c : gk::fem::kCommands) app.add_subcommand(c.name, c.description);
     if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
-
-    if (*table) {
-      if (!(grid.tolerance > 0 && grid.tolerance < 1))
-        throw gk::InputError("thermal chi-table", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
-      require_parent_dir(table_out, "--out");
-      gk::check_output_paths({}, {{"--out", table_out}, {"units table beside --out", gk::sibling_path(table_out, ".units.tsv")},
-                                  {"fit table beside --out", gk::sibling_path(table_out, ".fit.tsv")}});
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto units = gk::fem::compute_chi_table(
-          grid, [](size_t done, size_t total, const gk::fem::ConvergedUnit& u, double elapsed) {
-            const double eta = elapsed / done * (total - done);
-            fmt::print(stderr, "[chi-table] {:3d}/{} {:28s} H_FEM {:.5e} chi {:8.4f} {}{:.1f} s, ETA {:.0f} s\n", done,
-                       total, u.geometry.describe(), u.h_fem, std::isfinite(u.chi) ? u.chi : 0.0,
-                       u.converged ? "" : "NOT CONVERGED ", u.seconds, eta);
-          });
-      const std::vector<gk::fem::PowerFit> fits = gk::fem::standard_fits(units);
-      const double seconds = gk::seconds_since(t0);
-      gk::fem::write_chi_table(table_out, grid, units, fits, gk::command_line(argc, argv), seconds);
-      gk::write_text_atomic(gk::sibling_path(table_out, ".units.tsv"), gk::fem::chi_units_tsv(units));
-      gk::write_text_atomic(gk::sibling_path(table_out, ".fit.tsv"), gk::fem::chi_fit_tsv(fits));
-      for (const auto& f : fits)
-        fmt::print("fit ({:17s}): chi = ({:.4f} +- {:.4f}) alpha^({:.4f} +- {:.4f}); chi(10) = {:.3f}, chi(120) = {:.3f}\n",
-                   f.rule, f.a, f.a_err, f.b, f.b_err, f.at(10), f.at(120));
-      fmt::print("paper (eq. 2-5): chi = 1.3121 alpha^-0.19; chi(10) = 0.847, chi(120) = 0.528\n");
-      fmt::print("{} units in {:.1f} s -> {}\n", units.size(), seconds, table_out);
-      return 0;
-    }
-
-    if (*unit) {
-      gk::fem::validate(ug, "thermal unit");
-      if (!unit_json_path.empty()) require_parent_dir(unit_json_path, "--json");
-      gk::check_output_paths({}, {{"--json", unit_json_path}});
-      if (!(tolerance > 0 && tolerance < 1))
-        throw gk::InputError("thermal unit", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
-      if (max_refinements < 1 || max_refinements > 6)
-        throw gk::InputError("thermal unit", "--max-refinements", "must be 1 ... 6");
-      const gk::fem::ConvergedUnit c = gk::fem::solve_unit_converged(ug, tolerance, max_refinements, mesh_opt);
-      const std::string json = gk::fem::unit_json(c, tolerance);
-      if (!unit_json_path.empty()) gk::write_text_atomic(unit_json_path, json + "\n");
-      fmt::print("{}{}\n", gk::fem::unit_text(c, tolerance), json);
-      return 0;
-    }
 
     if (json_path.empty()) json_path = gk::sibling_path(out, ".json");
     std::vector<gk::NamedPath> outputs = {{"--out", out}};

@@ -1,0 +1,30 @@
+#pragma once
+// What each thermal-fem subcommand file provides (cmd_<id>.cpp), and what they share.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "gk/error.hpp"
+#include "gk/fem_commands.hpp"
+
+namespace gk::fem::cli {
+
+// Runs the subcommand once the command line has parsed; argc/argv as typed (for provenance).
+using Run = std::function<int(int argc, char** argv)>;
+
+// add_<id>(sub) for each line of GK_FEM_COMMANDS: adds the options to `sub` (created with the
+// listed name and description) and returns what runs it.
+#define GK_FEM_DECLARE_ADD(id, name, description) Run add_##id(CLI::App& sub);
+GK_FEM_COMMANDS(GK_FEM_DECLARE_ADD)
+#undef GK_FEM_DECLARE_ADD
+
+// Outputs are written at the end: a missing directory must stop the run before the work.
+inline void require_parent_dir(const std::string& path, const std::string& option) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw InputError(path, option, "directory " + parent.string() + " does not exist", "create it first");
+}
+
+}  // namespace gk::fem::cli
