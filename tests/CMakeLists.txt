@@ -43,7 +43,7 @@ gtest_discover_tests(thermal_chi_table_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR
 # Issue 21: the light thermal loads no FEM library; unit / chi-table forward to thermal-fem.
 add_executable(thermal_fem_split_test thermal_fem_split_test.cpp)
 target_link_libraries(thermal_fem_split_test PRIVATE GTest::gtest_main)
-add_dependencies(thermal_fem_split_test thermal thermal-fem)
+add_dependencies(thermal_fem_split_test thermal thermal-fem gk_amg)
 gtest_discover_tests(thermal_fem_split_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
 
 add_executable(cli_options_test cli_options_test.cpp)

@@ -1,5 +1,5 @@
-// Issue 21: the light `thermal` loads no FEM library; `thermal unit` and `thermal chi-table` run
-// in thermal-fem (by execv) and print exactly what thermal-fem prints.
+// Issue 21: the light `thermal` loads no FEM library (nor hypre / Open MPI); `thermal unit` and
+// `thermal chi-table` run in thermal-fem (by execv) and print exactly what thermal-fem prints.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -48,6 +48,18 @@ TEST(FemSplit, LightThermalLoadsNoFemLibrary) {
   for (const char* lib : kFemLibraries) {
     EXPECT_EQ(thermal.output.find(lib), std::string::npos) << "thermal loads " << lib << ":\n" << thermal.output;
     EXPECT_NE(fem.output.find(lib), std::string::npos) << "thermal-fem does not load " << lib << " (the check is stale)";
+  }
+}
+
+// hypre and Open MPI come with the amg module, loaded on the first amg solve (the solve itself is
+// tested in thermal_network_test: Network.CholmodAmgAndPcgAgree).
+TEST(FemSplit, LightThermalLoadsNoAmgLibraryUntilAsked) {
+  const RunResult thermal = run("ldd " + bin("thermal/thermal"));
+  const RunResult amg = run("ldd " + bin("thermal/libgk_amg.so"));
+  ASSERT_EQ(amg.code, 0) << amg.output;
+  for (const char* lib : {"libHYPRE", "libmpi"}) {
+    EXPECT_EQ(thermal.output.find(lib), std::string::npos) << "thermal loads " << lib << ":\n" << thermal.output;
+    EXPECT_NE(amg.output.find(lib), std::string::npos) << "the amg module does not load " << lib;
   }
 }
 

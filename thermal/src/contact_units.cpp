@@ -74,7 +74,9 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
 
   // Grains are split into contiguous blocks, one per thread; concatenating the blocks in order
   // gives the same units, in the same order (i, then j), whatever the thread count.
-  const int blocks = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(n / 2000) + 1));
+  const int blocks = n <= kParallelAboveGrains
+                         ? 1
+                         : std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(n / 2000) + 1));
   std::vector<std::vector<ContactUnit>> part(blocks);
   std::vector<std::optional<InputError>> error(blocks);  // exceptions must not leave a thread
 #pragma omp parallel for num_threads(blocks) schedule(static, 1)

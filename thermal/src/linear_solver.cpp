@@ -1,6 +1,11 @@
 #include "gk/linear_solver.hpp"
 
+#include <dlfcn.h>
+
 #include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "gk/elapsed.hpp"
 
@@ -32,10 +37,42 @@ std::vector<double> LinearSolver::solve(const std::vector<double>& b) {
   return {x.data(), x.data() + x.size()};
 }
 
-Eigen::MatrixXd IterativeSolver::do_solve(const Eigen::MatrixXd& b) {
-  Eigen::MatrixXd x(b.rows(), b.cols());
-  for (Eigen::Index k = 0; k < b.cols(); ++k) x.col(k) = solve_one(b.col(k));
-  return x;
+namespace {
+
+constexpr const char* kAmgModuleName = "libgk_amg.so";
+
+// The amg module's factory (solver_amg.cpp), found once per process.
+using CreateAmg = LinearSolver* (*)(double tolerance);
+
+CreateAmg load_amg_module() {
+  std::vector<std::string> tried;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::vector<std::string> candidates;
+  if (!ec) candidates.push_back((exe.parent_path() / kAmgModuleName).string());
+  if (candidates.empty() || candidates.front() != GK_AMG_MODULE) candidates.push_back(GK_AMG_MODULE);
+  for (const std::string& path : candidates) {
+    if (!std::filesystem::exists(path)) {
+      tried.push_back(path + ": missing");
+      continue;
+    }
+    // Never unloaded: MPI and hypre are finalised at exit by code in the module.
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+    void* create = handle ? dlsym(handle, "gk_amg_solver_create") : nullptr;
+    if (create) return reinterpret_cast<CreateAmg>(create);
+    tried.push_back(path + ": " + dlerror());
+  }
+  std::string why;
+  for (const std::string& t : tried) why += (why.empty() ? "" : "; ") + t;
+  throw std::runtime_error("solver amg: cannot load its module " + std::string(kAmgModuleName) + " (" + why +
+                           "); build it with make build, or use solver.name = cholmod or pcg");
+}
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_amg_solver(double tolerance) {
+  static const CreateAmg create = load_amg_module();
+  return std::unique_ptr<LinearSolver>(create(tolerance));
 }
 
 std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name, size_t unknowns,

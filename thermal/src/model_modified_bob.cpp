@@ -28,7 +28,8 @@ class ModifiedBobModel : public ConductanceModel {
     std::vector<double> g(units.size());
     double sum_alpha = 0, sum_chi = 0;
     size_t n_cyl = 0;
-#pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static)
+    // ~5 units per grain: one thread for packings of up to kParallelAboveGrains grains.
+#pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static) if (units.size() > 5 * kParallelAboveGrains)
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       const double r_cont = contact_radius(c);

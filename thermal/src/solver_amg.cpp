@@ -1,5 +1,7 @@
 // Conjugate gradients preconditioned by one BoomerAMG V-cycle (hypre, ParCSR). Runs on one
-// rank here; the IJ interface is the one that spreads rows across MPI ranks.
+// rank here; the IJ interface is the one that spreads rows across MPI ranks. Built as the
+// module libgk_amg.so, which alone links hypre and Open MPI; make_amg_solver (linear_solver.cpp)
+// loads it on first use and calls gk_amg_solver_create.
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
 #include <mpi.h>
@@ -143,8 +145,9 @@ class AmgSolver : public IterativeSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> make_amg_solver(double tolerance) {
-  return std::make_unique<AmgSolver>(tolerance);
-}
-
 }  // namespace gk
+
+// The module's one exported symbol (everything else is hidden).
+extern "C" __attribute__((visibility("default"))) gk::LinearSolver* gk_amg_solver_create(double tolerance) {
+  return new gk::AmgSolver(tolerance);
+}

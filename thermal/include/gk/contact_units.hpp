@@ -28,6 +28,13 @@ struct UnitCounts {
   size_t pair_contact = 0, pair_gap = 0, wall_contact = 0, wall_gap = 0;
 };
 
+// Smaller packings are done on one thread (geometry and conductances). A team costs more than
+// it saves there: after each region its idle threads spin for milliseconds (libgomp's default
+// wait policy), CPU that the rest of a short run needs on a shared machine (issue 21: 13-19 ms
+// of libgomp spinning in the 5000-grain D40 `thermal solve`, which took 118 ms at load 3.5 and
+// 106 ms with OMP_WAIT_POLICY=passive).
+constexpr size_t kParallelAboveGrains = 20000;
+
 // All pair units with d > 0 or gap h <= cutoff * r_ij, and (with `plate_units`) all plate
 // units with h <= cutoff * 2 r_i. The lateral wall is adiabatic and makes no unit.
 std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff, bool plate_units = true);

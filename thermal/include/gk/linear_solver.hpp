@@ -41,16 +41,24 @@ class LinearSolver {
   int factorizations_ = 0;
 };
 
-// An iterative solver: one run per right-hand side, on one set-up.
+// An iterative solver: one run per right-hand side, on one set-up. Defined here in full: the
+// amg solver lives in a module of its own (make_amg_solver) and needs nothing else from here.
 class IterativeSolver : public LinearSolver {
  protected:
-  Eigen::MatrixXd do_solve(const Eigen::MatrixXd& b) final;
+  Eigen::MatrixXd do_solve(const Eigen::MatrixXd& b) final {
+    Eigen::MatrixXd x(b.rows(), b.cols());
+    for (Eigen::Index k = 0; k < b.cols(); ++k) x.col(k) = solve_one(b.col(k));
+    return x;
+  }
   virtual Eigen::VectorXd solve_one(const Eigen::VectorXd& b) = 0;
 };
 
 // CHOLMOD supernodal Cholesky, 64-bit interface; METIS ordering above `metis_above` unknowns.
 std::unique_ptr<LinearSolver> make_cholmod_solver(size_t metis_above = 20000);
 // Conjugate gradients preconditioned by hypre BoomerAMG, to a relative residual `tolerance`.
+// It is the module libgk_amg.so, loaded on first use, so that a cholmod or pcg run never loads
+// hypre and Open MPI (issue 21: start-up); looked for beside the executable, then where the
+// build put it. Throws std::runtime_error when it cannot be loaded.
 std::unique_ptr<LinearSolver> make_amg_solver(double tolerance);
 // Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC, Eisenstat's
 // trick), to a true relative residual `tolerance`; throws when it cannot get there.
