@@ -1,6 +1,9 @@
 // thermal_bench: the thermal stage on a real 5000-grain packing and on synthetic packings of
 // 1e5 and 1e6 grains (the 20000-grain box packing tiled), for each solver and for explicit
-// time stepping. Each case runs in a child process so its peak memory is its own.
+// time stepping. Each case runs in a child process so its peak memory is its own. Case "cli":
+// whole-process timings of the `thermal` command against the goals of issue 21. A case that
+// cannot run is named on stderr and makes the bench exit 1.
+#include <fcntl.h>
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -10,6 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,6 +38,7 @@ struct Row {
   double peak_mb = 0;
   int iterations = 0;
   bool capped = false;
+  bool ok = false;  // the child ran the case to its end
 };
 
 gk::Snapshot d40() {
@@ -143,30 +149,108 @@ Row in_child(F f) {
   pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    Row r = f();
+    Row r;
+    try {
+      r = f();
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      _exit(1);
+    }
     r.peak_mb = peak_mb();
+    r.ok = true;
     (void)!write(fd[1], &r, sizeof r);
     _exit(0);
   }
   close(fd[1]);
   Row r{};
-  if (read(fd[0], &r, sizeof r) != sizeof r) r.total = NAN;
+  if (read(fd[0], &r, sizeof r) != sizeof r) r.ok = false;  // the child threw or died: its message is on stderr
   close(fd[0]);
   waitpid(pid, nullptr, 0);
   return r;
 }
 
-// Median wall time of the whole `thermal solve` command on a packing file.
-double cli_median_s(const std::string& thermal, const std::string& packing, int repeats) {
+// Wall time of one whole command, started by fork + execv (no shell in the timing), stdout to
+// /dev/null; nothing when it fails (its message is on stderr).
+std::optional<double> run_s(const std::vector<std::string>& argv) {
+  const auto t0 = clk::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    fmt::print(stderr, "error: cannot run {}: {}\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return gk::seconds_since(t0);
+}
+
+// Median of `repeats` runs after one untimed run (page cache, ccache-like first-run effects).
+std::optional<double> median_run_s(const std::vector<std::string>& argv, int repeats) {
   std::vector<double> t;
-  const std::string cmd = thermal + " solve " + packing + " --out /tmp/gk_bench_result.h5 --quiet > /dev/null";
-  for (int k = 0; k < repeats; ++k) {
-    auto t0 = clk::now();
-    if (std::system(cmd.c_str()) != 0) return NAN;
-    t.push_back(gk::seconds_since(t0));
+  for (int k = 0; k <= repeats; ++k) {
+    const std::optional<double> one = run_s(argv);
+    if (!one) return std::nullopt;
+    if (k > 0) t.push_back(*one);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+double load_average() {
+  double load = NAN;
+  std::ifstream("/proc/loadavg") >> load;
+  return load;
+}
+
+// Issue 21's goals for whole `thermal` processes, median of 9 on 2 cores: `thermal --help` and
+// `thermal solve` of the D40 packing (5000 grains, cholmod; read, solve, write HDF5/XDMF/JSON),
+// made by `packer import` as in README.md. Prints each goal and whether it is met; returns the
+// names of the cases that could not run.
+std::vector<std::string> whole_process_cases(const std::string& thermal, const std::string& packer) {
+  constexpr int kRepeats = 9;
+  const std::string d40 = "/tmp/gk_bench_d40.h5";
+  std::vector<std::string> failed;
+  fmt::print("whole `thermal` processes (median of {}; load average {:.2f} on {} cores at the start):\n", kRepeats,
+             load_average(), sysconf(_SC_NPROCESSORS_ONLN));
+  struct Case {
+    std::string name;
+    std::vector<std::string> argv;
+    double goal_s;
+  };
+  std::vector<Case> cases = {{"thermal --help", {thermal, "--help"}, 0.030}};
+  // The D40 packing: its overlaps reach 8 % of a diameter, hence --max-overlap / max_overlap 0.1.
+  const std::vector<std::string> import = {packer, "import", "data/external/D40_glass_E5MPa_10kPa.dump", "--cylinder",
+                                           "0.020", "--z-bottom", "0", "--z-top", "0.0410900972", "--material", "glass",
+                                           "--youngs-modulus", "5e6", "--poisson", "0.24", "--max-overlap", "0.1",
+                                           "--out", d40};
+  std::remove(d40.c_str());
+  if (!run_s(import)) {
+    fmt::print(stderr, "thermal_bench: case \"thermal solve D40\" cannot run: `{} import ... --out {}` failed\n", packer,
+               d40);
+    failed.push_back("thermal solve D40 (packer import)");
+  } else {
+    cases.push_back({"thermal solve D40 (5000 grains, cholmod; read, solve, write HDF5/XDMF/JSON)",
+                     {thermal, "solve", d40, "--set", "packing.max_overlap=0.1", "--solver", "cholmod", "--out",
+                      "/tmp/gk_bench_d40_result.h5", "--quiet"},
+                     0.100});
+  }
+  for (const Case& c : cases) {
+    const std::optional<double> t = median_run_s(c.argv, kRepeats);
+    if (!t) {
+      fmt::print(stderr, "thermal_bench: case \"{}\" cannot run: {} exited with an error (message above)\n", c.name,
+                 c.argv[0]);
+      failed.push_back(c.name);
+      continue;
+    }
+    fmt::print("  {:<78} {:.3f} s; goal <= {:.3f} s: {}\n", c.name, *t, c.goal_s, *t <= c.goal_s ? "met" : "NOT met");
+  }
+  return failed;
 }
 
 // A laterally periodic bed of 4800 grains: 10 x 10 x 12 FCC cells (24 layers) of r = 1 mm,
@@ -246,28 +330,45 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> sizes = {"5000", "1e5", "1e6", "tensor"}, solvers = {"cholmod", "amg", "explicit"};
-  std::string thermal = "build/thermal/thermal";
+  std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "tensor"}, solvers = {"cholmod", "amg", "explicit"};
+  std::string thermal = "build/thermal/thermal", packer = "build/packer/packer";
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a];
     if (k == "--sizes") sizes = split(argv[a + 1]);
     else if (k == "--solvers") solvers = split(argv[a + 1]);
     else if (k == "--thermal") thermal = argv[a + 1];
+    else if (k == "--packer") packer = argv[a + 1];
     else {
-      fmt::print(stderr, "usage: thermal_bench [--sizes 5000,1e5,1e6,tensor] [--solvers cholmod,amg,explicit] [--thermal BIN]\n");
+      fmt::print(stderr, "usage: thermal_bench [--sizes cli,5000,1e5,1e6,tensor] [--solvers cholmod,amg,explicit] "
+                         "[--thermal BIN] [--packer BIN]\n");
       return 2;
     }
   }
-  fmt::print("thermal_bench: SiO2 in helium at 1e5 Pa, modified-bob; times in s, peak resident memory per case\n");
-  fmt::print("{:<16} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>10} {:>8} {:>8}\n", "packing",
-             "solver", "geometry", "conduct.", "pattern", "build", "analyse", "factor", "solve", "total", "peak/MB",
-             "iters", "k_eff", "balance", "speedup");
+  std::vector<std::string> failed;
+  bool header = false;
   for (const auto& size : sizes) {
+    if (size == "cli") {
+      const auto f = whole_process_cases(thermal, packer);
+      failed.insert(failed.end(), f.begin(), f.end());
+      continue;
+    }
+    if (!header && size != "tensor") {
+      fmt::print("thermal_bench: SiO2 in helium at 1e5 Pa, modified-bob; times in s, peak resident memory per case\n");
+      fmt::print("{:<16} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>10} {:>8} {:>8}\n",
+                 "packing", "solver", "geometry", "conduct.", "pattern", "build", "analyse", "factor", "solve", "total",
+                 "peak/MB", "iters", "k_eff", "balance", "speedup");
+      header = true;
+    }
     gk::Snapshot s;
     std::string name;
     double budget = 120;
     if (size == "tensor") {
-      lateral_tensor_case(5);
+      try {
+        lateral_tensor_case(5);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "thermal_bench: case \"tensor\" cannot run: {}\n", e.what());
+        failed.push_back("tensor");
+      }
       continue;
     }
     if (size == "5000") {
@@ -281,7 +382,7 @@ int main(int argc, char** argv) {
       name = "tiled box 1e6";
       budget = 60;
     } else {
-      fmt::print(stderr, "unknown size {} (5000, 1e5, 1e6, tensor)\n", size);
+      fmt::print(stderr, "unknown size {} (cli, 5000, 1e5, 1e6, tensor)\n", size);
       return 2;
     }
     std::vector<std::pair<std::string, Row>> rows;
@@ -298,8 +399,14 @@ int main(int argc, char** argv) {
     }
     const Row* exp = nullptr;
     for (const auto& [n, r] : rows)
-      if (n == "explicit") exp = &r;
+      if (n == "explicit" && r.ok) exp = &r;
     for (const auto& [solver, r] : rows) {
+      if (!r.ok) {
+        fmt::print("{:<16} {:>8} FAILED (message on stderr)\n", name, solver);
+        fmt::print(stderr, "thermal_bench: case \"{} {}\" cannot run\n", name, solver);
+        failed.push_back(name + " " + solver);
+        continue;
+      }
       std::string ratio = "-";
       if (exp && solver != "explicit") ratio = fmt::format("{}{:.0f}x", exp->capped ? ">" : "", exp->total / r.total);
       std::string iters = solver == "explicit" ? fmt::format("{}{}", r.steps, r.capped ? "+" : "") : std::to_string(r.iterations);
@@ -307,16 +414,16 @@ int main(int argc, char** argv) {
                  name, solver, r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total,
                  r.peak_mb, iters, r.keff, r.balance, ratio);
     }
-    if (size == "5000") {
-      gk::PackingFile f;
-      f.snapshots.push_back(s);
-      gk::write_packing("/tmp/gk_bench_d40.h5", f);
-      fmt::print("{:<16} whole `thermal solve` command (read, solve, write HDF5/XDMF/JSON), median of 9: {:.3f} s\n",
-                 name, cli_median_s(thermal, "/tmp/gk_bench_d40.h5", 9));
-    }
   }
-  fmt::print("build = geometry + conductances + pattern + assembly; explicit: Euler steps at the largest stable\n"
-             "step dt = C / max A_ii to |H_in - H_out| / H_in < 1e-6 ('+': stopped at the time budget, balance shown);\n"
-             "speedup = explicit total / solver total\n");
+  if (header)
+    fmt::print("build = geometry + conductances + pattern + assembly; explicit: Euler steps at the largest stable\n"
+               "step dt = C / max A_ii to |H_in - H_out| / H_in < 1e-6 ('+': stopped at the time budget, balance shown);\n"
+               "speedup = explicit total / solver total\n");
+  if (!failed.empty()) {
+    std::string names;
+    for (const auto& f : failed) names += (names.empty() ? "" : ", ") + f;
+    fmt::print(stderr, "thermal_bench: FAILED: {} case(s) could not run: {}\n", failed.size(), names);
+    return 1;
+  }
   return 0;
 }

@@ -318,7 +318,7 @@ report: build
 	@echo "report: $(REPORT_DIR)/REPORT.md"
 
 bench: build
-	$(BIN)/bench/thermal_bench
+	$(BIN)/bench/thermal_bench --thermal $(THERMAL) --packer $(PACKER)
 	$(BIN)/bench/fem_unit_bench
 	$(BIN)/bench/structure/structure_bench
 	$(BIN)/bench/packer/liggghts_heat_bench
