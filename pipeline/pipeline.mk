@@ -23,7 +23,7 @@ DB := configs/materials.toml configs/gases.toml
 # changes. A stamp made for the first time gets an old date, so existing outputs are adopted.
 STAMPS := $(BIN)/pipeline_stamps
 STAMP_SRC_packer := io packer/src packer/include structure/src structure/include  # the packer links gk_structure (S6 per snapshot)
-STAMP_SRC_thermal := io thermal/src thermal/include
+STAMP_SRC_thermal := io thermal  # thermal/src, thermal/include and the FEM side thermal/fem
 STAMP_SRC_structure := io structure/src structure/include
 STAMP_SRC_gkpipe := io pipeline/src pipeline/include
 PACKER_SRC := $(STAMPS)/packer.sha
@@ -318,7 +318,24 @@ report: build
 	@echo "report: $(REPORT_DIR)/REPORT.md"
 
 bench: build
-	$(BIN)/bench/thermal_bench
+	$(BIN)/bench/thermal_bench --thermal $(THERMAL) --packer $(PACKER)
 	$(BIN)/bench/fem_unit_bench
 	$(BIN)/bench/structure/structure_bench
 	$(BIN)/bench/packer/liggghts_heat_bench
+
+# The network against a continuum FEM of periodic lattices (issue 19): SC, BCC, FCC with necks
+# a/r 0.02-0.1 and gaps h/r 0.001-0.1, alpha 4-1000 and vacuum; the paper's model and
+# chi = "fem" against thermal-fem cell (mirror cells, two meshes, < 0.5 % target), with the
+# Hashin-Shtrikman bounds. ~40 min on 2 cores, most of it the FEM of the FCC cells.
+FEM_TABLE_DIR := $(RUNS)/fem-table
+$(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) $(THERMAL_SRC) $(PACKER_SRC) | $(THERMAL) $(PACKER)
+	@mkdir -p $(@D)
+	@echo "fem_error_table.py -> $@ (commands in $(@D)/fem_error_table.log)"
+	@$(MPIRUN_ENV) /usr/bin/python3 scripts/fem_error_table.py --bin $(BIN) --out $(@D) --chi-table $(CHI_TABLE)
+$(FEM_TABLE_DIR)/fig_fem_error.png: $(FEM_TABLE_DIR)/error_table.tsv scripts/fig_fem_error.gp scripts/plot.sh scripts/common.gp
+	PLOT_RUN="make fem-table: thermal-fem cell against thermal tensor on periodic lattices; git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  scripts/plot.sh scripts/fig_fem_error.gp $@ $<
+fem-table-files: $(FEM_TABLE_DIR)/fig_fem_error.png
+.PHONY: fem-table fem-table-files
+fem-table: build
+	@$(MAKE) --no-print-directory fem-table-files

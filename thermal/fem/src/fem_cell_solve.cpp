@@ -29,6 +29,7 @@
 #include <fmt/core.h>
 
 #include "gk/elapsed.hpp"
+#include "fem_common.hpp"
 #include "gk/fem_cell.hpp"
 #include "gk/linear_solver.hpp"
 
@@ -49,11 +50,6 @@ constexpr const char* kIntegration = "IM_TETRAHEDRON(5)";
 
 using GmmMatrix = getfem::model_real_sparse_matrix;
 
-double det3(const bgeot::base_matrix& K) {
-  return K(0, 0) * (K(1, 1) * K(2, 2) - K(1, 2) * K(2, 1)) - K(0, 1) * (K(1, 0) * K(2, 2) - K(1, 2) * K(2, 0)) +
-         K(0, 2) * (K(1, 0) * K(2, 1) - K(1, 1) * K(2, 0));
-}
-
 // min over elements of (min det J / max det J) at the integration points and the centroid:
 // <= 0 where a curved tetrahedron folds.
 double min_jacobian_ratio(const getfem::mesh& m) {
@@ -62,17 +58,7 @@ double min_jacobian_ratio(const getfem::mesh& m) {
   refs.push_back(bgeot::base_node(0.25, 0.25, 0.25));
   double worst = INFINITY;
   for (dal::bv_visitor cv(m.convex_index()); !cv.finished(); ++cv) {
-    bgeot::pgeometric_trans pgt = m.trans_of_convex(cv);
-    bgeot::base_matrix G;
-    bgeot::vectors_to_base_matrix(G, m.points_of_convex(cv));
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& x : refs) {
-      bgeot::geotrans_interpolation_context ctx(pgt, x, G);
-      const double d = det3(ctx.K());
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
-    }
-    const double r = lo > 0 ? lo / hi : (hi < 0 ? hi / lo : -1.0);
+    const double r = jacobian_ratio(m, cv, refs);
     worst = std::min(worst, r);
   }
   return worst;
@@ -273,13 +259,9 @@ CellSolve solve_cell_mesh(const CellMesh& file, const CellGeometry& g, const std
       throw std::invalid_argument(fmt::format("alpha {:g}: must be >= 1 or vacuum", a));
   const auto t0 = std::chrono::steady_clock::now();
   getfem::mesh mesh;
-  std::map<std::string, size_t> regions;
-  getfem::import_mesh_gmsh(file.path, mesh, regions);
+  import_gmsh(file.path, mesh, 10, "cell mesh (10-node tetrahedra)");
   CellSolve out;
   out.tetrahedra = mesh.convex_index().card();
-  for (dal::bv_visitor cv(mesh.convex_index()); !cv.finished(); ++cv)
-    if (mesh.trans_of_convex(cv)->nb_points() != 10)
-      throw std::runtime_error("cell mesh: element " + std::to_string(size_t(cv)) + " is not a 10-node tetrahedron");
   out.import_s = seconds_since(t0);
   const auto t_check = std::chrono::steady_clock::now();
   out.min_jacobian_ratio = min_jacobian_ratio(mesh);
@@ -385,18 +367,13 @@ ConvergedCell solve_cell_converged(const CellGeometry& g, const std::vector<doub
                                    int max_levels, CellMeshOptions opt, const std::vector<int>& axes,
                                    const CellProgress& progress) {
   validate(g, "cell");
-  static std::atomic<int> counter{0};
   const auto t0 = std::chrono::steady_clock::now();
   const double base_scale = opt.scale;
   ConvergedCell c;
   for (int level = 0; level < max_levels; ++level) {
     opt.scale = base_scale * std::pow(0.75, level);
-    const std::string path = (std::filesystem::temp_directory_path() /
-                              fmt::format("gk_cell_{}_{}.msh", getpid(), counter++)).string();
-    struct Remove {
-      std::string p;
-      ~Remove() { std::error_code ec; std::filesystem::remove(p, ec); }
-    } remove{path};
+    const TemporaryMeshFile tmp("gk_cell");
+    const std::string& path = tmp.path;
     CellMesh mesh = mesh_cell(g, opt, path);
     CellSolve s = solve_cell_mesh(mesh, g, alphas, axes);
     s.scale = opt.scale;

@@ -26,6 +26,7 @@
 #include <fmt/core.h>
 
 #include "gk/error.hpp"
+#include "fem_common.hpp"
 #include "gk/fem_unit.hpp"
 
 namespace gk::fem {
@@ -44,21 +45,6 @@ constexpr double kCuspRowStep = 0.25;  // row height / depth in the cusps
 constexpr double kMinElement = 2e-6;
 constexpr double kMinGap = 1e-6, kMaxGap = 0.5;  // 0.5: the network's gap cutoff (eps r_ij)
 constexpr double kMinContactRadius = 5e-4, kMaxContactRadius = 0.2;
-
-// gmsh has one global state: initialise once per process, one model at a time.
-std::mutex& gmsh_mutex() {
-  static std::mutex m;
-  return m;
-}
-void ensure_gmsh() {
-  static bool done = [] {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    return true;
-  }();
-  (void)done;
-}
 
 // Number of elements on a curve of length `len` whose sizes grow geometrically by `ratio` from
 // `first`.
@@ -226,16 +212,9 @@ UnitMeshFile build_and_mesh(const UnitGeometry& g, const MeshOptions& opt, const
 
   UnitMeshFile out;
   out.path = path;
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coord, param;
-  gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, false, false);
-  out.nodes = node_tags.size();
-  std::vector<int> types;
-  std::vector<std::vector<std::size_t>> elem_tags, elem_nodes;
-  gmsh::model::mesh::getElements(types, elem_tags, elem_nodes, 2, -1);
-  for (const auto& t : elem_tags) out.elements += t.size();
-  gmsh::write(path);
-  gmsh::clear();
+  const GeneratedMesh counts = write_and_clear(2, path);
+  out.nodes = counts.nodes;
+  out.elements = counts.elements;
   return out;
 }
 
@@ -243,8 +222,7 @@ UnitMeshFile build_and_mesh(const UnitGeometry& g, const MeshOptions& opt, const
 
 UnitMeshFile mesh_unit(const UnitGeometry& g, const MeshOptions& opt, const std::string& path) {
   validate(g, "mesh_unit");
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  ensure_gmsh();
+  const auto session = gmsh_session();
   try {
     return build_and_mesh(g, opt, path);
   } catch (const std::string& e) {  // gmsh's API throws its error messages as strings

@@ -35,6 +35,7 @@ struct CellGrain {
 struct CellGeometry {
   Vec3 lower{}, upper{};  // the periodic box (every axis periodic)
   std::vector<CellGrain> grains;
+  double length_unit = 1;  // m per unit of the lengths above (cell_from_snapshot: the mean radius)
   Vec3 lengths() const { return {upper[0] - lower[0], upper[1] - lower[1], upper[2] - lower[2]}; }
   double volume() const;
 };
@@ -66,7 +67,8 @@ void validate(const CellGeometry& g, const std::string& source);
 // under which the grains repeat (an n x n x n lattice becomes one lattice cell).
 CellGeometry primitive_cell(const CellGeometry& g);
 
-// A fully periodic snapshot as its primitive cell; other domains are refused by name.
+// A fully periodic snapshot as its primitive cell, lengths / mean radius, box from the origin;
+// other domains are refused by name.
 CellGeometry cell_from_snapshot(const Snapshot& s, const std::string& source);
 
 // How the homogenised K is computed.
@@ -162,8 +164,7 @@ struct CellReportContext {
   double tolerance = 0, gap_range = 0.5;
 };
 // One JSON document (K / k_s per alpha with the Hashin-Shtrikman bounds, every level, the
-// provenance) and a human-readable table for `thermal-fem cell`. The vacuum's upper bound is
-// / k_s (marked s).
+// provenance) and a human-readable table for `thermal-fem cell`.
 std::string cell_json(const ConvergedCell& c, const CellGeometry& g, const CellReportContext& ctx);
 std::string cell_text(const ConvergedCell& c, const CellGeometry& g, const CellReportContext& ctx);
 

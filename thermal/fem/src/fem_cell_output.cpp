@@ -44,7 +44,7 @@ std::string cell_json(const ConvergedCell& c, const CellGeometry& g, const CellR
   j["snapshot"] = ctx.snapshot;
   j["grains"] = g.grains.size();
   j["method"] = f.mirror ? "mirror" : "periodic";
-  j["box"] = {{"lower", g.lower}, {"upper", g.upper}};
+  j["box"] = {{"lower", g.lower}, {"upper", g.upper}, {"length_unit_m", g.length_unit}};  // the primitive cell
   j["solid_fraction"] = f.solid_fraction;
   j["pairs"] = {{"necks", pairs.necks}, {"gaps", pairs.gaps}};
   if (pairs.necks) j["pairs"]["neck_over_r_ij"] = {pairs.neck_min, pairs.neck_max};
@@ -98,16 +98,13 @@ std::string cell_text(const ConvergedCell& c, const CellGeometry& g, const CellR
   }
   s += fmt::format("  change over the last refinement: {:.3g} % ({}converged to {:g} %)\n", 100 * c.last_change,
                    c.converged ? "" : "NOT ", 100 * ctx.tolerance);
-  s += "     alpha       K/k_s        K/k_g   HS lower/k_g  HS upper/k_g  anisotropy\n";
+  s += "     alpha       K/k_s        K/k_g   HS lower/k_s  HS upper/k_s  anisotropy\n";
   for (const CellConductivity& r : f.results) {
     const double kg = gas_ratio(r.alpha);
     const double lo = hashin_shtrikman_lower(1.0, kg, f.solid_fraction), hi = hashin_shtrikman_upper(1.0, kg, f.solid_fraction);
-    if (r.alpha == kVacuum)
-      s += fmt::format("  {:>8s} {:11.6g} {:>12s} {:>14s} {:13.6g}s {:10.2e}\n", alpha_text(r.alpha), r.mean_diagonal(), "-",
-                       "-", hi, r.axes.size() > 1 ? r.anisotropy() : 0.0);
-    else
-      s += fmt::format("  {:>8s} {:11.6g} {:12.6g} {:14.6g} {:13.6g}  {:10.2e}\n", alpha_text(r.alpha), r.mean_diagonal(),
-                       r.mean_diagonal() / kg, lo / kg, hi / kg, r.axes.size() > 1 ? r.anisotropy() : 0.0);
+    s += fmt::format("  {:>8s} {:11.6g} {:>12s} {:14.6g} {:13.6g}  {:>10s}\n", alpha_text(r.alpha), r.mean_diagonal(),
+                     r.alpha == kVacuum ? std::string("-") : fmt::format("{:.6g}", r.mean_diagonal() / kg), lo, hi,
+                     r.axes.size() > 1 ? fmt::format("{:.2e}", r.anisotropy()) : std::string("-"));
   }
   return s;
 }

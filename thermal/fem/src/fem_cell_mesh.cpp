@@ -27,6 +27,7 @@
 
 #include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
+#include "fem_common.hpp"
 #include "gk/fem_cell.hpp"
 #include "gk/packing.hpp"
 
@@ -153,6 +154,7 @@ CellGeometry primitive_cell(const CellGeometry& g) {
       CellGeometry reduced;
       reduced.lower = out.lower;
       reduced.upper = out.upper;
+      reduced.length_unit = out.length_unit;
       reduced.upper[k] = out.lower[k] + new_len;
       for (const CellGrain& c : out.grains) {
         CellGrain w = c;
@@ -175,12 +177,19 @@ CellGeometry cell_from_snapshot(const Snapshot& s, const std::string& source) {
     throw InputError(source, "container", "the cell FEM needs a fully periodic box, not " + d.describe(),
                      "write the cell with packer lattice --periodic or a periodic-box DEM");
   CellGeometry g;
-  g.lower = d.lower();
-  g.upper = d.upper();
   if (s.size() > kMaxSnapshotGrains)
     throw InputError(source, "grains", fmt::format("{} grains; the cell FEM reads at most {}", s.size(), kMaxSnapshotGrains),
                      "write one lattice cell or a small periodic DEM box");
-  for (size_t i = 0; i < s.size(); ++i) g.grains.push_back({d.wrap(s.position[i]), s.radius[i]});
+  // Lengths in units of the mean radius: OpenCASCADE's tolerances are absolute (1e-7), and K is
+  // scale-free.
+  double unit = 0;
+  for (double r : s.radius) unit += r / s.size();
+  const Vec3 lo = d.lower();
+  auto scaled = [&](const Vec3& p) { return Vec3{(p[0] - lo[0]) / unit, (p[1] - lo[1]) / unit, (p[2] - lo[2]) / unit}; };
+  g.lower = {0, 0, 0};
+  g.upper = scaled(d.upper());
+  g.length_unit = unit;
+  for (size_t i = 0; i < s.size(); ++i) g.grains.push_back({scaled(d.wrap(s.position[i])), s.radius[i] / unit});
   const CellGeometry cell = primitive_cell(g);
   validate(cell, source);
   return cell;
@@ -221,11 +230,6 @@ double axis_clearance(const CellGeometry& g, const std::vector<CellPair>& pairs,
 constexpr int kTranslationCandidates = 64;
 // Largest element / mean radius at any scale: coarser curved tetrahedra on a sphere fold.
 constexpr double kCurvatureSize = 0.45;  // per axis, evenly over one period
-
-std::mutex& gmsh_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 struct SizeFeature {
   Vec3 point, axis;
@@ -416,16 +420,9 @@ CellMesh build_and_mesh(const CellGeometry& cell, const std::vector<CellPair>& p
   CellMesh mesh;
   mesh.path = path;
   mesh.translation = translation;
-  std::vector<std::size_t> node_tags;
-  std::vector<double> coord, param;
-  gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, false, false);
-  mesh.nodes = node_tags.size();
-  std::vector<int> types;
-  std::vector<std::vector<std::size_t>> elem_tags, elem_nodes;
-  gmsh::model::mesh::getElements(types, elem_tags, elem_nodes, 3, -1);
-  for (const auto& t : elem_tags) mesh.tetrahedra += t.size();
-  gmsh::write(path);
-  gmsh::clear();
+  const GeneratedMesh counts = write_and_clear(3, path);
+  mesh.nodes = counts.nodes;
+  mesh.tetrahedra = counts.elements;
   return mesh;
 }
 
@@ -500,14 +497,7 @@ CellMesh mesh_cell(const CellGeometry& cell, const CellMeshOptions& opt, const s
       clearance = std::min(clearance, best);
     }
   }
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  static bool initialised = [] {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
-    return true;
-  }();
-  (void)initialised;
+  const auto session = gmsh_session();
   try {
     CellMesh m = build_and_mesh(cell, pairs, opt, translation, mb, path);
     m.mirror = mb.mirror;

@@ -22,6 +22,7 @@
 
 #include "gk/bob_formulas.hpp"
 #include "gk/elapsed.hpp"
+#include "fem_common.hpp"
 #include "gk/fem_unit.hpp"
 #include "gk/linear_solver.hpp"
 
@@ -44,27 +45,8 @@ double largest_corner_angle_deg(const bgeot::base_node& a, const bgeot::base_nod
 // Integration rule of the assembly (exact for degree 6 on straight triangles).
 constexpr const char* kIntegration = "IM_TRIANGLE(6)";
 
-// det J of the element map at the integration points of the assembly and at the centroid:
-// all must share one sign, else the curved element folds over there. Returns min/max of
-// det J (> 0 valid). det J may vanish at a vertex where two curved edges meet tangentially
-// (the gas cusp at the wall): no integration point lies there.
-double jacobian_ratio(const getfem::mesh& m, size_t cv, const std::vector<bgeot::base_node>& refs) {
-  bgeot::pgeometric_trans pgt = m.trans_of_convex(cv);
-  bgeot::base_matrix G;
-  bgeot::vectors_to_base_matrix(G, m.points_of_convex(cv));
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& x : refs) {
-    bgeot::geotrans_interpolation_context ctx(pgt, x, G);
-    const bgeot::base_matrix& K = ctx.K();
-    const double det = K(0, 0) * K(1, 1) - K(0, 1) * K(1, 0);
-    lo = std::min(lo, det);
-    hi = std::max(hi, det);
-  }
-  if (lo > 0) return lo / hi;
-  if (hi < 0) return hi / lo;  // clockwise element: the same test on |det J|
-  return -1.0;                 // det J changes sign or vanishes: folded
-}
-
+// det J may vanish at a vertex where two curved edges meet tangentially (the gas cusp at the
+// wall): no integration point lies there, so jacobian_ratio still passes such elements.
 MeshQuality check_mesh(const getfem::mesh& m) {
   MeshQuality q;
   q.min_jacobian_ratio = INFINITY;
@@ -89,13 +71,9 @@ MeshQuality check_mesh(const getfem::mesh& m) {
 UnitSolve solve_unit_mesh(const UnitGeometry& g, const UnitMeshFile& file) {
   const auto t0 = std::chrono::steady_clock::now();
   getfem::mesh m;
-  std::map<std::string, size_t> regions;
-  getfem::import_mesh_gmsh(file.path, m, regions);
+  import_gmsh(file.path, m, 6, "unit mesh (P2 triangles)");
   UnitSolve out;
   out.elements = m.convex_index().card();
-  for (dal::bv_visitor cv(m.convex_index()); !cv.finished(); ++cv)
-    if (m.trans_of_convex(cv)->nb_points() != 6)
-      throw std::runtime_error("unit mesh: element " + std::to_string(size_t(cv)) + " is not a P2 triangle");
   out.quality = check_mesh(m);
   if (out.quality.inverted || out.quality.flat)
     throw std::runtime_error(fmt::format(
@@ -192,14 +170,9 @@ UnitSolve solve_unit_mesh(const UnitGeometry& g, const UnitMeshFile& file) {
 }
 
 UnitSolve solve_unit(const UnitGeometry& g, const MeshOptions& opt) {
-  static std::atomic<int> counter{0};
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            fmt::format("gk_unit_{}_{}.msh", getpid(), counter++)).string();
+  const TemporaryMeshFile tmp("gk_unit");
+  const std::string& path = tmp.path;
   const auto t0 = std::chrono::steady_clock::now();
-  struct Remove {
-    std::string p;
-    ~Remove() { std::error_code ec; std::filesystem::remove(p, ec); }
-  } remove{path};
   UnitMeshFile file = mesh_unit(g, opt, path);
   const double gmsh_s = seconds_since(t0);
   UnitSolve s = solve_unit_mesh(g, file);

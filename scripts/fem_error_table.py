@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""How far is the network from the continuum? (issue 19)
+
+For each periodic lattice (SC, BCC, FCC; necks a/r and gaps h/r) and each alpha = k_s / k_g
+(and vacuum for necks): the continuum K from `thermal-fem cell` (mirror cell, refined until K
+changes by less than the tolerance) against `thermal tensor` on the same lattice with the same
+gas (k_g fixed, no Smoluchowski, lens contact radius) for each network model, with the
+Hashin-Shtrikman bounds of the FEM's solid fraction beside every row.
+
+usage: fem_error_table.py --bin BUILD --out DIR [--chi-table FILE] [--quick]
+Writes DIR/error_table.tsv and keeps each case's files in DIR/cases/ (an existing FEM result
+made by the same command is reused).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+RADIUS = 1e-3  # m; every length of the table is / r
+CELLS = {"sc": 4, "bcc": 3, "fcc": 3}  # lattice cells per axis: the network needs > 2 search radii
+NECKS = [0.02, 0.05, 0.1]
+GAPS = [0.001, 0.01, 0.1]
+ALPHAS = [4, 10, 100, 1000]
+TOLERANCE = 5e-3
+VACUUM_PLOT_ALPHA = 1e5  # where the figure draws the vacuum
+MAX_LEVELS = 2
+SCALE = 1.5  # first mesh; the second is 0.75x finer
+
+
+def surface_gap(spec):
+    """Surface gap (m) of nearest neighbours: a neck of radius a (centre distance 2 sqrt(r^2 - a^2)) or a gap h."""
+    kind, ratio = spec
+    if kind == "neck":
+        return 2 * RADIUS * math.sqrt(1 - ratio * ratio) - 2 * RADIUS
+    return ratio * RADIUS
+
+
+def run(cmd, log):
+    with open(log, "a") as f:
+        f.write("$ " + " ".join(cmd) + "\n")
+        f.flush()
+        r = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
+    if r.returncode != 0:
+        sys.exit(f"fem_error_table: command failed (exit {r.returncode}), see {log}: {' '.join(cmd)}")
+
+
+def network_models(chi_table):
+    models = [("paper", ["model.chi=paper"])]
+    if chi_table:
+        models.append(("chi_fem", ["model.chi=fem", f"model.chi_table={chi_table}"]))
+    return models
+
+
+def network_k(binary, cell, alpha, sets, out, log):
+    cmd = [os.path.join(binary, "thermal", "thermal"), "tensor", cell, "--out", out, "--quiet"]
+    common = ["material.k_s=1.0", "model.smoluchowski=false", "model.contact_radius=lens", "packing.max_overlap=0.1"]
+    gas = ["gas.name=vacuum"] if alpha == "vacuum" else [f"gas.conductivity={1.0 / alpha!r}"]
+    for s in common + gas + sets:
+        cmd += ["--set", s]
+    run(cmd, log)
+    with open(os.path.splitext(out)[0] + ".json") as f:
+        K = json.load(f)["tensors"][0]["K"]
+    return (K[0][0] + K[1][1] + K[2][2]) / 3
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bin", required=True, help="build directory")
+    ap.add_argument("--out", required=True, help="output directory")
+    ap.add_argument("--chi-table", default="", help="thermal chi-table file: adds the chi = fem network")
+    ap.add_argument("--lattices", default="sc,bcc,fcc")
+    ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice (a smoke run)")
+    a = ap.parse_args()
+    if a.chi_table and not os.path.exists(a.chi_table):
+        sys.exit(f"fem_error_table: --chi-table {a.chi_table} does not exist (make chi makes it)")
+    lattices = a.lattices.split(",")
+    for k in lattices:
+        if k not in CELLS:
+            sys.exit(f"fem_error_table: --lattices: unknown lattice '{k}' (fix: sc, bcc or fcc)")
+    specs = [("neck", r) for r in NECKS] + [("gap", h) for h in GAPS]
+    if a.quick:
+        specs = [("neck", 0.05), ("gap", 0.01)]
+    os.makedirs(os.path.join(a.out, "cases"), exist_ok=True)
+    log = os.path.join(a.out, "fem_error_table.log")
+    models = network_models(a.chi_table)
+    rows = []
+    cases = [(k, s) for k in lattices for s in specs]
+    t0 = time.time()
+    for n, (kind, spec) in enumerate(cases):
+        name = f"{kind}_{spec[0]}_{spec[1]:g}"
+        base = os.path.join(a.out, "cases", name)
+        cell = base + ".h5"
+        gap = surface_gap(spec)
+        c = CELLS[kind]
+        run([os.path.join(a.bin, "packer", "packer"), "lattice", "--periodic", "--kind", kind, "--radius", repr(RADIUS),
+             "--n", f"{c},{c},{c}", "--gap", repr(gap), "--max-overlap", "0.1", "--out", cell], log)
+        alphas = ALPHAS + (["vacuum"] if spec[0] == "neck" else [])
+        fem_json = base + ".fem.json"
+        fem_cmd = [os.path.join(a.bin, "thermal", "thermal-fem"), "cell", cell, "--axes", "z",
+                   "--alphas", ",".join(str(x) for x in alphas), "--tolerance", repr(TOLERANCE),
+                   "--max-levels", str(MAX_LEVELS), "--scale", repr(SCALE), "--json", fem_json]
+        run(fem_cmd, log)
+        with open(fem_json) as f:
+            fem = json.load(f)
+        for res in fem["results"]:
+            alpha = res["alpha"]
+            k_fem = res["K"][2][2]
+            row = {"lattice": kind, "contact": spec[0], "ratio": spec[1], "alpha": alpha,
+                   "alpha_plot": VACUUM_PLOT_ALPHA if alpha == "vacuum" else alpha,
+                   "phi_fem": fem["solid_fraction"], "method": fem["method"], "fem_K_over_ks": k_fem,
+                   "fem_last_change": fem["last_change"], "fem_converged": int(fem["converged"]),
+                   "hs_lower_over_ks": res["hashin_shtrikman_lower"], "hs_upper_over_ks": res["hashin_shtrikman_upper"]}
+            for model, sets in models:
+                k_net = network_k(a.bin, cell, alpha, sets, base + f".{model}.a{alpha}.h5", log)
+                row[f"{model}_K_over_ks"] = k_net
+                row[f"{model}_error_pct"] = 100 * (k_net / k_fem - 1)
+                row[f"{model}_above_hs_upper"] = int(k_net > res["hashin_shtrikman_upper"])
+            rows.append(row)
+        done = n + 1
+        eta = (time.time() - t0) / done * (len(cases) - done)
+        print(f"[fem-table] {done}/{len(cases)} {name}: {time.time() - t0:.0f} s elapsed, ETA {eta:.0f} s", file=sys.stderr)
+    cols = list(rows[0].keys())
+    tmp = os.path.join(a.out, "error_table.tsv.tmp")
+    with open(tmp, "w") as f:
+        f.write("\t".join(cols) + "\n")
+        for r in rows:
+            f.write("\t".join(f"{r[c]:.6g}" if isinstance(r[c], float) else str(r[c]) for c in cols) + "\n")
+    os.replace(tmp, os.path.join(a.out, "error_table.tsv"))
+    worst = {m: max(abs(r[f"{m}_error_pct"]) for r in rows) for m, _ in models}
+    above = {m: sum(r[f"{m}_above_hs_upper"] for r in rows) for m, _ in models}
+    for m, _ in models:
+        print(f"{m}: largest |error| {worst[m]:.1f} %, {above[m]} of {len(rows)} rows above the HS upper bound")
+
+
+if __name__ == "__main__":
+    main()

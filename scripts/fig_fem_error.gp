@@ -1,0 +1,30 @@
+# Network against the continuum FEM of periodic lattices (issue 19): `data` is error_table.tsv
+# of scripts/fem_error_table.py. One panel per network model: K_network / K_FEM - 1 against
+# alpha for each lattice and contact (vacuum drawn at alpha = 1e5); the HS upper bound of each
+# row as K_HS / K_FEM - 1 (crosses): a network above it exceeds every arrangement of the phases.
+load scriptdir.'/common.gp'
+set terminal pngcairo size 1600,700 font ",11" noenhanced
+set output out
+set multiplot layout 1,2
+set logscale x
+set xrange [2:3e5]
+set xtics ("4" 4, "10" 10, "100" 100, "1000" 1000, "vacuum" 1e5)
+set xlabel "alpha = k_s / k_g"
+set ylabel "K_network / K_FEM - 1  (%)"
+set key outside right top font ",9"
+set bmargin 5
+sel(l, c, r) = (strcol('lattice') eq l && strcol('contact') eq c && abs(column('ratio') - r) <= 1e-9 * r)
+cases = "sc:neck:0.02 sc:neck:0.05 sc:neck:0.1 sc:gap:0.001 sc:gap:0.01 sc:gap:0.1 bcc:neck:0.02 bcc:neck:0.05 bcc:neck:0.1 bcc:gap:0.001 bcc:gap:0.01 bcc:gap:0.1 fcc:neck:0.02 fcc:neck:0.05 fcc:neck:0.1 fcc:gap:0.001 fcc:gap:0.01 fcc:gap:0.1"
+part(s, i) = word(system(sprintf("echo '%s' | tr ':' ' '", s)), i)
+lt(l) = (l eq 'sc' ? 1 : (l eq 'bcc' ? 2 : 3))
+pt(c, r) = (c eq 'neck' ? (r < 0.03 ? 4 : (r < 0.07 ? 6 : 8)) : (r < 0.005 ? 5 : (r < 0.05 ? 7 : 9)))
+do for [model in "paper chi_fem"] {
+  set title sprintf("network %s against the FEM (lines); HS upper bound (crosses)", model)
+  set arrow 1 from 2, 10 to 3e5, 10 nohead dt 2 lc rgb "gray40"
+  set arrow 2 from 2, -10 to 3e5, -10 nohead dt 2 lc rgb "gray40"
+  plot for [k=1:words(cases)] data using (sel(part(word(cases,k),1), part(word(cases,k),2), part(word(cases,k),3)+0) ? column('alpha_plot') : NaN):(column(model.'_error_pct')) \
+         w lp lc lt(part(word(cases,k),1)) pt pt(part(word(cases,k),2), part(word(cases,k),3)+0) ps 1.2 t word(cases,k), \
+       data using (column('alpha_plot')):(100 * (column('hs_upper_over_ks') / column('fem_K_over_ks') - 1) < 200 ? 100 * (column('hs_upper_over_ks') / column('fem_K_over_ks') - 1) : NaN) \
+         w p pt 2 lc rgb "gray50" t "HS upper / FEM - 1"
+}
+unset multiplot
