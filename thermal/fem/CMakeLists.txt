@@ -9,11 +9,10 @@ add_library(gk_fem
 target_include_directories(gk_fem PUBLIC include)
 target_link_libraries(gk_fem PUBLIC gk_thermal PRIVATE gk::gmsh gk::getfem fmt::fmt nlohmann_json::nlohmann_json)
 
-# One file per subcommand (cmd_<id>.cpp), registered by its line in gk/fem_commands.hpp.
-add_executable(thermal-fem
-  cli/thermal_fem_main.cpp
-  cli/cmd_unit.cpp
-  cli/cmd_chi_table.cpp)
+# One file per subcommand, cli/cmd_<id>.cpp (picked up here by name), registered by its line in
+# gk/fem_commands.hpp.
+file(GLOB GK_FEM_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_*.cpp)
+add_executable(thermal-fem cli/thermal_fem_main.cpp ${GK_FEM_COMMAND_SOURCES})
 target_include_directories(thermal-fem PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(thermal-fem PRIVATE gk_fem fmt::fmt)
 set_target_properties(thermal-fem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

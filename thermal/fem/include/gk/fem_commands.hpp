@@ -5,7 +5,8 @@
 //
 // Adding a subcommand (e.g. `cell`): one line here, X(cell, "cell", "description"), and a file
 // thermal/fem/cli/cmd_cell.cpp that defines gk::fem::cli::Run add_cell(CLI::App& sub) (see
-// fem_cli.hpp); list the file in thermal/fem/CMakeLists.txt.
+// fem_cli.hpp); the build picks up every cli/cmd_*.cpp. Nothing else changes: thermal-fem
+// registers it, and `thermal cell ...` forwards to it and is listed by `thermal --help`.
 #define GK_FEM_COMMANDS(X)                                                                 \
   X(unit, "unit", "FEM contact unit of sec. 2.2: H_FEM, H_BOB and chi (eq. 2-4)")          \
   X(chi_table, "chi-table", "FEM units over the paper's grid; fit chi = a alpha^b (Fig. 3)")
