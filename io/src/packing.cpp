@@ -44,9 +44,12 @@ bool finite3(const Vec3& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
+// where/field, or the bare field for an empty `where` (a Snapshot built in memory).
+std::string field_in(const std::string& where, const std::string& f) { return where.empty() ? f : where + "/" + f; }
+
 // Bounds of the container's own shape; periodicity only on a box.
 void validate_domain_shape(const Domain& c, const std::string& file, const std::string& where) {
-  const auto field = [&](const std::string& f) { return where + "/" + f; };
+  const auto field = [&](const std::string& f) { return field_in(where, f); };
   auto finite = [](double v) { return std::isfinite(v); };
   if (c.is_cylinder()) {
     if (!finite(c.radius) || !finite(c.center_x) || !finite(c.center_y) || !(c.radius > 0))
@@ -79,9 +82,8 @@ void validate_periodic_lengths(const Snapshot& s, const std::string& file, const
 }
 }  // namespace
 
-void validate(const Snapshot& s, const std::string& file, const std::string& where) {
-  const auto field = [&](const std::string& f) { return where + "/" + f; };
-  const Container& c = s.container;
+void validate_domain(const Domain& c, const std::string& file, const std::string& where) {
+  const auto field = [&](const std::string& f) { return field_in(where, f); };
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(c.z_bottom) || !finite(c.z_top))
     throw InputError(file, field("container"), "plate heights are not finite");
@@ -95,8 +97,15 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
       (c.cold_plate != "top" && c.cold_plate != "bottom"))
     throw InputError(file, field("container/hot_plate"),
                      "hot and cold plates must be 'top' and 'bottom' (one each)");
+}
 
-  if (!finite(s.sim_time)) throw InputError(file, where + "/sim_time", "is not finite");
+void validate(const Snapshot& s, const std::string& file, const std::string& where) {
+  const auto field = [&](const std::string& f) { return field_in(where, f); };
+  const Container& c = s.container;
+  auto finite = [](double v) { return std::isfinite(v); };
+  validate_domain(c, file, where);
+
+  if (!finite(s.sim_time)) throw InputError(file, field("sim_time"), "is not finite");
   {
     const DemInfo& d = s.dem;
     if (!finite(d.youngs_modulus) || d.youngs_modulus < 0)

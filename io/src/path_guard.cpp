@@ -78,4 +78,10 @@ std::string sibling_path(const std::string& path, const std::string& suffix) {
   return (p.parent_path() / p.stem()).string() + suffix;
 }
 
+void require_parent_dir(const std::string& path, const std::string& option) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw InputError(path, option, "directory " + parent.string() + " does not exist", "create it first");
+}
+
 }  // namespace gk

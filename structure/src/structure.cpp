@@ -1,5 +1,7 @@
 #include "gk/structure.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -165,6 +167,47 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
   ph.total = seconds_since(t_start);
   if (phases) *phases = ph;
   return res;
+}
+
+namespace {
+// "gap_epsilon" as the caller spells it: "--gap-epsilon" on the command line.
+std::string option_name(std::string key, OptionSpelling spelling) {
+  if (spelling == OptionSpelling::Python) return key;
+  for (char& c : key)
+    if (c == '_') c = '-';
+  return "--" + key;
+}
+}  // namespace
+
+void check_structure_options(const StructureOptions& o, OptionSpelling spelling) {
+  const auto name = [&](const char* key) { return option_name(key, spelling); };
+  if (!(o.s6_threshold > -1 && o.s6_threshold <= 1))
+    throw InputError("", name("threshold"), fmt::format("{:g} is outside (-1, 1]", o.s6_threshold),
+                     "d6 is a normalised correlation; the paper uses 0.7");
+  if (o.ordered_s6 < 1 || o.ordered_s6 > 64)
+    throw InputError("", name("ordered_s6"), fmt::format("{} is outside [1, 64]", o.ordered_s6),
+                     "a count of ordered bonds; the default is 10");
+  if (!(o.gap_epsilon >= 0) || !std::isfinite(o.gap_epsilon))
+    throw InputError("", name("gap_epsilon"), fmt::format("must be a number >= 0 (got {:g})", o.gap_epsilon),
+                     "gaps h <= eps r_ij count as neighbours; the thermal stage uses 0.5");
+  if (!(o.overlap.max_share >= 0 && o.overlap.max_share < 1))
+    throw InputError("", name("max_overlap"), fmt::format("{:g} is outside [0, 1)", o.overlap.max_share),
+                     "a share of the smaller diameter; the default is 0.05");
+  if (!(o.wall_exclusion_diameters >= 0) || !std::isfinite(o.wall_exclusion_diameters))
+    throw InputError("", name("wall_exclusion"),
+                     fmt::format("must be a number >= 0 (got {:g})", o.wall_exclusion_diameters),
+                     "give a distance in grain diameters, e.g. 1");
+}
+
+void check_interior_left(const StructureResult& r, const std::string& source, OptionSpelling spelling) {
+  if (r.globals.counts.interior > 0) return;
+  const std::string option = option_name("wall_exclusion", spelling);
+  throw InputError(source, option,
+                   fmt::format("no interior grain is left: of {} grains, {} are within {:g} diameters of a wall "
+                               "and {} have cells that are unbounded or cut by the container",
+                               r.globals.grains, r.globals.counts.near_wall, r.options.wall_exclusion_diameters,
+                               r.globals.counts.unbounded + r.globals.counts.cut_by_wall),
+                   "use a smaller " + option + " or a larger packing");
 }
 
 }  // namespace gk

@@ -23,22 +23,6 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
   return out;
 }
 
-// Attribute names of the globals, in output order, with their values.
-std::vector<std::pair<const char*, double>> global_values(const StructureGlobals& g) {
-  return {{"container_packing_fraction", g.container_packing_fraction},
-          {"mean_phi_V", g.mean_phi_v},
-          {"mean_S6", g.mean_s6},
-          {"mean_q6", g.mean_q6},
-          {"ordered_fraction", g.ordered_fraction},
-          {"mean_coordination", g.mean_coordination},
-          {"mean_gap_neighbours", g.mean_gap_neighbours}};
-}
-std::vector<std::pair<const char*, size_t*>> count_fields(ExclusionCounts& c) {
-  return {{"grains_unbounded", &c.unbounded}, {"grains_cut_by_wall", &c.cut_by_wall},
-          {"grains_cell_outside", &c.outside}, {"grains_hidden", &c.hidden},
-          {"grains_near_wall", &c.near_wall},  {"grains_excluded", &c.excluded},
-          {"grains_interior", &c.interior}};
-}
 std::vector<std::pair<const char*, double*>> option_fields(StructureOptions& o) {
   return {{"s6_threshold", &o.s6_threshold},
           {"gap_epsilon", &o.gap_epsilon},
@@ -103,6 +87,23 @@ std::vector<uint8_t> read_flags(hid_t gi, const std::string& path, const std::st
 
 }  // namespace
 
+// Attribute names of the globals, in output order, with their values.
+std::vector<std::pair<const char*, double>> structure_global_values(const StructureGlobals& g) {
+  return {{"container_packing_fraction", g.container_packing_fraction},
+          {"mean_phi_V", g.mean_phi_v},
+          {"mean_S6", g.mean_s6},
+          {"mean_q6", g.mean_q6},
+          {"ordered_fraction", g.ordered_fraction},
+          {"mean_coordination", g.mean_coordination},
+          {"mean_gap_neighbours", g.mean_gap_neighbours}};
+}
+std::vector<std::pair<const char*, size_t*>> structure_count_fields(ExclusionCounts& c) {
+  return {{"grains_unbounded", &c.unbounded}, {"grains_cut_by_wall", &c.cut_by_wall},
+          {"grains_cell_outside", &c.outside}, {"grains_hidden", &c.hidden},
+          {"grains_near_wall", &c.near_wall},  {"grains_excluded", &c.excluded},
+          {"grains_interior", &c.interior}};
+}
+
 void write_structure(const std::string& path, const Snapshot& s, const StructureResult& r,
                      const Provenance& prov, const std::string& source_packing,
                      const std::string& snapshot_index) {
@@ -134,9 +135,9 @@ void write_structure(const std::string& path, const Snapshot& s, const Structure
     }
     {
       h5::Handle gl = h5::create_group(f, "globals");
-      for (const auto& [k, v] : global_values(r.globals)) h5::set_attr(gl.id(), k, v);
+      for (const auto& [k, v] : structure_global_values(r.globals)) h5::set_attr(gl.id(), k, v);
       ExclusionCounts c = r.globals.counts;
-      for (const auto& [k, v] : count_fields(c)) h5::set_attr(gl.id(), k, int64_t(*v));
+      for (const auto& [k, v] : structure_count_fields(c)) h5::set_attr(gl.id(), k, int64_t(*v));
       h5::set_attr(gl.id(), "grains", int64_t(r.globals.grains));
     }
     h5::Handle gr = h5::create_group(f, "grains");
@@ -194,7 +195,7 @@ StructureFile read_structure(const std::string& path) {
     g.ordered_fraction = h5::get_double(gl.id(), "ordered_fraction").value_or(NAN);
     g.mean_coordination = h5::get_double(gl.id(), "mean_coordination").value_or(NAN);
     g.mean_gap_neighbours = h5::get_double(gl.id(), "mean_gap_neighbours").value_or(NAN);
-    for (const auto& [k, v] : count_fields(g.counts)) {
+    for (const auto& [k, v] : structure_count_fields(g.counts)) {
       const int64_t c = h5::get_int(gl.id(), k).value_or(0);
       if (c < 0) throw InputError(path, std::string("/globals/") + k, "negative count", kFix);
       *v = size_t(c);
@@ -287,9 +288,9 @@ std::string structure_summary_json(const StructureResult& r, const std::string& 
   j["output"] = out_path;
   j["grains"] = r.globals.grains;
   // NaN has no JSON spelling: null.
-  for (const auto& [k, v] : global_values(r.globals)) j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  for (const auto& [k, v] : structure_global_values(r.globals)) j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
   ExclusionCounts c = r.globals.counts;
-  for (const auto& [k, v] : count_fields(c)) j[k] = *v;
+  for (const auto& [k, v] : structure_count_fields(c)) j[k] = *v;
   StructureOptions o = r.options;
   for (const auto& [k, v] : option_fields(o)) j[k] = *v;
   return j.dump();

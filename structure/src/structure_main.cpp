@@ -53,25 +53,8 @@ struct AnalyseArgs {
   gk::StructureOptions opt;
 };
 
-// Options that cannot mean anything are refused before any work.
-void check_options(const gk::StructureOptions& o) {
-  if (!(o.s6_threshold > -1 && o.s6_threshold <= 1))
-    throw gk::InputError("", "--threshold", fmt::format("{:g} is outside (-1, 1]", o.s6_threshold),
-                         "d6 is a normalised correlation; the paper uses 0.7");
-  if (!(o.gap_epsilon >= 0) || !std::isfinite(o.gap_epsilon))
-    throw gk::InputError("", "--gap-epsilon", fmt::format("must be a number >= 0 (got {:g})", o.gap_epsilon),
-                         "gaps h <= eps r_ij count as neighbours; the thermal stage uses 0.5");
-  if (!(o.overlap.max_share >= 0 && o.overlap.max_share < 1))
-    throw gk::InputError("", "--max-overlap", fmt::format("{:g} is outside [0, 1)", o.overlap.max_share),
-                         "a share of the smaller diameter; the default is 0.05");
-  if (!(o.wall_exclusion_diameters >= 0) || !std::isfinite(o.wall_exclusion_diameters))
-    throw gk::InputError("", "--wall-exclusion",
-                         fmt::format("must be a number >= 0 (got {:g})", o.wall_exclusion_diameters),
-                         "give a distance in grain diameters, e.g. 1");
-}
-
 int run_analyse(const AnalyseArgs& a, const std::string& cmdline) {
-  check_options(a.opt);
+  gk::check_structure_options(a.opt);
   gk::check_output_paths({{"packing", a.packing}},
                          {{"--out", a.out}, {"XDMF beside --out", gk::xdmf_path_for(a.out)}, {"--json", a.json}});
   gk::PackingFile pf = gk::read_packing(a.packing);
@@ -81,13 +64,7 @@ int run_analyse(const AnalyseArgs& a, const std::string& cmdline) {
   for (size_t i = 0; i < pf.snapshots.size(); ++i)
     if (pf.snapshots[i].label == chosen.label && pf.snapshots[i].id == chosen.id) index = i;
   const gk::StructureResult r = gk::analyse_structure(chosen, a.opt, a.packing);
-  if (r.globals.counts.interior == 0)
-    throw gk::InputError(a.packing, "--wall-exclusion",
-                         fmt::format("no interior grain is left: of {} grains, {} are within {:g} diameters of a wall "
-                                     "and {} have cells that are unbounded or cut by the container",
-                                     r.globals.grains, r.globals.counts.near_wall, a.opt.wall_exclusion_diameters,
-                                     r.globals.counts.unbounded + r.globals.counts.cut_by_wall),
-                         "use a smaller --wall-exclusion or a larger packing");
+  gk::check_interior_left(r, a.packing);
   gk::write_structure(a.out, chosen, r, gk::make_provenance("structure analyse", cmdline),
                       a.packing, std::to_string(index));
   std::cout << fmt::format("structure of {} (snapshot {} '{}') -> {}\n", a.packing, index,

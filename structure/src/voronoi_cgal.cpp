@@ -22,6 +22,7 @@ using WPoint = K::Weighted_point_3;
 struct CellInfo {
   Vec3 centre{0, 0, 0};
   uint8_t flags = 0;
+  size_t index = 0;  // position in storage order
 };
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
@@ -74,6 +75,10 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
   // order, edges (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each, an edge taken at the incident
   // cell first in storage. finite_edges() circulates around every edge of every cell to find
   // that cell, and the ring needed a second circulation; here one circulation does both.
+  // "First" goes by storage index, not by address as Cell_handle's < does: the addresses of
+  // CGAL's blocks follow the heap (another order in a Python process than in the CLI's).
+  size_t next_index = 0;
+  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info().index = next_index++;
   for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c)
     for (int a = 0; a < 3; ++a)
       for (int b = a + 1; b < 4; ++b) {
@@ -87,7 +92,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
         auto cc = rt.incident_cells(c, a, b), done = cc;
         do {
           const Regular::Cell_handle h = cc;
-          if (h < c) {  // taken at that cell
+          if (h->info().index < c->info().index) {  // taken at that cell
             first_cell = false;
             break;
           }

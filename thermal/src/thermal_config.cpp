@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -75,7 +76,12 @@ void apply_override(toml::table& t, const std::string& kv) {
   try {
     parsed = toml::parse("v = " + val);
   } catch (const toml::parse_error&) {
-    parsed = toml::parse("v = \"" + val + "\"");
+    try {
+      parsed = toml::parse("v = \"" + val + "\"");
+    } catch (const toml::parse_error& e) {  // e.g. a bare word with a quote or a line break
+      throw InputError("--set", key, "value is neither TOML nor a plain word: " + std::string(e.description()),
+                       "write strings without quotes and line breaks, e.g. --set gas.name=helium");
+    }
   }
   if (!t.contains(section)) t.insert(section, toml::table{});
   auto* sec = t[section].as_table();
@@ -237,6 +243,8 @@ std::string boundary_name(BoundaryKind kind) {
 
 ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
                                   const std::string& db) {
+  if (!path.empty() && !std::filesystem::exists(path))
+    throw InputError(path, "", "config file does not exist", "check the path");
   toml::table t = path.empty() ? toml::table{} : parse_file(path);
   const std::string file = path.empty() ? "<defaults>" : path;
   for (const auto& o : overrides) apply_override(t, o);
@@ -308,6 +316,15 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   s << t;
   c.resolved_text = s.str();
   return c;
+}
+
+std::vector<double> run_pressures(ThermalConfig& c, const std::vector<double>& given, const std::string& option) {
+  if (!given.empty()) c.sweep_pressures = given;
+  for (double p : c.sweep_pressures)
+    if (!(p > 0) || !std::isfinite(p)) throw InputError("", option, "pressures must be positive and finite (Pa)");
+  if (!given.empty() && c.gas.is_vacuum())
+    throw InputError("", option, "a vacuum has no gas pressure to sweep", "drop " + option + " or choose a gas");
+  return c.sweep_pressures.empty() ? std::vector<double>{c.pressure} : c.sweep_pressures;
 }
 
 }  // namespace gk

@@ -22,17 +22,6 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Outputs are written at the end: a missing directory must stop the run before the work.
-void require_parent_dir(const std::string& path, const std::string& option) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent))
-    throw gk::InputError(path, option, "directory " + parent.string() + " does not exist", "create it first");
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   return gk::guarded_main([&]() -> int {
     CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
@@ -95,7 +84,7 @@ int main(int argc, char** argv) {
     if (*table) {
       if (!(grid.tolerance > 0 && grid.tolerance < 1))
         throw gk::InputError("thermal chi-table", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
-      require_parent_dir(table_out, "--out");
+      gk::require_parent_dir(table_out, "--out");
       gk::check_output_paths({}, {{"--out", table_out}, {"units table beside --out", gk::sibling_path(table_out, ".units.tsv")},
                                   {"fit table beside --out", gk::sibling_path(table_out, ".fit.tsv")}});
       const auto t0 = std::chrono::steady_clock::now();
@@ -121,7 +110,7 @@ int main(int argc, char** argv) {
 
     if (*unit) {
       gk::fem::validate(ug, "thermal unit");
-      if (!unit_json_path.empty()) require_parent_dir(unit_json_path, "--json");
+      if (!unit_json_path.empty()) gk::require_parent_dir(unit_json_path, "--json");
       gk::check_output_paths({}, {{"--json", unit_json_path}});
       if (!(tolerance > 0 && tolerance < 1))
         throw gk::InputError("thermal unit", "--tolerance", "must be in (0, 1)", "e.g. 1e-3");
@@ -144,8 +133,6 @@ int main(int argc, char** argv) {
                            outputs);
     if (!fs::exists(packing))
       throw gk::InputError(packing, "", "packing file does not exist", "check the path");
-    if (!config.empty() && !fs::exists(config))
-      throw gk::InputError(config, "", "config file does not exist", "check the path");
     if (!solver.empty()) sets.push_back("solver.name=" + solver);
     if (!snapshot.empty()) sets.push_back("packing.snapshot=\"" + snapshot + "\"");
     if (units) sets.push_back("output.units=true");
@@ -165,12 +152,7 @@ int main(int argc, char** argv) {
       return 0;
     };
 
-    if (!pressures.empty()) cfg.sweep_pressures = pressures;
-    for (double p : cfg.sweep_pressures)
-      if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
-    if (!pressures.empty() && cfg.gas.is_vacuum())
-      throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
-    const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
+    const std::vector<double> ps = gk::run_pressures(cfg, pressures, "--pressures");
     // Stage lines on stderr, for long runs.
     const auto progress_lines = [&](const char* tag, bool on) {
       return on ? std::function<void(const std::string&)>(
@@ -188,11 +170,7 @@ int main(int argc, char** argv) {
       return finish(gk::tensor_json(problem, r), gk::tensor_table(problem, r));
     }
 
-    if (!snap.container.has_plates())
-      throw gk::InputError(packing, "container (periodic_z)",
-                           "thermal solve needs plates; this snapshot is a fully periodic cell (" +
-                               snap.container.describe() + ")",
-                           "use thermal tensor for a periodic cell");
+    gk::check_solve_domain(snap.container, packing);
     const gk::ThermalProblem problem(snap, cfg, packing);
     auto results = problem.solve(ps, progress_lines("thermal", progress || snap.size() > 100000));
 

@@ -174,6 +174,13 @@ void check_conductances(const std::vector<ContactUnit>& units, const Snapshot& s
                        "check the material's k_s, the gas conductivity and the grain radii");
 }
 
+void check_solve_domain(const Domain& domain, const std::string& file) {
+  if (!domain.has_plates())
+    throw InputError(file, "container (periodic_z)",
+                     "thermal solve needs plates; this snapshot is a fully periodic cell (" + domain.describe() + ")",
+                     "use thermal tensor for a periodic cell");
+}
+
 // Results that cannot be right: a residual above the solver's tolerance, heat that does not
 // run from the hot plate to the cold one, a non-finite k_eff, an eq. 2-14 slope of the wrong sign.
 void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,

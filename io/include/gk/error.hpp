@@ -13,6 +13,7 @@ class InputError : public std::runtime_error {
         file_(file), field_(field), problem_(problem), fix_(fix) {}
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
   const std::string& fix() const { return fix_; }
   // The same error attributed to `file` (for errors found by code that never saw the path).
   InputError in_file(const std::string& file) const { return {file, field_, problem_, fix_}; }

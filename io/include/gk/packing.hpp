@@ -52,8 +52,11 @@ struct PackingFile {
   std::vector<Snapshot> snapshots;
 };
 
-// Throws gk::InputError naming file, dataset and problem.
+// Throws gk::InputError naming file, dataset and problem. Fields are named below `where`
+// ("/snapshots/000/radius"), or bare ("radius") when `where` is empty.
 void validate(const Snapshot& s, const std::string& file, const std::string& where);
+// The container part of validate(): plate heights, the shape's bounds, periodicity, plate roles.
+void validate_domain(const Domain& d, const std::string& file, const std::string& where);
 
 // Reading validates every snapshot. `which` selects a snapshot by index ("0", "-1" = last)
 // or by label; empty = last.

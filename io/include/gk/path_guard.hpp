@@ -16,6 +16,10 @@ struct NamedPath {
 // another output, or when an output is an existing directory.
 void check_output_paths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
+// Outputs are written at the end: a missing directory must stop the run before the work. Throws
+// gk::InputError naming `path` and `option` when the directory `path` goes into does not exist.
+void require_parent_dir(const std::string& path, const std::string& option);
+
 // foo/bar.h5 -> foo/bar + suffix (".json", ".xdmf", ".run.json"): the one rule for sidecar names.
 std::string sibling_path(const std::string& path, const std::string& suffix);
 

@@ -70,6 +70,16 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o =
                                   const std::string& source = "",
                                   StructurePhases* phases = nullptr);
 
+// How a caller spells the options in its messages: the CLI's "--gap-epsilon", Python's "gap_epsilon".
+enum class OptionSpelling { Cli, Python };
+
+// Options that cannot mean anything are refused before any work: InputError naming the option.
+void check_structure_options(const StructureOptions& o, OptionSpelling spelling = OptionSpelling::Cli);
+// An analysis whose wall exclusion leaves no interior grain for the means is refused (InputError
+// naming `source` and the wall-exclusion option).
+void check_interior_left(const StructureResult& r, const std::string& source,
+                         OptionSpelling spelling = OptionSpelling::Cli);
+
 // Centre distance to the nearest wall: plates and lateral wall.
 double wall_distance(const Container& c, const Vec3& p);
 // phi_V,i = (4/3 pi r_i^3) / V_i (radical cell when radii differ).

@@ -36,6 +36,11 @@ Snapshot structure_snapshot(const StructureFile& f, const std::string& packing =
 std::vector<double> structure_field(const StructureFile& f, const std::string& name);
 std::vector<std::string> structure_field_names();
 
+// The global means and the exclusion counts by the names the file, the JSON line and the Python
+// module give them ("mean_phi_V", "grains_interior", ...), in output order.
+std::vector<std::pair<const char*, double>> structure_global_values(const StructureGlobals& g);
+std::vector<std::pair<const char*, size_t*>> structure_count_fields(ExclusionCounts& c);
+
 // Readable multi-line summary and a one-line JSON summary of an analysis.
 std::string structure_summary_text(const StructureResult& r);
 std::string structure_summary_json(const StructureResult& r, const std::string& out_path);

@@ -80,8 +80,13 @@ struct ThermalConfig {
 
 // Loads `path` (empty = defaults), applies overrides "section.key=value", validates.
 // Materials and gases come from `database_dir` (materials.toml, gases.toml) unless given inline.
+// A `path` that does not exist is an InputError naming it.
 ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
                                   const std::string& database_dir);
+// The gas pressures (Pa) a run solves at: `given` (the caller's list, e.g. --pressures), which
+// then replaces the config's sweep.pressures; else sweep.pressures; else gas.pressure. `given`
+// must be positive and finite and needs a gas; errors name `option`.
+std::vector<double> run_pressures(ThermalConfig& config, const std::vector<double>& given, const std::string& option);
 std::string default_database_dir();
 
 }  // namespace gk

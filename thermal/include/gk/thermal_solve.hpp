@@ -70,6 +70,10 @@ class ThermalProblem {
   double geometry_s_ = 0;
 };
 
+// A solve between plates needs them: throws gk::InputError (naming `file`) for a fully periodic
+// cell, which has a tensor (gk/thermal_tensor.hpp) instead.
+void check_solve_domain(const Domain& domain, const std::string& file);
+
 // "unit 7 (grain id 3 - top plate, plate contact)": names a unit in error messages.
 std::string describe_unit(const std::vector<ContactUnit>& units, const Snapshot& snapshot, size_t u);
 // Throws gk::InputError naming the unit for a NaN, infinite or negative conductance.
