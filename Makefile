@@ -13,13 +13,14 @@ DEBS := cmake g++ make pkg-config git \
   libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev \
   liggghts libliggghts-dev gnuplot-nox \
-  libgmsh-dev libgetfem-dev python3
+  libgmsh-dev libgetfem-dev python3 \
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
 
 BIN := $(BUILD)
 PACKER := $(BIN)/packer/packer
 THERMAL := $(BIN)/thermal/thermal
 
-.PHONY: deps build test clean sanitize
+.PHONY: deps build test clean sanitize install
 
 deps:
 	@exec 9> /tmp/granular-keff-deps.lock; flock 9; missing=""; for p in $(DEBS); do \
@@ -48,6 +49,13 @@ sanitize:
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# The Python module granular_keff and the materials/gases database it reads, below PREFIX
+# (DESTDIR=/staging is honoured). Debian's python3 finds /usr/local/lib/python3.X/dist-packages.
+PREFIX ?= /usr/local
+install:
+	$(MAKE) build CMAKE_FLAGS="$(CMAKE_FLAGS) -DCMAKE_INSTALL_PREFIX=$(PREFIX)"
+	cmake --install $(BUILD)
 
 clean:
 	rm -rf $(BUILD) build-asan runs
