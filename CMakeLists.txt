@@ -34,7 +34,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/structure/CMakeLists.txt)
   add_subdirectory(structure)
 endif()
 add_subdirectory(pipeline)
-if(GK_BUILD_PYTHON)
+# Not under the sanitizers: an ASan-built module does not load into Debian's python3.
+if(GK_BUILD_PYTHON AND NOT GK_SANITIZE)
   add_subdirectory(python)
 endif()
 

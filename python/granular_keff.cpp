@@ -7,7 +7,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <pybind11/stl/filesystem.h>
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -92,7 +91,9 @@ py::array view_of(const std::vector<gk::Vec3>& v, py::handle owner) { return row
 py::array view_of(const Eigen::Matrix3d& m, py::handle owner) { return matrix_view(m, owner); }
 py::array view_of(const Eigen::Vector3d& v, py::handle owner) { return vector3_view(v, owner); }
 template <class T>
-py::array view_of(const std::vector<T>& v, py::handle owner) { return vector_view(v, owner); }
+py::array view_of(const std::vector<T>& v, py::handle owner) {
+  return vector_view(v, owner);
+}
 
 // Property getters: the read-only view of the array get(object), or of 0/1 bytes as booleans.
 template <class Class, class Get>
@@ -131,9 +132,9 @@ std::vector<int64_t> integer_values(py::handle o, const std::string& field, cons
   py::array a = py::array::ensure(o);
   const char kind = a ? a.dtype().kind() : 'O';
   if (!a || a.ndim() != 1 || (a.size() > 0 && kind != 'i' && kind != 'u'))
-    refuse(field, arg + " must be a 1-D array of integers" + (a ? ", got dtype " + std::string(py::str(a.dtype())) +
-                                                                      " and shape " + shape_text(a)
-                                                                : std::string()),
+    refuse(field,
+           arg + " must be a 1-D array of integers" +
+               (a ? ", got dtype " + std::string(py::str(a.dtype())) + " and shape " + shape_text(a) : std::string()),
            "pass e.g. numpy.arange(1, N + 1)");
   if (kind == 'u' && a.size() > 0 && a.attr("max")().cast<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max()))
     refuse(field, arg + " holds a value beyond the int64 range");
@@ -155,7 +156,8 @@ std::string path_text(py::handle o, const std::string& field) {
 // read), from an installed module the copy installed beside it (GK_PY_DATABASE_FROM_MODULE).
 std::string default_database() {
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&default_database), &info) == 0 || !info.dli_fname) return gk::default_database_dir();
+  if (dladdr(reinterpret_cast<void*>(&default_database), &info) == 0 || !info.dli_fname)
+    return gk::default_database_dir();
   std::error_code ec;
   const fs::path dir = fs::weakly_canonical(fs::path(info.dli_fname).parent_path(), ec);
   if (dir == fs::weakly_canonical(GK_PY_BUILD_DIR, ec)) return gk::default_database_dir();
@@ -179,15 +181,16 @@ struct PySnapshot {
   std::string source;
 };
 
-std::shared_ptr<PySnapshot> make_snapshot(py::handle positions, py::handle radii, const gk::Domain& domain,
-                                          py::handle ids, py::handle material, const std::string& label,
+std::shared_ptr<PySnapshot> make_snapshot(py::object positions, py::object radii, const gk::Domain& domain,
+                                          py::object ids, py::object material, const std::string& label,
                                           double sim_time, const std::string& dem_material, double youngs_modulus,
                                           double poisson_ratio) {
   auto p = std::make_shared<PySnapshot>();
   gk::Snapshot& s = p->snapshot;
   const FloatArray pos = float_array(positions, "position", "positions");
   if (pos.ndim() != 2 || pos.shape(1) != 3)
-    refuse("position", "positions must have shape (N, 3), got " + shape_text(pos), "pass an N x 3 array of centres in m");
+    refuse("position", "positions must have shape (N, 3), got " + shape_text(pos),
+           "pass an N x 3 array of centres in m");
   const FloatArray rad = float_array(radii, "radius", "radii");
   if (rad.ndim() != 1) refuse("radius", "radii must have shape (N,), got " + shape_text(rad), "pass a 1-D array in m");
   s.position.resize(size_t(pos.shape(0)));
@@ -201,7 +204,8 @@ std::shared_ptr<PySnapshot> make_snapshot(py::handle positions, py::handle radii
   }
   if (!material.is_none())
     for (int64_t m : integer_values(material, "material", "material")) {
-      if (m > std::numeric_limits<int32_t>::max()) refuse("material", "material index " + std::to_string(m) + " is too large");
+      if (m > std::numeric_limits<int32_t>::max())
+        refuse("material", "material index " + std::to_string(m) + " is too large");
       s.material.push_back(int32_t(std::max<int64_t>(m, -1)));  // a negative index is validate()'s to name
     }
   s.container = domain;
@@ -226,7 +230,7 @@ std::string snapshot_selector(py::handle which) {
   return std::to_string(i);
 }
 
-std::shared_ptr<PySnapshot> read_packing(py::handle path, py::handle which) {
+std::shared_ptr<PySnapshot> read_packing(py::object path, py::object which) {
   auto p = std::make_shared<PySnapshot>();
   p->source = path_text(path, "path");
   const std::string selector = snapshot_selector(which);
@@ -235,8 +239,8 @@ std::shared_ptr<PySnapshot> read_packing(py::handle path, py::handle which) {
   return p;
 }
 
-void write_packing(py::handle path, py::handle snapshots, const std::string& generator,
-                   const std::string& config_text, int64_t seed, double max_overlap, bool allow_overlap) {
+void write_packing(py::object path, py::object snapshots, const std::string& generator, const std::string& config_text,
+                   int64_t seed, double max_overlap, bool allow_overlap) {
   const std::string out = path_text(path, "path");
   if (out.empty()) refuse("path", "is empty", "give the packing file to write, e.g. packing.h5");
   std::vector<std::shared_ptr<PySnapshot>> list;
@@ -253,7 +257,8 @@ void write_packing(py::handle path, py::handle snapshots, const std::string& gen
   }
   if (list.empty()) refuse("snapshot", "no snapshot to write", "pass at least one Snapshot");
   if (!(max_overlap >= 0 && max_overlap < 1))
-    refuse("max_overlap", fmt::format("{:g} is outside [0, 1)", max_overlap), "a share of the smaller diameter; the default is 0.05");
+    refuse("max_overlap", fmt::format("{:g} is outside [0, 1)", max_overlap),
+           "a share of the smaller diameter; the default is 0.05");
   const gk::OverlapLimit limit{max_overlap, allow_overlap};
   py::gil_scoped_release release;
   std::vector<gk::NamedPath> inputs;
@@ -282,18 +287,22 @@ struct RunInputs {
 std::string set_value(py::handle v, const std::string& key) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
-  if (PyIndex_Check(v.ptr())) return py::str(py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()))).cast<std::string>();
+  if (PyIndex_Check(v.ptr()))
+    return py::str(py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()))).cast<std::string>();
   // repr of a float is the shortest text that reads back to the same double (and TOML reads it).
-  if (py::isinstance(v, py::module_::import("numbers").attr("Real"))) return py::repr(py::float_(py::reinterpret_borrow<py::object>(v))).cast<std::string>();
+  if (py::isinstance(v, py::module_::import("numbers").attr("Real")))
+    return py::repr(py::float_(py::reinterpret_borrow<py::object>(v))).cast<std::string>();
   if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
     std::string s = "[";
     for (py::handle item : v) {
-      if (py::isinstance<py::str>(item)) refuse(key, "lists take numbers only", "e.g. {\"sweep.pressures\": [10, 1e3, 1e5]}");
+      if (py::isinstance<py::str>(item))
+        refuse(key, "lists take numbers only", "e.g. {\"sweep.pressures\": [10, 1e3, 1e5]}");
       s += (s.size() > 1 ? ", " : "") + set_value(item, key);
     }
     return s + "]";
   }
-  refuse(key, "has a value of type " + std::string(py::str(v.get_type().attr("__name__"))) + " that no config key takes",
+  refuse(key,
+         "has a value of type " + std::string(py::str(v.get_type().attr("__name__"))) + " that no config key takes",
          "give a str, a number, a bool or a list of numbers");
 }
 
@@ -302,23 +311,29 @@ void collect_overrides(py::handle d, const std::string& prefix, std::vector<std:
   for (auto [k, v] : py::reinterpret_borrow<py::dict>(d)) {
     if (!py::isinstance<py::str>(k)) refuse("config", "keys must be strings such as \"gas.name\"");
     const std::string key = prefix + k.cast<std::string>();
-    if (py::isinstance<py::dict>(v)) collect_overrides(v, key + ".", out);
-    else out.push_back(key + "=" + set_value(v, key));
+    if (py::isinstance<py::dict>(v))
+      collect_overrides(v, key + ".", out);
+    else
+      out.push_back(key + "=" + set_value(v, key));
   }
 }
 
 RunInputs run_inputs(py::handle config, py::handle pressures, py::handle overrides, py::handle database) {
   RunInputs in;
-  if (py::isinstance<py::dict>(config)) collect_overrides(config, "", in.overrides);
-  else if (!config.is_none()) in.config_path = path_text(config, "config");
+  if (py::isinstance<py::dict>(config))
+    collect_overrides(config, "", in.overrides);
+  else if (!config.is_none())
+    in.config_path = path_text(config, "config");
   if (!overrides.is_none()) {
-    if (!py::isinstance<py::dict>(overrides)) refuse("overrides", "must be a dict of config keys", "e.g. {\"gas.name\": \"helium\"}");
+    if (!py::isinstance<py::dict>(overrides))
+      refuse("overrides", "must be a dict of config keys", "e.g. {\"gas.name\": \"helium\"}");
     collect_overrides(overrides, "", in.overrides);
   }
   in.database = database.is_none() ? default_database() : path_text(database, "database");
   if (!pressures.is_none()) {
     const FloatArray p = float_array(pressures, "pressures", "pressures");
-    if (p.ndim() > 1) refuse("pressures", "must be a number or a 1-D sequence of numbers (Pa), got shape " + shape_text(p));
+    if (p.ndim() > 1)
+      refuse("pressures", "must be a number or a 1-D sequence of numbers (Pa), got shape " + shape_text(p));
     if (p.size() == 0) refuse("pressures", "is empty", "give at least one pressure in Pa, or None for the config's");
     in.pressures.assign(p.data(), p.data() + p.size());
   }
@@ -336,8 +351,8 @@ Run load_run(const RunInputs& in) {
   return r;
 }
 
-std::vector<gk::SolveResult> solve(const PySnapshot& s, py::handle config, py::handle pressures, py::handle overrides,
-                                   py::handle database) {
+std::vector<gk::SolveResult> solve(const PySnapshot& s, py::object config, py::object pressures, py::object overrides,
+                                   py::object database) {
   const RunInputs in = run_inputs(config, pressures, overrides, database);
   py::gil_scoped_release release;
   const Run run = load_run(in);
@@ -346,8 +361,8 @@ std::vector<gk::SolveResult> solve(const PySnapshot& s, py::handle config, py::h
   return problem.solve(run.pressures);
 }
 
-std::vector<gk::TensorResult> tensor(const PySnapshot& s, py::handle config, py::handle pressures, py::handle overrides,
-                                     py::handle database) {
+std::vector<gk::TensorResult> tensor(const PySnapshot& s, py::object config, py::object pressures, py::object overrides,
+                                     py::object database) {
   const RunInputs in = run_inputs(config, pressures, overrides, database);
   py::gil_scoped_release release;
   const Run run = load_run(in);
@@ -393,7 +408,8 @@ gk::StructureResult analyse(const PySnapshot& s, double threshold, int ordered_s
 template <class T>
 void def_tensor(py::class_<T>& c, const char* k_doc) {
   c.def_property_readonly("K", member_array(&T::k), k_doc)
-      .def_property_readonly("eigenvalues", member_array(&T::eigenvalues), "Eigenvalues of (K + K^T) / 2, ascending, W/(m K).")
+      .def_property_readonly("eigenvalues", member_array(&T::eigenvalues),
+                             "Eigenvalues of (K + K^T) / 2, ascending, W/(m K).")
       .def_property_readonly("principal_directions", member_array(&T::principal), "Columns: unit principal directions.")
       .def_readonly("asymmetry", &T::asymmetry, "||K - K^T||_F / ||K||_F.")
       .def_readonly("anisotropy", &T::anisotropy, "Largest / smallest eigenvalue.");
@@ -444,9 +460,10 @@ PYBIND11_MODULE(granular_keff, m) {
   m.doc() = kModuleDoc;
   m.attr("__version__") = gk::project_version();
   m.attr("git_revision") = gk::git_revision();
-  m.def("default_database", &default_database,
-        "The directory whose materials.toml and gases.toml solve and tensor read unless given `database`: the "
-        "source tree's configs/ for the module of a build tree (as the CLIs), the installed copy for an installed one.");
+  m.def(
+      "default_database", &default_database,
+      "The directory whose materials.toml and gases.toml solve and tensor read unless given `database`: the "
+      "source tree's configs/ for the module of a build tree (as the CLIs), the installed copy for an installed one.");
 
   py::dict attrs("file"_a = "", "field"_a = "", "problem"_a = "", "fix"_a = "");
   g_input_error = PyErr_NewExceptionWithDoc("granular_keff.InputError", kInputErrorDoc, PyExc_ValueError, attrs.ptr());
@@ -458,7 +475,7 @@ PYBIND11_MODULE(granular_keff, m) {
     } catch (const gk::InputError& e) {
       raise_input_error(e);
     } catch (const py::builtin_exception&) {
-      throw;  // pybind11's own (TypeError, StopIteration, ...): its translator's
+      throw;                                 // pybind11's own (TypeError, StopIteration, ...): its translator's
     } catch (const std::runtime_error& e) {  // HDF5, file system: the CLIs' exit 1
       PyErr_SetString(PyExc_RuntimeError, gk::InputError::printable(e.what()).c_str());
     }
@@ -470,10 +487,8 @@ PYBIND11_MODULE(granular_keff, m) {
 Plates (the thermal boundary) lie at z_bottom and z_top unless z is periodic; the hot plate is
 the top one. Make one with Domain.box, Domain.cylinder, Domain.laterally_periodic or
 Domain.periodic; lengths in m.)")
-      .def_static(
-          "box", &checked_box<&gk::Domain::box>,
-          "x0"_a, "x1"_a, "y0"_a, "y1"_a, "z_bottom"_a, "z_top"_a,
-          "A walled box x0..x1, y0..y1 (m) between plates at z_bottom and z_top (m).")
+      .def_static("box", &checked_box<&gk::Domain::box>, "x0"_a, "x1"_a, "y0"_a, "y1"_a, "z_bottom"_a, "z_top"_a,
+                  "A walled box x0..x1, y0..y1 (m) between plates at z_bottom and z_top (m).")
       .def_static(
           "cylinder",
           [](double radius, double zb, double zt, std::array<double, 2> center) {
@@ -484,35 +499,37 @@ Domain.periodic; lengths in m.)")
           "radius"_a, "z_bottom"_a, "z_top"_a, "center"_a = std::array<double, 2>{0, 0},
           "A cylinder of `radius` (m) about the vertical axis through `center` (x, y in m), between plates "
           "at z_bottom and z_top (m).")
-      .def_static(
-          "laterally_periodic", &checked_box<&gk::Domain::laterally_periodic_box>,
-          "x0"_a, "x1"_a, "y0"_a, "y1"_a, "z_bottom"_a, "z_top"_a,
-          "A box periodic along x (x0..x1) and y (y0..y1), in m, between plates at z_bottom and z_top (m) "
-          "(LIGGGHTS `boundary p p f`). Centres must lie in [x0, x1) and [y0, y1): see Domain.wrap.")
-      .def_static(
-          "periodic", &checked_box<&gk::Domain::periodic_box>,
-          "x0"_a, "x1"_a, "y0"_a, "y1"_a, "z0"_a, "z1"_a,
-          "A cell periodic along x, y and z (m), without plates: a bulk sample for `tensor`.")
+      .def_static("laterally_periodic", &checked_box<&gk::Domain::laterally_periodic_box>, "x0"_a, "x1"_a, "y0"_a,
+                  "y1"_a, "z_bottom"_a, "z_top"_a,
+                  "A box periodic along x (x0..x1) and y (y0..y1), in m, between plates at z_bottom and z_top (m) "
+                  "(LIGGGHTS `boundary p p f`). Centres must lie in [x0, x1) and [y0, y1): see Domain.wrap.")
+      .def_static("periodic", &checked_box<&gk::Domain::periodic_box>, "x0"_a, "x1"_a, "y0"_a, "y1"_a, "z0"_a, "z1"_a,
+                  "A cell periodic along x, y and z (m), without plates: a bulk sample for `tensor`.")
       .def_property_readonly("kind", &gk::Domain::kind_name, "'cylinder', 'box' or 'periodic-box' (the file's kind).")
-      .def_property_readonly("periodic_axes",
-                             [](const gk::Domain& d) { return py::make_tuple(d.periodic(0), d.periodic(1), d.periodic(2)); },
-                             "(x, y, z): which axes are periodic.")
+      .def_property_readonly(
+          "periodic_axes",
+          [](const gk::Domain& d) { return py::make_tuple(d.periodic(0), d.periodic(1), d.periodic(2)); },
+          "(x, y, z): which axes are periodic.")
       .def_property_readonly("has_plates", &gk::Domain::has_plates, "True unless z is periodic.")
       .def_property_readonly("lower", &gk::Domain::lower, "Lower corner of the bounding box (x, y, z), m.")
       .def_property_readonly("upper", &gk::Domain::upper, "Upper corner of the bounding box (x, y, z), m.")
       .def_property_readonly("lengths", &gk::Domain::lengths, "Edge lengths of the bounding box, m.")
-      .def_property_readonly("z_bottom", [](const gk::Domain& d) { return d.z_bottom; }, "Bottom plate (or lower z bound), m.")
-      .def_property_readonly("z_top", [](const gk::Domain& d) { return d.z_top; }, "Top plate (or upper z bound), m.")
+      .def_property_readonly(
+          "z_bottom", [](const gk::Domain& d) { return d.z_bottom; }, "Bottom plate (or lower z bound), m.")
+      .def_property_readonly(
+          "z_top", [](const gk::Domain& d) { return d.z_top; }, "Top plate (or upper z bound), m.")
       .def_property_readonly("height", &gk::Domain::height, "z_top - z_bottom, m.")
-      .def_property_readonly("radius", [](const gk::Domain& d) { return d.is_cylinder() ? py::object(py::float_(d.radius)) : py::none(); },
-                             "Cylinder radius in m (None for a box).")
-      .def_property_readonly("center", [](const gk::Domain& d) { return py::make_tuple(d.axis_x(), d.axis_y()); },
-                             "Centre of the cross-section (x, y), m.")
+      .def_property_readonly(
+          "radius", [](const gk::Domain& d) { return d.is_cylinder() ? py::object(py::float_(d.radius)) : py::none(); },
+          "Cylinder radius in m (None for a box).")
+      .def_property_readonly(
+          "center", [](const gk::Domain& d) { return py::make_tuple(d.axis_x(), d.axis_y()); },
+          "Centre of the cross-section (x, y), m.")
       .def_property_readonly("cross_section", &gk::Domain::cross_section, "Cross-section area, m^2.")
       .def_property_readonly("volume", &gk::Domain::volume, "Volume, m^3.")
       .def(
           "wrap",
-          [](const gk::Domain& d, py::handle points) {
+          [](const gk::Domain& d, py::object points) {
             const FloatArray p = float_array(points, "points", "points");
             if (p.ndim() != 2 || p.shape(1) != 3) refuse("points", "must have shape (N, 3), got " + shape_text(p));
             py::array_t<double> out({p.shape(0), py::ssize_t(3)});
@@ -545,12 +562,12 @@ the field: NaN or non-positive radii, grains outside the domain, duplicate ids, 
       .def_property_readonly(
           "positions", array_of<PySnapshot>([](const PySnapshot& s) -> const auto& { return s.snapshot.position; }),
           "Grain centres, N x 3, m (read-only view).")
-      .def_property_readonly(
-          "radii", array_of<PySnapshot>([](const PySnapshot& s) -> const auto& { return s.snapshot.radius; }),
-          "Grain radii, N, m (read-only view).")
-      .def_property_readonly(
-          "ids", array_of<PySnapshot>([](const PySnapshot& s) -> const auto& { return s.snapshot.id; }),
-          "Grain ids, N (read-only view).")
+      .def_property_readonly("radii",
+                             array_of<PySnapshot>([](const PySnapshot& s) -> const auto& { return s.snapshot.radius; }),
+                             "Grain radii, N, m (read-only view).")
+      .def_property_readonly("ids",
+                             array_of<PySnapshot>([](const PySnapshot& s) -> const auto& { return s.snapshot.id; }),
+                             "Grain ids, N (read-only view).")
       .def_property_readonly(
           "material",
           [](py::object self) -> py::object {
@@ -558,19 +575,27 @@ the field: NaN or non-positive radii, grains outside the domain, duplicate ids, 
             return s.material.empty() ? py::none() : py::object(vector_view(s.material, self));
           },
           "Material index per grain (read-only view), or None for a single material.")
-      .def_property_readonly("domain", [](const PySnapshot& s) { return s.snapshot.container; }, "The Domain (a copy).")
-      .def_property_readonly("label", [](const PySnapshot& s) { return s.snapshot.label; }, "Snapshot label.")
-      .def_property_readonly("sim_time", [](const PySnapshot& s) { return s.snapshot.sim_time; }, "Simulated time, s.")
-      .def_property_readonly("dem_material", [](const PySnapshot& s) { return s.snapshot.dem.material; },
-                             "Material name recorded by the DEM.")
-      .def_property_readonly("youngs_modulus", [](const PySnapshot& s) { return s.snapshot.dem.youngs_modulus; },
-                             "Young's modulus used in the DEM, Pa (0 = unknown).")
-      .def_property_readonly("poisson_ratio", [](const PySnapshot& s) { return s.snapshot.dem.poisson_ratio; },
-                             "Poisson ratio used in the DEM (0 = unknown).")
-      .def_property_readonly("source", [](const PySnapshot& s) { return s.source; },
-                             "The packing file it was read from ('' when built from arrays).")
-      .def_property_readonly("packing_fraction", [](const PySnapshot& s) { return gk::container_packing_fraction(s.snapshot); },
-                             "Solid volume / domain volume (no wall correction).")
+      .def_property_readonly(
+          "domain", [](const PySnapshot& s) { return s.snapshot.container; }, "The Domain (a copy).")
+      .def_property_readonly(
+          "label", [](const PySnapshot& s) { return s.snapshot.label; }, "Snapshot label.")
+      .def_property_readonly(
+          "sim_time", [](const PySnapshot& s) { return s.snapshot.sim_time; }, "Simulated time, s.")
+      .def_property_readonly(
+          "dem_material", [](const PySnapshot& s) { return s.snapshot.dem.material; },
+          "Material name recorded by the DEM.")
+      .def_property_readonly(
+          "youngs_modulus", [](const PySnapshot& s) { return s.snapshot.dem.youngs_modulus; },
+          "Young's modulus used in the DEM, Pa (0 = unknown).")
+      .def_property_readonly(
+          "poisson_ratio", [](const PySnapshot& s) { return s.snapshot.dem.poisson_ratio; },
+          "Poisson ratio used in the DEM (0 = unknown).")
+      .def_property_readonly(
+          "source", [](const PySnapshot& s) { return s.source; },
+          "The packing file it was read from ('' when built from arrays).")
+      .def_property_readonly(
+          "packing_fraction", [](const PySnapshot& s) { return gk::container_packing_fraction(s.snapshot); },
+          "Solid volume / domain volume (no wall correction).")
       .def("__len__", [](const PySnapshot& s) { return s.snapshot.size(); })
       .def("__repr__", [](const PySnapshot& s) {
         return fmt::format("<granular_keff.Snapshot '{}': {} grains in {}>", s.snapshot.label, s.snapshot.size(),
@@ -582,8 +607,9 @@ the field: NaN or non-positive radii, grains outside the domain, duplicate ids, 
 
 path: the file. snapshot: index 0, 1, ... (-1 = the last) or a label. The snapshot is validated
 as every stage validates it; InputError names the file and the dataset otherwise.)");
-  m.def("write_packing", &write_packing, "path"_a, "snapshot"_a, py::kw_only(), "generator"_a = "granular_keff.write_packing",
-        "config_text"_a = "", "seed"_a = 0, "max_overlap"_a = 0.05, "allow_overlap"_a = false,
+  m.def("write_packing", &write_packing, "path"_a, "snapshot"_a, py::kw_only(),
+        "generator"_a = "granular_keff.write_packing", "config_text"_a = "", "seed"_a = 0, "max_overlap"_a = 0.05,
+        "allow_overlap"_a = false,
         R"(Write a packing file (HDF5) and its XDMF description beside it, as `packer` writes them.
 
 path: the .h5 file. snapshot: a Snapshot or a list of them (one group each). generator,
@@ -596,7 +622,8 @@ snapshots were read from, a directory, a missing parent directory, overlaps beyo
 The file is written to a temporary sibling and renamed into place.)");
 
   // ---- solve
-  py::class_<gk::SolveResult> solve_result(m, "SolveResult", "One steady solve of the network at one gas pressure (see solve).");
+  py::class_<gk::SolveResult> solve_result(m, "SolveResult",
+                                           "One steady solve of the network at one gas pressure (see solve).");
   def_network(solve_result, "Grains without a thermal path to a plate.");
   solve_result.def_readonly("pressure", &gk::SolveResult::pressure, "Gas pressure, Pa.")
       .def_readonly("k_eff_flux", &gk::SolveResult::k_eff_flux, "k_eff from the plate heat flow (eq. 2-13), W/(m K).")
@@ -609,16 +636,24 @@ The file is written to a temporary sibling and renamed into place.)");
       .def_readonly("residual", &gk::SolveResult::residual, "True relative residual of the linear solve.")
       .def_readonly("length", &gk::SolveResult::length, "L of eq. 2-13 (plate separation), m.")
       .def_readonly("delta_t", &gk::SolveResult::delta_t, "Plate temperature difference, K.")
-      .def_property_readonly("alpha_mean",
-                             [](const gk::SolveResult& r) { return r.model.has_gas ? py::object(py::float_(r.model.mean_alpha)) : py::none(); },
-                             "Mean k_s / k'_g over the units with gas (None in a vacuum).")
-      .def_property_readonly("chi_mean", [](const gk::SolveResult& r) { return r.model.mean_chi; },
-                             "Mean chi over the units that used cylinders.")
-      .def_property_readonly("iterations", [](const gk::SolveResult& r) { return r.timings.iterations; },
-                             "Iterations of an iterative solver (0 for a direct one).")
-      .def_property_readonly("time_s",
-                             [](const gk::SolveResult& r) { return r.build_s + r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s; },
-                             "Wall time of this solve, s.")
+      .def_property_readonly(
+          "alpha_mean",
+          [](const gk::SolveResult& r) {
+            return r.model.has_gas ? py::object(py::float_(r.model.mean_alpha)) : py::none();
+          },
+          "Mean k_s / k'_g over the units with gas (None in a vacuum).")
+      .def_property_readonly(
+          "chi_mean", [](const gk::SolveResult& r) { return r.model.mean_chi; },
+          "Mean chi over the units that used cylinders.")
+      .def_property_readonly(
+          "iterations", [](const gk::SolveResult& r) { return r.timings.iterations; },
+          "Iterations of an iterative solver (0 for a direct one).")
+      .def_property_readonly(
+          "time_s",
+          [](const gk::SolveResult& r) {
+            return r.build_s + r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s;
+          },
+          "Wall time of this solve, s.")
       .def_property_readonly("temperature", member_array(&gk::SolveResult::temperature),
                              "Grain temperatures above the cold plate, K, per grain (NaN where excluded).")
       .def_property_readonly("heat_flow", member_array(&gk::SolveResult::heat_flow),
@@ -638,16 +673,22 @@ The file is written to a temporary sibling and renamed into place.)");
 Returns a list of SolveResult, one per pressure in order, each with k_eff_flux and
 k_eff_gradient (W/(m K)), the per-grain arrays temperature (K), heat_flow (W), included, the unit
 counts, residual and heat_balance. The network is built once; the GIL is released meanwhile.
-)") + kConfigArgs + "\nRaises InputError for a bad config or packing, a periodic cell (use tensor), or a result that cannot be right.").c_str());
+)") + kConfigArgs +
+         "\nRaises InputError for a bad config or packing, a periodic cell (use tensor), or a result that cannot be "
+         "right.")
+            .c_str());
 
   // ---- tensor
-  py::class_<gk::BulkTensor> bulk(m, "BulkTensor", "The bulk tensor of a laterally periodic bed: flux and gradient "
-                                             "averaged over the interior slab of eq. 2-14, K = -F G^-1.");
+  py::class_<gk::BulkTensor> bulk(m, "BulkTensor",
+                                  "The bulk tensor of a laterally periodic bed: flux and gradient "
+                                  "averaged over the interior slab of eq. 2-14, K = -F G^-1.");
   bulk.def_readonly("valid", &gk::BulkTensor::valid, "False when the bed has no bulk tensor (see absent_reason).")
       .def_readonly("absent_reason", &gk::BulkTensor::absent_reason, "Why valid is False ('' otherwise).")
-      .def_property_readonly("slab", [](const gk::BulkTensor& b) { return py::make_tuple(b.slab.z_a, b.slab.z_b); },
-                             "Interior slab (z_a, z_b), m.")
-      .def_property_readonly("flux", member_array(&gk::BulkTensor::flux), "Columns: slab mean flux of each problem, W/m^2.")
+      .def_property_readonly(
+          "slab", [](const gk::BulkTensor& b) { return py::make_tuple(b.slab.z_a, b.slab.z_b); },
+          "Interior slab (z_a, z_b), m.")
+      .def_property_readonly("flux", member_array(&gk::BulkTensor::flux),
+                             "Columns: slab mean flux of each problem, W/m^2.")
       .def_property_readonly("gradient", member_array(&gk::BulkTensor::gradient),
                              "Columns: slab mean gradient of each problem, K/m.");
   def_tensor(bulk, "K_bulk, 3 x 3, W/(m K).");
@@ -657,23 +698,31 @@ counts, residual and heat_balance. The network is built once; the GIL is release
   def_tensor(tensor_result, "K, 3 x 3, W/(m K): column a is -<q> for a unit gradient along a.");
   def_network(tensor_result, "Grains in finite clusters (no loop around the cell), left out.");
   tensor_result.def_readonly("pressure", &gk::TensorResult::pressure, "Gas pressure, Pa.")
-      .def_property_readonly("cell",
-                             [](const gk::TensorResult& r) {
-                               return r.cell == gk::TensorCell::FullyPeriodic ? "fully-periodic" : "laterally-periodic";
-                             },
-                             "'fully-periodic' or 'laterally-periodic'.")
+      .def_property_readonly(
+          "cell",
+          [](const gk::TensorResult& r) {
+            return r.cell == gk::TensorCell::FullyPeriodic ? "fully-periodic" : "laterally-periodic";
+          },
+          "'fully-periodic' or 'laterally-periodic'.")
       .def_property_readonly("K_grain_moment", member_array(&gk::TensorResult::k_grain_moment),
                              "The volume mean of the grain tensor (eq. 4-2), 3 x 3, W/(m K).")
-      .def_property_readonly("heat_balance",
-                             [](const gk::TensorResult& r) { return std::array<double, 3>{r.axes[0].heat_balance, r.axes[1].heat_balance, r.axes[2].heat_balance}; },
-                             "Heat balance of the x, y, z problems.")
-      .def_property_readonly("residual",
-                             [](const gk::TensorResult& r) { return std::array<double, 3>{r.axes[0].residual, r.axes[1].residual, r.axes[2].residual}; },
-                             "Relative residual of the x, y, z problems.")
+      .def_property_readonly(
+          "heat_balance",
+          [](const gk::TensorResult& r) {
+            return std::array<double, 3>{r.axes[0].heat_balance, r.axes[1].heat_balance, r.axes[2].heat_balance};
+          },
+          "Heat balance of the x, y, z problems.")
+      .def_property_readonly(
+          "residual",
+          [](const gk::TensorResult& r) {
+            return std::array<double, 3>{r.axes[0].residual, r.axes[1].residual, r.axes[2].residual};
+          },
+          "Relative residual of the x, y, z problems.")
       .def_readonly("bonds", &gk::TensorResult::bonds, "Units of the jump network.")
       .def_readonly("factorizations", &gk::TensorResult::factorizations, "Matrix factorisations made.")
-      .def_property_readonly("theta", member_array(&gk::TensorResult::theta),
-                             "Periodic temperature part per grain, N x 3 (per 1 K/m along x, y, z), K m; NaN where excluded.")
+      .def_property_readonly(
+          "theta", member_array(&gk::TensorResult::theta),
+          "Periodic temperature part per grain, N x 3 (per 1 K/m along x, y, z), K m; NaN where excluded.")
       .def_property_readonly("included", member_flags(&gk::TensorResult::included),
                              "Per grain: True where solved for in every column.")
       .def_property_readonly(
@@ -696,8 +745,8 @@ counts, residual and heat_balance. The network is built once; the GIL is release
           },
           "Laterally periodic beds: the BulkTensor of the interior slab (check .valid), else None.")
       .def("__repr__", [](const gk::TensorResult& r) {
-        return fmt::format("<granular_keff.TensorResult P={:g} Pa eigenvalues=({:.6g}, {:.6g}, {:.6g}) W/(m K)>", r.pressure,
-                           r.eigenvalues[0], r.eigenvalues[1], r.eigenvalues[2]);
+        return fmt::format("<granular_keff.TensorResult P={:g} Pa eigenvalues=({:.6g}, {:.6g}, {:.6g}) W/(m K)>",
+                           r.pressure, r.eigenvalues[0], r.eigenvalues[1], r.eigenvalues[2]);
       });
 
   m.def("tensor", &tensor, "snapshot"_a, "config"_a = py::none(), "pressures"_a = py::none(), py::kw_only(),
@@ -708,10 +757,13 @@ For a fully periodic cell (Domain.periodic) and a laterally periodic bed between
 (Domain.laterally_periodic). Returns a list of TensorResult, one per pressure, with K (3 x 3,
 W/(m K)), eigenvalues, principal_directions and, for a bed between plates, the bulk tensor of
 the interior slab (.bulk) and the plate problem (.plate). The GIL is released meanwhile.
-)") + kConfigArgs + "\nRaises InputError for another domain, a network that does not percolate, or a result that cannot be right.").c_str());
+)") + kConfigArgs +
+         "\nRaises InputError for another domain, a network that does not percolate, or a result that cannot be right.")
+            .c_str());
 
   // ---- structure
-  auto structure = py::class_<gk::StructureResult>(m, "StructureResult", R"(Per-grain structure and the global means (see analyse_structure).
+  auto structure = py::class_<gk::StructureResult>(m, "StructureResult",
+                                                   R"(Per-grain structure and the global means (see analyse_structure).
 
 Per grain (read-only arrays): volume (radical cell, m^3; NaN when unbounded or hidden), phi_V,
 S6, q6, faces, contacts, gap_neighbours, interior, near_wall, cell_flags. Means over the interior
@@ -720,11 +772,17 @@ container_packing_fraction; the exclusion counts grains_interior, grains_near_wa
 in .globals).)");
   const auto grain_field = [&](const char* name, auto member, const char* doc) {
     structure.def_property_readonly(
-        name, array_of<gk::StructureResult>([member](const gk::StructureResult& r) -> const auto& { return r.grains.*member; }), doc);
+        name, array_of<gk::StructureResult>([member](const gk::StructureResult& r) -> const auto& {
+          return r.grains.*member;
+        }),
+        doc);
   };
   const auto grain_flag = [&](const char* name, std::vector<uint8_t> gk::GrainStructure::*member, const char* doc) {
     structure.def_property_readonly(
-        name, flags_of<gk::StructureResult>([member](const gk::StructureResult& r) -> const auto& { return r.grains.*member; }), doc);
+        name, flags_of<gk::StructureResult>([member](const gk::StructureResult& r) -> const auto& {
+          return r.grains.*member;
+        }),
+        doc);
   };
   grain_field("volume", &gk::GrainStructure::volume, "Radical cell volume per grain, m^3 (NaN: unbounded or hidden).");
   grain_field("phi_V", &gk::GrainStructure::phi_v, "Local packing fraction (4/3 pi r^3) / V per grain.");
@@ -732,10 +790,12 @@ in .globals).)");
   grain_field("q6", &gk::GrainStructure::q6, "Bond-orientational order q6 per grain.");
   grain_field("faces", &gk::GrainStructure::faces, "Cell faces per grain (Voronoi neighbours and walls).");
   grain_field("contacts", &gk::GrainStructure::contacts, "Overlapping neighbours per grain.");
-  grain_field("gap_neighbours", &gk::GrainStructure::gap_neighbours, "Neighbours with 0 < h <= gap_epsilon r_ij per grain.");
+  grain_field("gap_neighbours", &gk::GrainStructure::gap_neighbours,
+              "Neighbours with 0 < h <= gap_epsilon r_ij per grain.");
   grain_field("cell_flags", &gk::GrainStructure::cell_flags, "CellFlag bits per grain (0: a clean cell).");
   grain_flag("interior", &gk::GrainStructure::interior, "Per grain: used in the means (clean cell, away from walls).");
-  grain_flag("near_wall", &gk::GrainStructure::near_wall, "Per grain: centre within wall_exclusion diameters of a wall.");
+  grain_flag("near_wall", &gk::GrainStructure::near_wall,
+             "Per grain: centre within wall_exclusion diameters of a wall.");
   const auto globals = [](const gk::StructureResult& r) {
     py::dict d("grains"_a = r.globals.grains);
     for (const auto& [k, v] : gk::structure_global_values(r.globals)) d[k] = v;
@@ -743,12 +803,14 @@ in .globals).)");
     for (const auto& [k, v] : gk::structure_count_fields(c)) d[k] = *v;
     return d;
   };
-  structure.def_property_readonly("globals", globals, "Means and exclusion counts by the names of the JSON line (dict).");
+  structure.def_property_readonly("globals", globals,
+                                  "Means and exclusion counts by the names of the JSON line (dict).");
   py::dict names = globals(gk::StructureResult{});
   for (const auto& item : names) {
     const std::string key = item.first.cast<std::string>();
-    structure.def_property_readonly(key.c_str(), [globals, key](const gk::StructureResult& r) -> py::object { return globals(r)[key.c_str()]; },
-                                    ("Global value " + key + " (see .globals).").c_str());
+    structure.def_property_readonly(
+        key.c_str(), [globals, key](const gk::StructureResult& r) -> py::object { return globals(r)[key.c_str()]; },
+        ("Global value " + key + " (see .globals).").c_str());
   }
   structure.def("__repr__", [](const gk::StructureResult& r) {
     return fmt::format("<granular_keff.StructureResult {} grains, {} interior, mean phi_V {:.6g}, mean S6 {:.6g}>",

@@ -8,7 +8,8 @@ from conftest import EXAMPLES
 
 def test_example_runs_and_plots(tmp_path):
     done = subprocess.run([sys.executable, str(EXAMPLES / "fcc_pressure_sweep.py"), "--out", str(tmp_path),
-                           "--cells", "3", "3", "4"], capture_output=True, text=True, env=dict(os.environ, MPLBACKEND="Agg"))
+                           "--cells", "3", "3", "4"],
+                          capture_output=True, text=True, env=dict(os.environ, MPLBACKEND="Agg"))
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[0].startswith("144 grains")

@@ -191,7 +191,7 @@ def test_refused_writes_write_nothing(tmp_path, d40):
         gk.write_packing(tmp_path / "x.h5", snap, max_overlap=1.5)
     assert e.value.field == "max_overlap"
     # Overlapping grains beyond the limit, as `packer import` refuses them.
-    tight = gk.Snapshot(pos * 0.9 + 0.05 * dom.upper[0], radii, dom)
+    tight = gk.Snapshot(pos * 0.8 + 0.1 * dom.upper[0], radii, dom)  # neighbours overlap by ~12 %
     with pytest.raises(gk.InputError):
         gk.write_packing(tmp_path / "x.h5", tight)
     assert os.listdir(tmp_path) == []
@@ -225,10 +225,11 @@ def test_help_is_readable():
                 assert value.__doc__, f"{cls.__name__}.{attr}"
 
 
-def test_import_time():
+def test_import_time(capsys):
     """The issue asks for an import under 0.2 s: measured (best of 5), reported, asserted with margin."""
     code = "import time; t = time.perf_counter(); import granular_keff; print(time.perf_counter() - t)"
     times = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                                   env=os.environ).stdout) for _ in range(5)]
-    print(f"import granular_keff: best {min(times):.3f} s, median {sorted(times)[2]:.3f} s")
+    with capsys.disabled():  # in the ctest log
+        print(f"\nimport granular_keff: best {min(times):.3f} s, median {sorted(times)[2]:.3f} s (target 0.2 s)")
     assert min(times) < 1.0  # 5x the target: a loaded 2-core machine must not fail it

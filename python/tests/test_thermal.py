@@ -99,20 +99,25 @@ def test_tensor_matches_the_cli_on_a_periodic_lattice(tmp_path, fcc_periodic):
         assert r.cell == s["cell"] == "fully-periodic"
         assert same(r.K, np.array(s["K"])) and same(r.K_grain_moment, np.array(s["K_grain_moment"]))
         assert same(r.eigenvalues, np.array(s["eigenvalues"]))
-        assert (r.asymmetry, r.anisotropy, r.bonds, r.solver) == (s["asymmetry"], s["anisotropy"], s["bonds"], s["solver"])
+        for key in ("asymmetry", "anisotropy", "bonds", "solver", "excluded_grains", "factorizations"):
+            assert getattr(r, key) == s[key], key
         assert r.heat_balance == s["heat_balance"] and r.residual == s["residual"]
         assert r.bulk is None and r.plate is None
         assert r.K.shape == (3, 3) and not r.K.flags.writeable
         # A cubic lattice conducts alike along x, y and z.
         assert r.anisotropy == pytest.approx(1, abs=1e-9)
+    k, expect = results[0].K, np.array(summary["tensors"][0]["K"])
+    del results, r
+    gc.collect()
+    assert same(k, expect)  # the view keeps its TensorResult alive
 
 
 def test_tensor_of_a_laterally_periodic_bed_matches_the_cli(tmp_path):
     snap = fcc_block((3, 3, 6), 1e-3, 2e-6, periodic=True)
     path = tmp_path / "bed.h5"
     gk.write_packing(path, snap)
-    summary = last_json(cli("thermal", "tensor", path, "--out", tmp_path / "t.h5", "--quiet", "--set", "gas.name=helium",
-                            "--set", "model.contact_radius=overlap"))
+    summary = last_json(cli("thermal", "tensor", path, "--out", tmp_path / "t.h5", "--quiet",
+                            "--set", "gas.name=helium", "--set", "model.contact_radius=overlap"))
     (r,), (s,) = gk.tensor(snap, LATTICE_SET), summary["tensors"]
     assert r.cell == s["cell"] == "laterally-periodic"
     assert same(r.K, np.array(s["K"]))
