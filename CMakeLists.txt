@@ -11,6 +11,7 @@ endif()
 option(GK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GK_BUILD_BENCH "Build the benchmarks" ON)
+option(GK_BUILD_PYTHON "Build the granular_keff Python module (python/)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(GK_SANITIZE)
@@ -33,6 +34,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/structure/CMakeLists.txt)
   add_subdirectory(structure)
 endif()
 add_subdirectory(pipeline)
+# Not under the sanitizers: an ASan-built module does not load into Debian's python3.
+if(GK_BUILD_PYTHON AND NOT GK_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(GK_BUILD_TESTS)
   add_subdirectory(tests)

@@ -47,6 +47,16 @@ def run(cmd, log):
         sys.exit(f"fem_error_table: command failed (exit {r.returncode}), see {log}: {' '.join(cmd)}")
 
 
+def reusable(fem_json, fem_cmd):
+    """The FEM result of an earlier run of the same command (arguments after the executable), or None."""
+    try:
+        with open(fem_json) as f:
+            fem = json.load(f)
+    except (OSError, ValueError):
+        return None
+    return fem if fem["provenance"]["command"].split()[1:] == fem_cmd[1:] else None
+
+
 def network_models(chi_table):
     models = [("paper", ["model.chi=paper"])]
     if chi_table:
@@ -73,6 +83,7 @@ def main():
     ap.add_argument("--chi-table", default="", help="thermal chi-table file: adds the chi = fem network")
     ap.add_argument("--lattices", default="sc,bcc,fcc")
     ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice (a smoke run)")
+    ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
     a = ap.parse_args()
     if a.chi_table and not os.path.exists(a.chi_table):
         sys.exit(f"fem_error_table: --chi-table {a.chi_table} does not exist (make chi makes it)")
@@ -102,9 +113,14 @@ def main():
         fem_cmd = [os.path.join(a.bin, "thermal", "thermal-fem"), "cell", cell, "--axes", "z",
                    "--alphas", ",".join(str(x) for x in alphas), "--tolerance", repr(TOLERANCE),
                    "--max-levels", str(MAX_LEVELS), "--scale", repr(SCALE), "--json", fem_json]
-        run(fem_cmd, log)
-        with open(fem_json) as f:
-            fem = json.load(f)
+        fem = reusable(fem_json, fem_cmd)
+        if fem is None and a.only_existing:
+            print(f"[fem-table] {name}: no FEM result yet, left out (--only-existing)", file=sys.stderr)
+            continue
+        if fem is None:
+            run(fem_cmd, log)
+            with open(fem_json) as f:
+                fem = json.load(f)
         for res in fem["results"]:
             alpha = res["alpha"]
             k_fem = res["K"][2][2]

@@ -93,8 +93,6 @@ int main(int argc, char** argv) {
                            outputs);
     if (!fs::exists(packing))
       throw gk::InputError(packing, "", "packing file does not exist", "check the path");
-    if (!config.empty() && !fs::exists(config))
-      throw gk::InputError(config, "", "config file does not exist", "check the path");
     if (!solver.empty()) sets.push_back("solver.name=" + solver);
     if (!snapshot.empty()) sets.push_back("packing.snapshot=\"" + snapshot + "\"");
     if (units) sets.push_back("output.units=true");
@@ -114,12 +112,7 @@ int main(int argc, char** argv) {
       return 0;
     };
 
-    if (!pressures.empty()) cfg.sweep_pressures = pressures;
-    for (double p : cfg.sweep_pressures)
-      if (!(p > 0)) throw gk::InputError("--pressures", "", "pressures must be positive (Pa)");
-    if (!pressures.empty() && cfg.gas.is_vacuum())
-      throw gk::InputError("--pressures", "", "a vacuum has no gas pressure to sweep", "drop --pressures or choose a gas");
-    const std::vector<double> ps = cfg.sweep_pressures.empty() ? std::vector<double>{cfg.pressure} : cfg.sweep_pressures;
+    const std::vector<double> ps = gk::run_pressures(cfg, pressures, "--pressures");
     // Stage lines on stderr, for long runs.
     const auto progress_lines = [&](const char* tag, bool on) {
       return on ? std::function<void(const std::string&)>(
@@ -137,11 +130,7 @@ int main(int argc, char** argv) {
       return finish(gk::tensor_json(problem, r), gk::tensor_table(problem, r));
     }
 
-    if (!snap.container.has_plates())
-      throw gk::InputError(packing, "container (periodic_z)",
-                           "thermal solve needs plates; this snapshot is a fully periodic cell (" +
-                               snap.container.describe() + ")",
-                           "use thermal tensor for a periodic cell");
+    gk::check_solve_domain(snap.container, packing);
     const gk::ThermalProblem problem(snap, cfg, packing);
     auto results = problem.solve(ps, progress_lines("thermal", progress || snap.size() > 100000));
 
