@@ -435,13 +435,9 @@ bool find_mirror_planes(const CellGeometry& g, Vec3& planes) {
     for (const CellGrain& s : g.grains) {
       Vec3 p = s.centre;
       p[axis] = 2 * c - p[axis];
-      const bool found = std::any_of(g.grains.begin(), g.grains.end(), [&](const CellGrain& o) {
-        if (std::abs(o.radius - s.radius) > 1e-12 * s.radius) return false;
-        for (int k = 0; k < 3; ++k)
-          if (std::abs(minimum_image(o.centre[k] - p[k], len[k])) > tol) return false;
-        return true;
-      });
-      if (!found) return false;
+      if (!std::any_of(g.grains.begin(), g.grains.end(),
+                       [&](const CellGrain& o) { return same_site(o, p, s.radius, len, tol); }))
+        return false;
     }
     return true;
   };
