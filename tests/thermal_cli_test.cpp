@@ -11,6 +11,8 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <set>
+#include <unistd.h>
 
 #include "cli_run.hpp"
 #include "gk/lattice.hpp"
@@ -25,10 +27,15 @@ using gk::test::bin;
 using gk::test::run;
 using gk::test::RunResult;
 
-// One directory per test: ctest runs tests in parallel and each checks its own leftovers.
+// One fresh directory per test and process: ctest runs tests in parallel, and each test checks
+// that its outputs do not exist, which a file left by an earlier run (of another revision, whose
+// case list numbered its outputs differently) would defeat.
 std::string dir() {
+  static std::set<std::string> emptied;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto p = fs::path(::testing::TempDir()) / (std::string("gk_cli_") + info->name());
+  const auto p = fs::path(::testing::TempDir()) /
+                 ("gk_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+  if (emptied.insert(p.string()).second) fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
 }
@@ -186,6 +193,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
     const std::string out = dir() + "/out_" + std::to_string(counted) + ".h5";
     std::string args = c.args();
     if (args.find("--out") == std::string::npos) args += " --out " + out;
+    ASSERT_FALSE(fs::exists(out)) << c.name << ": " << out << " exists before the run";
     const RunResult r = run(bin("thermal/thermal") + " solve " + args);
     if (c.name == "k_s in mW/mK") {  // a plausible k_s of 1380 W/mK is accepted; 1.38e4 is not
       EXPECT_EQ(r.code, 0) << r.output;
