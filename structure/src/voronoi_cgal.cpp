@@ -18,10 +18,12 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using WPoint = K::Weighted_point_3;
 
-// Power centre of a tetrahedron and the CellFlag bits it sets on the cells it is a vertex of.
+// Power centre of a tetrahedron, the CellFlag bits it sets on the cells it is a vertex of, and
+// its position in the cell storage (the order in which all_cells() visits it).
 struct CellInfo {
   Vec3 centre{0, 0, 0};
   uint8_t flags = 0;
+  uint32_t order = 0;
 };
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
@@ -47,6 +49,8 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
   points.clear();
   points.shrink_to_fit();
 
+  uint32_t order = 0;
+  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info().order = order++;
   for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
     const auto w = rt.geom_traits().construct_weighted_circumcenter_3_object()(
         c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
@@ -69,11 +73,14 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
     return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
   };
   std::vector<Vec3> ring;
-  // Every finite edge once with the ring of cells around it, in the order of CGAL's
-  // finite_edges() (so the volumes add up in the same order, bit for bit): cells in storage
-  // order, edges (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each, an edge taken at the incident
-  // cell first in storage. finite_edges() circulates around every edge of every cell to find
-  // that cell, and the ring needed a second circulation; here one circulation does both.
+  // Every finite edge once with the ring of cells around it: cells in storage order, edges
+  // (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each, an edge taken at the incident cell first in
+  // storage, its ring starting there. CGAL's finite_edges() takes it at the cell of lowest
+  // *address* instead: the cells live in blocks whose address order is up to the allocator
+  // (mmap or heap, reused memory), so two identical calls in one process could take a face at
+  // different cells and sum the volumes in a different order (last-bit differences). The
+  // storage position (CellInfo::order) is the same in every call. One circulation per edge
+  // finds the first cell and collects the ring.
   for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c)
     for (int a = 0; a < 3; ++a)
       for (int b = a + 1; b < 4; ++b) {
@@ -87,7 +94,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
         auto cc = rt.incident_cells(c, a, b), done = cc;
         do {
           const Regular::Cell_handle h = cc;
-          if (h < c) {  // taken at that cell
+          if (h->info().order < c->info().order) {  // taken at that cell
             first_cell = false;
             break;
           }

@@ -22,7 +22,12 @@ using Vb0 = CGAL::Regular_triangulation_vertex_base_3<Gt, DsVb>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, Gt, Vb0>;
 using DsCb = CGAL::Periodic_3_triangulation_ds_cell_base_3<>;
 using Cb0 = CGAL::Regular_triangulation_cell_base_3<Gt, DsCb>;
-using Cb = CGAL::Triangulation_cell_base_with_info_3<Vec3, Gt, Cb0>;  // power centre, cell's frame
+// Power centre in the cell's frame, and the cell's position in the cell storage.
+struct CellInfo {
+  Vec3 centre{0, 0, 0};
+  uint32_t order = 0;
+};
+using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, Gt, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using P3RT3 = CGAL::Periodic_3_regular_triangulation_3<Gt, Tds>;
 
@@ -32,11 +37,21 @@ Vec3 vec(const P& p) {
 }
 
 // Power centre of every tetrahedron, in the frame of its own vertex offsets (computed once:
-// CGAL's dual() of an edge recomputes it for every cell around the edge).
-void store_power_centres(P3RT3& rt) {
+// CGAL's dual() of an edge recomputes it for every cell around the edge), and its order.
+void store_cell_info(P3RT3& rt) {
   const auto centre = K().construct_weighted_circumcenter_3_object();
+  uint32_t order = 0;
   for (auto c = rt.cells_begin(); c != rt.cells_end(); ++c)
-    c->info() = vec(centre(rt.point(c, 0), rt.point(c, 1), rt.point(c, 2), rt.point(c, 3)));
+    c->info() = {vec(centre(rt.point(c, 0), rt.point(c, 1), rt.point(c, 2), rt.point(c, 3))), order++};
+}
+
+// Whether the edge (c, i, j) is taken at c: no cell around it comes earlier in the storage.
+bool first_cell_of_edge(const P3RT3& rt, P3RT3::Cell_handle c, int i, int j) {
+  auto cc = rt.incident_cells(c, i, j), done = cc;
+  do {
+    if (cc->info().order < c->info().order) return false;
+  } while (++cc != done);
+  return true;
 }
 
 // The ring of power centres around the edge (c, i, j), in the frame of c.
@@ -48,7 +63,7 @@ void edge_ring(const P3RT3& rt, P3RT3::Cell_handle c, int i, int j, double side,
   auto cc = rt.incident_cells(c, i, j), done = cc;
   do {
     const auto shift = home - rt.periodic_point(cc, cc->index(v)).second;
-    const Vec3& x = cc->info();
+    const Vec3& x = cc->info().centre;
     ring.push_back({x[0] + shift.x() * side, x[1] + shift.y() * side, x[2] + shift.z() * side});
   } while (++cc != done);
 }
@@ -101,17 +116,21 @@ std::optional<PowerCells> periodic_cube_power_cells(const std::vector<Vec3>& cen
   out.flags = std::move(*flags);
   out.volume.assign(n, 0.0);
   out.faces.assign(n, 0);
-  store_power_centres(rt);
+  store_cell_info(rt);
   std::vector<Vec3> ring;
   // In the 1-sheeted covering every edge of the flat torus is stored once; its end points and
-  // ring come in the frame of the edge's cell, so copies across the box line up.
-  for (auto e = rt.edges_begin(); e != rt.edges_end(); ++e) {
-    const auto c = e->first;
-    const uint32_t i = c->vertex(e->second)->info(), j = c->vertex(e->third)->info();
-    edge_ring(rt, c, e->second, e->third, side, ring);
-    power_face::add_face(out, {vec(rt.point(c, e->second).point()), weight[i], int64_t(i), false},
-                         {vec(rt.point(c, e->third).point()), weight[j], int64_t(j), false}, ring);
-  }
+  // ring come in the frame of the edge's cell, so copies across the box line up. The edges in
+  // the order of CGAL's edges(), except that an edge is taken at the incident cell first in
+  // storage, not at the one of lowest address (see voronoi_cgal.cpp): the same in every call.
+  for (auto c = rt.cells_begin(); c != rt.cells_end(); ++c)
+    for (int a = 0; a < 3; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        if (!first_cell_of_edge(rt, c, a, b)) continue;
+        const uint32_t i = c->vertex(a)->info(), j = c->vertex(b)->info();
+        edge_ring(rt, c, a, b, side, ring);
+        power_face::add_face(out, {vec(rt.point(c, a).point()), weight[i], int64_t(i), false},
+                             {vec(rt.point(c, b).point()), weight[j], int64_t(j), false}, ring);
+      }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & kCellHidden) out.volume[i] = std::numeric_limits<double>::quiet_NaN();
   return out;

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,7 +25,8 @@ struct CliRun {
   std::string out;
 };
 CliRun run(const std::string& args) {
-  const std::string log = tmp("stdout.txt");
+  // One log per process: ctest -j runs the tests of this file side by side.
+  const std::string log = tmp("stdout_" + std::to_string(getpid()) + ".txt");
   const int rc = std::system((std::string(GK_STRUCTURE_BIN) + " " + args + " > " + log + " 2>&1").c_str());
   std::stringstream ss;
   ss << std::ifstream(log).rdbuf();

@@ -180,6 +180,27 @@ TEST(RadicalCells, WithoutImagesHullCellsAreUnbounded) {
   EXPECT_EQ(unbounded, 64u - 8u);  // 4^3 grains minus the 2^3 inner ones
 }
 
+// Two identical calls in one process give bit-identical volumes. The first call's blocks of
+// cells come from mmap and are freed, which raises glibc's mmap threshold: the second call's
+// blocks lie on the heap in another address order. Cells used to be ordered by address (as
+// CGAL's finite_edges() does), so a face could be taken at another cell and summed in another
+// order (last-bit differences in 1 volume in ~10); they are ordered by storage position now.
+TEST(RadicalCells, TwoIdenticalCallsGiveBitIdenticalVolumes) {
+  gk::Snapshot s = lattice(gk::LatticeKind::FCC, 14);  // 10 976 grains
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-0.1e-3, 0.1e-3);
+  for (auto& p : s.position)
+    for (auto& x : p) x += u(rng);
+  const auto a = gk::radical_cells(s), b = gk::radical_cells(s);
+  ASSERT_EQ(a.volume.size(), b.volume.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.volume.size(); ++i)
+    differ += !(a.volume[i] == b.volume[i] || (std::isnan(a.volume[i]) && std::isnan(b.volume[i])));
+  EXPECT_EQ(differ, 0u) << "of " << a.volume.size() << " volumes";
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_EQ(a.flags, b.flags);
+}
+
 TEST(RadicalCells, BinaryMixtureTilesTheBoxAndFavoursLargeGrains) {
   // Random sequential addition of 150 large and 300 small non-overlapping grains.
   const double side = 0.03, r_big = 1.5e-3, r_small = 1e-3;

@@ -147,6 +147,19 @@ TEST(PeriodicCells, JitteredSetTilesTheBoxAndBothRoutesAgree) {
   expect_tiles_box(flat, cells(flat));
 }
 
+// Two identical calls in one process give bit-identical volumes on both routes (see
+// RadicalCells.TwoIdenticalCallsGiveBitIdenticalVolumes in structure_test.cpp).
+TEST(PeriodicCells, TwoIdenticalCallsGiveBitIdenticalVolumes) {
+  const Grains g = jittered(sc({22, 22, 22}), 0.2, {0.9 * kR, kR}, 17);  // 10 648 grains
+  for (PeriodicRoute route : {PeriodicRoute::Periodic, PeriodicRoute::Images}) {
+    const auto a = cells(g, route), b = cells(g, route);
+    size_t differ = 0;
+    for (size_t i = 0; i < a.volume.size(); ++i) differ += !(a.volume[i] == b.volume[i]);
+    EXPECT_EQ(differ, 0u) << (route == PeriodicRoute::Periodic ? "P3RT3" : "images") << ", of " << a.volume.size();
+    EXPECT_EQ(a.faces, b.faces);
+  }
+}
+
 TEST(PeriodicCells, TwoRadiiTileTheBoxAndBothRoutesAgree) {
   const Grains g = jittered(sc({8, 8, 8}), 0.2, {0.8 * kR, kR}, 13);
   const auto p3 = cells(g, PeriodicRoute::Periodic), images = cells(g, PeriodicRoute::Images);
