@@ -23,6 +23,8 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
       {"packer/packer run configs/packer/small.toml --seed -3 --out " + out, "--seed"},
       {"packer/packer run configs/packer/small.toml --seed 2.5 --out " + out, "--seed"},
       {"structure/structure analyse data/regression/fcc_lattice.h5 --ordered-s6 0 --out " + out, "--ordered-s6"},
+      // issue 21: --bin 0 was taken as "the default"; refused before the input is read
+      {"structure/structure map data/regression/fcc_lattice.h5 --bin 0 --out " + out, "--bin: must be a positive, finite cell size in m (got 0)"},
   };
   for (const auto& [args, expected] : cases) {
     const auto r = run(bin(args));

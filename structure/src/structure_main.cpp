@@ -101,11 +101,16 @@ struct MapArgs {
   std::string structure, packing, result, out, csv;
   std::vector<std::string> fields{"phi_V", "S6"};
   int solve = 0;
-  double bin = 0;
+  double bin = 0;       // used only when bin_given
+  bool bin_given = false;  // else one mean grain diameter
   bool interior_only = false;
 };
 
 int run_map(const MapArgs& a, const std::string& cmdline) {
+  // A given --bin must be a cell size: 0 is not "the default" (omitting --bin is).
+  if (a.bin_given && !(a.bin > 0 && std::isfinite(a.bin)))
+    throw gk::InputError("", "--bin", fmt::format("must be a positive, finite cell size in m (got {:g})", a.bin),
+                         "give a size such as 2e-3, or omit --bin for one mean grain diameter");
   const gk::StructureFile sf = gk::read_structure(a.structure);
   gk::check_output_paths({{"structure", a.structure}, {"--result", a.result},
                           {"packing", a.packing.empty() ? sf.source_packing : a.packing}},
@@ -120,10 +125,7 @@ int run_map(const MapArgs& a, const std::string& cmdline) {
     solve = &pick_solve(tr, a.solve);
     tensor = tensor_of(tr, *solve, sf.result.grains.volume);
   }
-  if (!(a.bin >= 0) || !std::isfinite(a.bin))
-    throw gk::InputError("", "--bin", fmt::format("must be a positive cell size in m (got {:g})", a.bin),
-                         "omit it for one mean grain diameter");
-  const double bin = a.bin > 0 ? a.bin : gk::mean_diameter(s.radius);
+  const double bin = a.bin_given ? a.bin : gk::mean_diameter(s.radius);
   const gk::MapGrid grid = gk::make_map_grid(s.container, bin);
   const std::vector<uint8_t> mask = a.interior_only ? sf.result.grains.interior : std::vector<uint8_t>{};
   std::vector<gk::FieldMap> maps;
@@ -257,7 +259,7 @@ int main(int argc, char** argv) {
                                         "temperature, H_flow, k_zx, k_zy, k_zz, theta_z")->capture_default_str();
     sm->add_option("--result", mp.result, "RESULT.h5 of the thermal stage")->check(CLI::ExistingFile);
     sm->add_option("--solve", mp.solve, "solve index in RESULT.h5")->capture_default_str();
-    sm->add_option("--bin", mp.bin, "cell size in m (default: mean grain diameter)");
+    auto* o_bin = sm->add_option("--bin", mp.bin, "cell size in m, > 0 (default: mean grain diameter)");
     sm->add_option("--packing", mp.packing, "packing file, if moved since `analyse`");
     sm->add_flag("--interior-only", mp.interior_only, "map interior grains only");
 
@@ -270,7 +272,10 @@ int main(int argc, char** argv) {
 
     if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
     if (*sa) return run_analyse(an, cmdline);
-    if (*sm) return run_map(mp, cmdline);
+    if (*sm) {
+      mp.bin_given = o_bin->count() > 0;
+      return run_map(mp, cmdline);
+    }
     return run_correlate(co, cmdline);
   });
 }

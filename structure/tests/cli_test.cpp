@@ -126,7 +126,12 @@ TEST(StructureCli, OptionsOutOfRangeAreRefusedBeforeAnyWork) {
   }
   EXPECT_EQ(run("analyse " + packing + " --out " + structure + " --threshold 1").code, 0);
   const std::vector<std::pair<std::string, std::string>> map = {
-      {"--bin -1e-3", "--bin: must be a positive cell size in m"},
+      {"--bin -1e-3", "--bin: must be a positive, finite cell size in m (got -0.001)"},
+      // 0 is a size, not "the default" (issue 21: it used to give one mean diameter)
+      {"--bin 0", "--bin: must be a positive, finite cell size in m (got 0)"},
+      {"--bin nan", "--bin: must be a positive, finite cell size in m (got nan)"},
+      {"--bin inf", "--bin: must be a positive, finite cell size in m (got inf)"},
+      {"--bin -inf", "--bin: must be a positive, finite cell size in m (got -inf)"},
       {"--bin 1e-9", "--bin: a bin of 1e-09 m makes"},
   };
   for (const auto& [args, expected] : map) {
