@@ -16,6 +16,10 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
       {"packer/packer lattice --radius -1 --out " + out, "--radius: '-1' must be > 0 m"},
       {"packer/packer lattice --radius 1e-3 --youngs-modulus 5MPa --out " + out, "--youngs-modulus: '5MPa' is not a number"},
       {"packer/packer lattice --radius 1e-3 --max-overlap 2 --out " + out, "--max-overlap"},
+      // issue 21: ended in std::bad_alloc (exit 1) after filling memory
+      {"packer/packer lattice --n 100000,100000,100000 --out " + out,
+       "lattice.n: 100000 x 100000 x 100000 cells makes 1e+15 grains, more than the 1e+07 a lattice may have"},
+      {"packer/packer lattice --kind fcc --n 136,136,136 --out " + out, "makes 1.01e+07 grains"},
       {"packer/packer import data/external/box_1mm_pebbles_FFSN1_05.dat --scale 1e-3mm --box 0,1,0,1 --out " + out, "--scale: '1e-3mm' is not a number"},
       {"thermal/thermal solve x.h5 --pressures 10,1bar --out " + out, "Could not convert: --pressures = 10,1bar"},
       {"structure/structure analyse data/regression/fcc_lattice.h5 --threshold 0.7x --out " + out, "--threshold"},

@@ -157,6 +157,25 @@ TEST(Lattice, CountsAndSpacings) {
   }
 }
 
+// Issue 21: a lattice beyond gk::kMaxLatticeGrains is refused by name before any allocation
+// (it ended in std::bad_alloc after filling memory); the count is taken in doubles.
+TEST(Lattice, TooManyGrainsAreRefusedBeforeAllocating) {
+  gk::LatticeSpec s;
+  s.nx = s.ny = s.nz = 100000;  // 1e15 sites; the int product would overflow
+  try {
+    gk::make_lattice(s);
+    FAIL() << "no error";
+  } catch (const gk::InputError& e) {
+    EXPECT_EQ(e.field(), "lattice.n");
+    EXPECT_NE(std::string(e.what()).find("1e+15 grains, more than the 1e+07"), std::string::npos) << e.what();
+  }
+  s.kind = gk::LatticeKind::FCC;
+  s.nx = s.ny = s.nz = 135;  // 9 841 500 grains: allowed (not built here)
+  EXPECT_LE(4.0 * 135 * 135 * 135, gk::kMaxLatticeGrains);
+  s.nx = s.ny = s.nz = 136;  // 10 061 824
+  EXPECT_THROW(gk::make_lattice(s), gk::InputError);
+}
+
 TEST(Lattice, ScColumnTouchesBothPlates) {
   gk::LatticeSpec s;
   s.nx = s.ny = 1;

@@ -1,5 +1,7 @@
 #include "gk/lattice.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -101,6 +103,16 @@ Snapshot make_lattice(const LatticeSpec& spec) {
     throw InputError("", "lattice.radius", "must be positive");
   if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1)
     throw InputError("", "lattice.n", "cell counts must be at least 1");
+  // Counted in doubles: the product of three ints overflows long before memory runs out.
+  const double per_cell = spec.kind == LatticeKind::BCC ? 2 : spec.kind == LatticeKind::FCC ? 4 : 1;
+  const double grains = double(spec.nx) * spec.ny * spec.nz * per_cell;
+  if (grains > kMaxLatticeGrains)
+    throw InputError("", "lattice.n",
+                     fmt::format("{} x {} x {} {} makes {:.3g} grains, more than the {:g} a lattice may have "
+                                 "(about 1 GB to build and write; the later stages need more)",
+                                 spec.nx, spec.ny, spec.nz,
+                                 spec.kind == LatticeKind::HCP ? "sites" : "cells", grains, kMaxLatticeGrains),
+                     "use fewer cells along x, y, z (--n)");
   const double a_nn = 2 * spec.radius + spec.gap;
   if (!(a_nn > 0)) throw InputError("", "lattice.gap", "overlap larger than a diameter");
   if (-spec.plate_gap >= spec.radius)

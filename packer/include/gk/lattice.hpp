@@ -23,6 +23,12 @@ struct LatticeSpec {
   bool periodic = false;
 };
 
+// The most grains a lattice may have, counted over the whole lattice before a cylinder cut:
+// 10^7 grains take about 1 GB while packer builds and writes them (sites, snapshot, HDF5
+// buffer, ~100 B each), and the later stages need more (structure analyse: 1.4 GiB per 10^6
+// grains). Larger --n is refused by name before anything is allocated.
+inline constexpr double kMaxLatticeGrains = 1e7;
+
 // Box containers reach half the neighbour gap beyond the outer grains (touching lattices:
 // the outer grains touch the lateral walls), so an SC box is exactly n cells wide. A periodic
 // cell must be more than two neighbour distances long on every axis (one image per neighbour).
