@@ -35,6 +35,13 @@ if(GK_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/pipeline_interrupt_test
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_interrupt PROPERTIES TIMEOUT 300)
+  # `make -n GOAL` for every workflow goal runs nothing and writes nothing (fake stage binaries
+  # and tools record any call; RUNS and BUILD in a scratch directory): issue 21.
+  add_test(NAME pipeline_dry_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/dry_run_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/pipeline_dry_run
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_dry_run PROPERTIES TIMEOUT 300)
   # The report's verdicts on synthetic tables with known answers (and flipped numbers).
   add_test(NAME pipeline_report
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_test.sh ${CMAKE_BINARY_DIR}/pipeline_report_test

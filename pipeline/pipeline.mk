@@ -40,7 +40,8 @@ ORDERED_S6 := 8
 # Map fields of Figs. 6 and 8 (and the scatter of Figs. 9, 10).
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
-.PHONY: demo bench paper paper-periodic paper-periodic-files figures report regress-update demo-files paper-files figures-files report-files chi chi-files
+.PHONY: demo bench paper paper-periodic paper-periodic-files figures report regress-update demo-files paper-files figures-files report-files chi chi-files \
+  paper-outputs figures-outputs report-outputs paper-periodic-outputs
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
@@ -133,25 +134,34 @@ case_seed = $(word 2,$(subst _seed, ,$(1)))
 PAPER_THERMAL := configs/pipeline/paper_thermal.toml
 MAP_SOLVE_PAPER := 4
 $(foreach c,$(PAPER_CASES),$(eval $(call PACK_RULE,$(PAPER)/$(c)/packing.h5,$(PAPER_PACK_DIR)/$(call case_geom,$(c)).toml,--seed $(call case_seed,$(c)))))
-# Snapshots: 0 settled (soft, no plate), 1 compressed (no vibration), 2... vibrated until S6 is
-# steady, so their number is known only after the DEM: each packing gets snapshots.mk
-# (SNAPS_<case> := 1 2 ...), included only when a paper goal is built (make remakes an included
-# file first and restarts, so `make demo` or `make test` never start the paper's DEM).
-snapshot_list = python3 -c 'import json, sys; n = len(json.load(open(sys.argv[1]))["snapshots"]); \
-  print("SNAPS_" + sys.argv[2] + " := " + " ".join(str(k) for k in range(1, n)))'
-$(PAPER)/%/snapshots.mk: $(PAPER)/%/packing.h5
-	@$(snapshot_list) $(<:.h5=.run.json) $* > $@.tmp && mv $@.tmp $@
 # make paper-periodic (below): D40 on laterally periodic beds, P40_H60 (same grains, seeds and
 # cross-section, no side wall); its cases sit beside the cylinders in $(PAPER).
 PAPER_SEEDS_P40_H60 ?= 1 2 3
 PERIODIC_CASES := $(foreach n,$(call seeds_of,P40_H60),P40_H60_seed$(n))
 D40_CASES := $(filter D40_H60_%,$(PAPER_CASES))
 $(foreach c,$(PERIODIC_CASES),$(eval $(call PACK_RULE,$(PAPER)/$(c)/packing.h5,$(PAPER_PACK_DIR)/P40_H60.toml,--seed $(call case_seed,$(c)))))
-ifneq ($(filter paper-files figures-files report-files,$(MAKECMDGOALS)),)
--include $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/snapshots.mk)
+PAPER_PACKINGS := $(foreach c,$(PAPER_CASES),$(PAPER)/$(c)/packing.h5)
+PERIODIC_PACKINGS := $(foreach c,$(D40_CASES) $(PERIODIC_CASES),$(PAPER)/$(c)/packing.h5)
+# Snapshots: 0 settled (soft, no plate), 1 compressed (no vibration), 2... vibrated until S6 is
+# steady, so their number is known only after the DEM. The paper goals therefore run in two
+# steps: GOAL-files makes the packings, then a recursive make of GOAL-outputs reads every
+# existing packing's own record (X.run.json, written with it) as it parses, SNAPS_<case> := 1 2 ...,
+# and makes the analysis. No included makefile is remade (GNU make remakes those even under -n,
+# which made `make -n paper` start the DEM): a dry run prints the packers' commands and the
+# analysis of the packings that exist, and runs nothing. `make demo` / `make test` read nothing.
+SNAPSHOT_GOALS := paper-outputs figures-outputs report-outputs paper-periodic-outputs
+ifneq ($(filter $(SNAPSHOT_GOALS),$(MAKECMDGOALS)),)
+snapshot_records := $(foreach c,$(PAPER_CASES) $(PERIODIC_CASES),\
+  $(if $(wildcard $(PAPER)/$(c)/packing.h5),$(c) $(PAPER)/$(c)/packing.run.json))
+ifneq ($(snapshot_records),)
+snapshot_lists := $(shell python3 scripts/snapshot_lists.py $(snapshot_records))
+ifneq ($(.SHELLSTATUS),0)
+$(error snapshot lists of the paper's packings: scripts/snapshot_lists.py failed (its message above))
 endif
-ifneq ($(filter paper-periodic-files,$(MAKECMDGOALS)),)
--include $(foreach c,$(D40_CASES) $(PERIODIC_CASES),$(PAPER)/$(c)/snapshots.mk)
+endif
+comma := ,
+# One word per case, CASE=1,2,... (scripts/snapshot_lists.py): the snapshots after the settled one.
+$(foreach w,$(snapshot_lists),$(eval SNAPS_$(word 1,$(subst =, ,$(w))) := $(subst $(comma), ,$(word 2,$(subst =, ,$(w))))))
 endif
 $(foreach c,$(PAPER_CASES) $(PERIODIC_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call SNAP_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s),$(PAPER_THERMAL),,$(MAP_SOLVE_PAPER)))))
 PAPER_SNAP_DIRS := $(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
@@ -197,7 +207,9 @@ $(PAPER)/tables/wall_effect.tsv: $(PAPER)/tables/wall_beds.tsv $(addsuffix /cond
 $(FIG)/fig_wall_effect.png: $(PAPER)/tables/wall_effect.tsv scripts/fig_wall_effect.gp scripts/plot.sh scripts/common.gp
 	PLOT_RUN="make paper-periodic PAPER_SCALE=$(PAPER_SCALE): D40 cylinder seeds $(subst $() ,+,$(call seeds_of,D40_H60)), periodic P40 seeds $(subst $() ,+,$(call seeds_of,P40_H60)); git $$(git rev-parse --short HEAD 2>/dev/null)" \
 	  scripts/plot.sh scripts/fig_wall_effect.gp $@ $(PAPER)
-paper-periodic-files: $(PAPER)/tables/wall_effect.tsv $(FIG)/fig_wall_effect.png
+paper-periodic-outputs: $(PAPER)/tables/wall_effect.tsv $(FIG)/fig_wall_effect.png
+paper-periodic-files: $(PERIODIC_PACKINGS)
+	@$(MAKE) --no-print-directory paper-periodic-outputs PAPER_SCALE=$(PAPER_SCALE)
 # make paper-periodic: the D40 cylinders of make paper (made here if missing) and the periodic
 # beds, then tables/wall_effect.{tsv,md} and figures/fig_wall_effect.png.
 paper-periodic: build
@@ -260,7 +272,9 @@ VAL_ROWS := $(foreach v,glass_air steel_air,$(foreach s,$(VAL_LOAD_SNAPS),$(v)=$
 $(eval $(call TABLE_RULE,$(PAPER)/tables/validation.tsv,$(VAL_ROWS),$(foreach r,$(VAL_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json structure.json thermal.json))))
 
 PAPER_TABLES := $(addprefix $(PAPER)/tables/,vibration.tsv vibration_seeds.tsv chi_d40.tsv alpha.tsv artificial.tsv validation.tsv)
-paper-files: $(PAPER_TABLES)
+paper-outputs: $(PAPER_TABLES)
+paper-files: $(PAPER_PACKINGS)
+	@$(MAKE) --no-print-directory paper-outputs PAPER_SCALE=$(PAPER_SCALE)
 paper: build
 	@start=$$(date +%s); $(MAKE) --no-print-directory paper-files PAPER_SCALE=$(PAPER_SCALE) && \
 	  echo "paper ($(PAPER_SCALE)): tables in $(PAPER)/tables ($$(( $$(date +%s) - start )) s this invocation)"
@@ -269,7 +283,9 @@ paper: build
 # make figures: gnuplot PNGs from the tables and maps.
 # Maps of the first seed: every D40 snapshot (Figs. 6, 8) and the last of each geometry (Fig. 9).
 D40_MAPS := $(foreach s,$(SNAPS_$(call MAP_CASE,D40_H60)),$(PAPER)/$(call MAP_CASE,D40_H60)/s$(s)/map.csv)
-LAST_MAPS := $(foreach g,$(GEOMS),$(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv)
+# (A dry run before the DEM knows no snapshots: no map then, rather than a map of snapshot "s".)
+LAST_MAPS := $(foreach g,$(GEOMS),$(if $(SNAPS_$(call MAP_CASE,$(g))),\
+  $(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv))
 FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
   fig7_keff_phi_s6.png fig6_fig8_maps_D40.png fig9_scatter.png fig11_artificial.png fig4_validation.png)
 $(FIG)/fig7a_alpha_pressure.png: $(PAPER)/tables/alpha.tsv
@@ -302,7 +318,9 @@ chi-files: $(CHI_DIR)/fig3_fem_units.png
 # make chi: just the FEM chi table and Fig. 3 (no packings needed).
 chi: build
 	@$(MAKE) --no-print-directory chi-files
-figures-files: $(FIGURES) $(CHI_DIR)/fig3_fem_units.png
+figures-outputs: $(FIGURES) $(CHI_DIR)/fig3_fem_units.png
+figures-files: $(PAPER_PACKINGS)
+	@$(MAKE) --no-print-directory figures-outputs PAPER_SCALE=$(PAPER_SCALE)
 figures: build
 	@$(MAKE) --no-print-directory figures-files PAPER_SCALE=$(PAPER_SCALE)
 
@@ -312,7 +330,9 @@ REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/r
 $(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh scripts/claims.py scripts/chi_compare.py
 	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE) $(CHI_DIR)/chi_table.fit.tsv
 	@$(PROV) $@ $(PAPER_TABLES)
-report-files: $(REPORT_DIR)/REPORT.md
+report-outputs: $(REPORT_DIR)/REPORT.md
+report-files: $(PAPER_PACKINGS)
+	@$(MAKE) --no-print-directory report-outputs PAPER_SCALE=$(PAPER_SCALE)
 report: build
 	@$(MAKE) --no-print-directory report-files PAPER_SCALE=$(PAPER_SCALE)
 	@echo "report: $(REPORT_DIR)/REPORT.md"
