@@ -295,6 +295,10 @@ TEST(ThermalTensorBulk, AThinBedHasNoBulkAndSaysWhy) {
   EXPECT_TRUE(std::isnan(r.plate.k_eff_gradient));
   EXPECT_NE(r.bulk.absent_reason.find("too thin"), std::string::npos) << r.bulk.absent_reason;
   EXPECT_NE(gk::tensor_table(p, {r}).find("K_bulk: none (the bed is too thin"), std::string::npos);
+  // issue 21: no eq. 2-14 fit prints "-" in the K_zz line and the row, never nan
+  const std::string table = gk::tensor_table(p, {r});
+  EXPECT_EQ(table.find("nan"), std::string::npos) << table;
+  EXPECT_NE(table.find("k_eff(2-14) - (K_zz / k_eff - 1 = -)"), std::string::npos) << table;
   EXPECT_EQ(nlohmann::json::parse(gk::tensor_json(p, {r}))["tensors"][0].count("K_bulk"), 0u);
   EXPECT_GT(r.k(0, 0), 0);
 }

@@ -7,6 +7,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/error.hpp"
+#include "gk/number_text.hpp"
 #include "gk/provenance.hpp"
 
 namespace gk {
@@ -66,9 +67,12 @@ std::string run_summary(const RunResult& r) {
   std::string out = fmt::format("{:<20} {:>11} {:>11} {:>10} {:>10} {:>8} {:>8} {:>9} {:>7} {:>7} {:>8}\n", "snapshot", "P/Pa",
                                 "target/Pa", "max ov/d", "mean ov/d", "phi", "phi_in", "E/Pa", "S6", "S6>=8", "phi_V");
   for (const auto& f : r.facts)
-    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>8.4f} {:>9.3g} {:>7.3f} {:>7.3f} {:>8.4f}\n",
+    // S6 and phi_V are undefined without interior grains (the JSON has null): "-", never nan.
+    out += fmt::format("{:<20} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.3e} {:>8.4f} {:>8} {:>9.3g} {:>7} {:>7} {:>8}\n",
                        f.label, f.pressure, f.target_pressure, f.max_overlap, f.mean_overlap, f.packing_fraction,
-                       f.interior_packing_fraction, f.youngs_modulus, f.mean_s6, f.fraction_s6_ge_8, f.mean_phi_v);
+                       number_or_dash(f.interior_packing_fraction, "{:.4f}"), f.youngs_modulus,
+                       number_or_dash(f.mean_s6, "{:.3f}"), number_or_dash(f.fraction_s6_ge_8, "{:.3f}"),
+                       number_or_dash(f.mean_phi_v, "{:.4f}"));
   if (!r.vibration_stop.empty()) out += "vibration stopped: " + r.vibration_stop + "\n";
   out += fmt::format("{:<28} {:>10} {:>10} {:>10}\n", "stage", "wall/s", "sim/s", "steps");
   for (const auto& t : r.times)

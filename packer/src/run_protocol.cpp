@@ -11,6 +11,7 @@
 
 #include "gk/liggghts_session.hpp"
 #include "gk/liggghts_stl.hpp"
+#include "gk/number_text.hpp"
 #include "gk/run_checks.hpp"
 #include "gk/run_order.hpp"
 
@@ -283,10 +284,12 @@ class Protocol {
       const SnapshotOrder o = snapshot_order(s);
       v[0] = o.mean_s6, v[1] = o.mean_phi_v, v[2] = o.fraction_s6_ge_8, v[3] = o.ordered_fraction, v[4] = double(o.interior);
       v[5] = o.sem_s6;
-      fmt::print("[order {:<12}] mean interior S6 = {:.3f} (s.e. {:.3f}), S6 >= 8: {:.1f} %, S6 >= 10: {:.1f} %, phi_V = {:.4f} "
+      // Without interior grains the means are undefined: "-", never nan.
+      fmt::print("[order {:<12}] mean interior S6 = {} (s.e. {}), S6 >= 8: {} %, S6 >= 10: {} %, phi_V = {} "
                  "({} interior grains; analysed in {:.2f} s)\n",
-                 s.label, o.mean_s6, o.sem_s6, 100 * o.fraction_s6_ge_8, 100 * o.ordered_fraction, o.mean_phi_v, o.interior,
-                 o.seconds);
+                 s.label, number_or_dash(o.mean_s6, "{:.3f}"), number_or_dash(o.sem_s6, "{:.3f}"),
+                 number_or_dash(100 * o.fraction_s6_ge_8, "{:.1f}"), number_or_dash(100 * o.ordered_fraction, "{:.1f}"),
+                 number_or_dash(o.mean_phi_v, "{:.4f}"), o.interior, o.seconds);
       std::fflush(stdout);
     }
     MPI_Bcast(v, 6, MPI_DOUBLE, 0, comm_);
@@ -469,9 +472,10 @@ class Protocol {
       if (!c_.until_steady) continue;
       const bool steady = s6_steady(before.mean_s6, now.mean_s6, c_.s6_tolerance);
       if (s_.rank() == 0)
-        fmt::print("[vibrate rule      ] S6 {:.3f} -> {:.3f} from {} to {}: change {:.1f} % ({} {:.0f} %){}\n", before.mean_s6,
-                   now.mean_s6, before.label, label, 100 * now.s6_change, steady ? "below" : "not below",
-                   100 * c_.s6_tolerance, steady ? ": quasi-equilibrium, vibration stops" : "");
+        fmt::print("[vibrate rule      ] S6 {} -> {} from {} to {}: change {} % ({} {:.0f} %){}\n",
+                   number_or_dash(before.mean_s6, "{:.3f}"), number_or_dash(now.mean_s6, "{:.3f}"), before.label, label,
+                   number_or_dash(100 * now.s6_change, "{:.1f}"), steady ? "below" : "not below", 100 * c_.s6_tolerance,
+                   steady ? ": quasi-equilibrium, vibration stops" : "");
       if (steady) {
         r_.vibration_stop = "steady";
         return;

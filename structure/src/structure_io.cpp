@@ -10,6 +10,7 @@
 #include "gk/atomic_file.hpp"
 #include "gk/error.hpp"
 #include "gk/h5.hpp"
+#include "gk/number_text.hpp"
 #include "gk/statistics.hpp"
 #include "gk/xdmf.hpp"
 
@@ -267,17 +268,19 @@ std::string structure_summary_text(const StructureResult& r) {
   return fmt::format(
       "grains                      {}\n"
       "container packing fraction  {:.5f}\n"
-      "mean phi_V (interior)       {:.5f}\n"
-      "mean S6 (interior)          {:.3f}   (threshold d6 > {})\n"
-      "mean q6 (interior)          {:.5f}\n"
-      "ordered fraction S6 >= {}   {:.4f}\n"
-      "mean coordination           {:.3f}   (+ {:.3f} gap neighbours, eps = {})\n"
+      "mean phi_V (interior)       {}\n"
+      "mean S6 (interior)          {}   (threshold d6 > {})\n"
+      "mean q6 (interior)          {}\n"
+      "ordered fraction S6 >= {}   {}\n"
+      "mean coordination           {}   (+ {} gap neighbours, eps = {})\n"
       "interior grains             {}\n"
       "excluded grains             {}: unbounded cell {}, cut by wall {}, cell outside {}, "
       "hidden {}, within {} diameter(s) of a wall {}\n",
-      g.grains, g.container_packing_fraction, g.mean_phi_v, g.mean_s6, r.options.s6_threshold,
-      g.mean_q6, r.options.ordered_s6, g.ordered_fraction, g.mean_coordination,
-      g.mean_gap_neighbours, r.options.gap_epsilon, c.interior, c.excluded, c.unbounded,
+      // a mean over no grain (q6 of grains without neighbours is NaN) prints "-", never nan
+      g.grains, g.container_packing_fraction, number_or_dash(g.mean_phi_v, "{:.5f}"),
+      number_or_dash(g.mean_s6, "{:.3f}"), r.options.s6_threshold, number_or_dash(g.mean_q6, "{:.5f}"),
+      r.options.ordered_s6, number_or_dash(g.ordered_fraction, "{:.4f}"), number_or_dash(g.mean_coordination, "{:.3f}"),
+      number_or_dash(g.mean_gap_neighbours, "{:.3f}"), r.options.gap_epsilon, c.interior, c.excluded, c.unbounded,
       c.cut_by_wall, c.outside, c.hidden, r.options.wall_exclusion_diameters, c.near_wall);
 }
 

@@ -13,6 +13,7 @@
 #include "gk/grain_tensor.hpp"
 #include "gk/grid_map.hpp"
 #include "gk/h5.hpp"
+#include "gk/number_text.hpp"
 #include "gk/packing.hpp"
 #include "gk/path_guard.hpp"
 #include "gk/provenance.hpp"
@@ -207,10 +208,13 @@ int run_correlate(const CorrelateArgs& a, const std::string& cmdline) {
       }
       gk::h5::set_attr(sg.id(), "interior_grains", int64_t(c.grains));
       summary["solves"].push_back(js);
-      std::cout << fmt::format("  {:>5}  {:<10.4g}  {:<10.5g}  {:<10.5g}  {:<12.5g}  {:>8.4f}  {:>8.4f}  {:>10.4f}  {}\n",
-                               name, s.gas_pressure, s.k_eff_flux, c.kzz_volume_mean,
-                               c.kzz_volume_mean_interior, c.pearson_s6_kzz, c.pearson_s6_theta,
-                               c.pearson_phi_kzz, c.grains);
+      // Pearson r is undefined for a constant field (a perfect lattice's S6): "-", never nan.
+      std::cout << fmt::format("  {:>5}  {:<10.4g}  {:<10.5g}  {:<10}  {:<12}  {:>8}  {:>8}  {:>10}  {}\n",
+                               name, s.gas_pressure, s.k_eff_flux, gk::number_or_dash(c.kzz_volume_mean, "{:.5g}"),
+                               gk::number_or_dash(c.kzz_volume_mean_interior, "{:.5g}"),
+                               gk::number_or_dash(c.pearson_s6_kzz, "{:.4f}"),
+                               gk::number_or_dash(c.pearson_s6_theta, "{:.4f}"),
+                               gk::number_or_dash(c.pearson_phi_kzz, "{:.4f}"), c.grains);
       gk::XdmfGrid xg{"solve_" + name, sf.id.size(), "/grains/position", s.gas_pressure, {}};
       xg.fields.push_back({"k_z", "/solves/" + name + "/k_z", 3});
       xg.fields.push_back({"theta_z", "/solves/" + name + "/theta_z"});

@@ -85,6 +85,11 @@ TEST(StructureCli, AnalyseMapCorrelate) {
 
   const CliRun c = run("correlate " + structure + " " + result + " --out " + tmp("tensor.h5"));
   ASSERT_EQ(c.code, 0) << c.out;
+  // issue 21: S6 is constant on a lattice, so Pearson r is undefined: "-" in the table (null in
+  // the JSON), never nan.
+  EXPECT_EQ(c.out.find("nan"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("         -         -           -  "), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("\"pearson_S6_kzz\":null"), std::string::npos) << c.out;
   const auto cj = nlohmann::json::parse(last_line(c.out));
   const double kzz = cj["solves"][0]["kzz_volume_mean"].get<double>();
   EXPECT_NEAR(kzz / cj["solves"][0]["k_eff_gradient"].get<double>(), 1.0, 1e-9);

@@ -10,6 +10,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
+#include "gk/number_text.hpp"
 #include "gk/provenance.hpp"
 #include "gk/thermal_result.hpp"
 #include "gk/xdmf.hpp"
@@ -182,7 +183,7 @@ std::string summary_table(const ThermalProblem& p, const std::vector<SolveResult
                      r.model.has_gas ? fmt::format("{:.4g}", r.model.mean_alpha) : std::string("vacuum"),
                      r.model.mean_chi, r.k_eff_flux,
                      // too few bins for eq. 2-14: say so rather than print nan
-                     std::isfinite(r.k_eff_gradient) ? fmt::format("{:.6g}", r.k_eff_gradient) : std::string("-"),
+                     number_or_dash(r.k_eff_gradient, "{:.6g}"),
                      r.heat_in, r.heat_balance, r.residual, r.solver,
                      1e3 * (r.build_s + r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s));
   return s;

@@ -8,6 +8,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
+#include "gk/number_text.hpp"
 #include "gk/provenance.hpp"
 #include "gk/thermal_tensor.hpp"
 
@@ -220,10 +221,10 @@ std::string tensor_block(const TensorResult& r) {
     s += "K_bulk: none (" + r.bulk.absent_reason + ")\n";
   }
   if (lateral)
-    s += fmt::format("K_zz {:.8g} W/mK; k_eff(2-13) {:.8g} (K_zz / k_eff - 1 = {:.2e}); k_eff(2-14) {:.8g} "
-                     "(K_zz / k_eff - 1 = {:.2e}); plate heat balance {:.2e}\n",
-                     r.k(2, 2), r.plate.k_eff_flux, r.plate.flux_gap, r.plate.k_eff_gradient, r.plate.gradient_gap,
-                     r.plate.plate_heat_balance);
+    s += fmt::format("K_zz {:.8g} W/mK; k_eff(2-13) {:.8g} (K_zz / k_eff - 1 = {:.2e}); k_eff(2-14) {} "
+                     "(K_zz / k_eff - 1 = {}); plate heat balance {:.2e}\n",
+                     r.k(2, 2), r.plate.k_eff_flux, r.plate.flux_gap, number_or_dash(r.plate.k_eff_gradient, "{:.8g}"),
+                     number_or_dash(r.plate.gradient_gap, "{:.2e}"), r.plate.plate_heat_balance);
   s += fmt::format("solver {}: {} factorisation{}, {:.3f} s\n", r.solver, r.factorizations,
                    r.factorizations == 1 ? "" : "s",
                    r.timings.analyse_s + r.timings.factorize_s + r.timings.solve_s + r.plate.timings.analyse_s +
@@ -262,7 +263,8 @@ std::string tensor_table(const ThermalProblem& p, const std::vector<TensorResult
     s += fmt::format("{:>10.4g} {:>12.7g} {:>12.7g} {:>12.7g} {:>11.3e} {:>11.3e} {:>11.3e} {:>9.5g} {:>9.2e} {:>9.2e}{}\n",
                      r.pressure, r.k(0, 0), r.k(1, 1), r.k(2, 2), r.k(0, 1), r.k(0, 2), r.k(1, 2), r.anisotropy,
                      r.asymmetry, balance,
-                     lateral ? fmt::format(" {:>12.7g} {:>+9.2e}", r.plate.k_eff_gradient, r.plate.gradient_gap) +
+                     lateral ? fmt::format(" {:>12} {:>9}", number_or_dash(r.plate.k_eff_gradient, "{:.7g}"),
+                                           number_or_dash(r.plate.gradient_gap, "{:+.2e}")) +
                                    (r.bulk.valid ? fmt::format(" {:>12.7g} {:>12.7g} {:>12.7g}", r.bulk.k(0, 0),
                                                                r.bulk.k(1, 1), r.bulk.k(2, 2))
                                                  : fmt::format(" {:>12} {:>12} {:>12}", "n/a", "n/a", "n/a"))
