@@ -38,6 +38,32 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
   }
 }
 
+// Issue 21: a NaN or infinite coordinate in an imported table or dump is named as a
+// non-finite coordinate with its file and line (was "input: position: ..." from the neighbour
+// search, without the file); a radius of inf ended in exit 1; a grain at z = 1e300 made the
+// neighbour grid overflow (std::length_error, exit 1).
+TEST(CliImport, NonFiniteRowsAreNamedWithFileAndLine) {
+  const std::string csv = ::testing::TempDir() + "gk_nonfinite.csv", out = ::testing::TempDir() + "gk_nonfinite.h5";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"0.003 nan 0.001 0.001", csv + ": line 3: non-finite coordinate y = nan (grain 2)"},
+      {"0.003 0.001 -inf 0.001", csv + ": line 3: non-finite coordinate z = -inf (grain 2)"},
+      {"0.003 0.001 0.001 inf", csv + ": line 3: radius inf is not a positive finite number (grain 2)"},
+  };
+  for (const auto& [row, expected] : cases) {
+    std::ofstream(csv) << "x y z r\n0.001 0.001 0.001 0.001\n" << row << "\n";
+    const auto r = run(bin("packer/packer import " + csv + " --box 0,0.004,0,0.004 --out " + out));
+    EXPECT_EQ(r.code, 2) << row << "\n" << r.output;
+    EXPECT_NE(r.output.find("error: " + expected), std::string::npos) << row << "\n" << r.output;
+  }
+  // Finite but absurd: one grain 1e300 m up stretches the derived container; the overlap
+  // search must finish (it now coarsens its grid) and name what it finds: the top plate,
+  // 1e300 + r = 1e300, cuts through that grain.
+  std::ofstream(csv) << "x y z r\n0.001 0.001 0.001 0.001\n0.003 0.001 1e300 0.001\n";
+  const auto far = run(bin("packer/packer import " + csv + " --box 0,0.004,0,0.004 --out " + out));
+  EXPECT_EQ(far.code, 2) << far.output;
+  EXPECT_NE(far.output.find("grain id 2 overlaps the top plate by 50 %"), std::string::npos) << far.output;
+}
+
 // A LIGGGHTS dump of a `boundary p p f` run carries its container: import takes the periodic box
 // from it and refuses a --box that would put walls where the simulation had none.
 TEST(CliImport, PeriodicDumpBoxIsTheContainer) {

@@ -190,6 +190,16 @@ TEST(NeighbourQuery, WalledPairsMatchBruteForce) {
   expect_same_pairs(brute_force_pairs(d, p, 0.06), query_pairs(d, p, 0.06));
 }
 
+// Issue 21: one centre far out on a walled axis (an imported table with z = 1e300 m) made more
+// cells than memory (std::length_error); the grid coarsens instead and finds the same pairs.
+TEST(NeighbourQuery, OneFarGrainDoesNotBlowUpTheGrid) {
+  const gk::Domain d = gk::Domain::box(0, 1, 0, 1, 0, 1);
+  auto p = random_points(2000, d, 4);
+  p.push_back({0.5, 0.5, 1e300});
+  p.push_back({0.5, 0.5, -1e300});
+  expect_same_pairs(brute_force_pairs(d, p, 0.05), query_pairs(d, p, 0.05));
+}
+
 // 1e5 grains of a dense walled packing: the pairs the query finds are those of a sweep over x
 // (sorted centres, each checked against all within the radius along x).
 TEST(NeighbourQuery, HundredThousandWalledGrainsMatchSweep) {

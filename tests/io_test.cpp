@@ -81,6 +81,9 @@ TEST(PackingFormat, RoundTripKeepsEverything) {
   // Snapshots without them (imports, lattices, files written before) read them as 0.
   EXPECT_EQ(g.snapshots[1].dem.plate_pressure, 0);
   EXPECT_EQ(g.snapshots[1].dem.max_overlap, 0);
+  // dem/overlaps: written only for a lattice (geometric); absent reads as "dem"
+  EXPECT_EQ(g.snapshots[0].dem.overlaps, "dem");
+  EXPECT_EQ(g.snapshots[1].dem.overlaps, "geometric");
   EXPECT_EQ(gk::read_snapshot(path, "second").label, "second");
   EXPECT_EQ(gk::read_snapshot(path, "0").label, f.snapshots[0].label);
   EXPECT_EQ(gk::read_snapshot(path).label, "second");
@@ -101,12 +104,15 @@ TEST(PackingFormat, ValidationNamesTheProblem) {
   };
   { auto b = s; b.radius[3] = -1e-3; expect_error(b, "non-positive radius"); }
   { auto b = s; b.radius[3] = NAN; expect_error(b, "radius: NaN"); }
-  { auto b = s; b.position[2][1] = INFINITY; expect_error(b, "NaN or infinite coordinate"); }
+  { auto b = s; b.position[2][1] = INFINITY; expect_error(b, "NaN or infinite coordinate y = inf (grain id 3, row 2)"); }
+  // NaN is named as such, not as a grain outside the container
+  { auto b = s; b.position[2][2] = NAN; expect_error(b, "/snapshots/000/position: NaN or infinite coordinate z = nan"); }
   { auto b = s; b.id[4] = b.id[5]; expect_error(b, "duplicate grain id"); }
   { auto b = s; b.position[0][0] = -1.0; expect_error(b, "outside the container"); }
   { auto b = s; b.container.z_top = -1; expect_error(b, "not above bottom plate"); }
   { auto b = s; b.radius.pop_back(); expect_error(b, "rows but radius has"); }
   { auto b = s; for (auto& r : b.radius) r *= 2000; expect_error(b, "implausible"); }
+  { auto b = s; b.dem.overlaps = "soft"; expect_error(b, "dem/overlaps: must be 'dem' or 'geometric' (got 'soft')"); }
 }
 
 TEST(PackingFormat, RejectsForeignAndIncompleteFiles) {
@@ -221,6 +227,42 @@ TEST(Import, BadTablesAreNamed) {
   const auto d = tmp("bad.dump");
   std::ofstream(d) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z\n1 0 0 0\n";
   EXPECT_THROW(gk::read_liggghts_dump(d), gk::InputError);
+}
+
+// Issue 21: strtod reads "nan", "inf" and 1e400 as numbers; such a coordinate (or radius) is
+// named as what it is, with its line, when the table or dump is read. Before, the packer
+// derived the plates from the finite grains and the neighbour search refused the row without
+// naming the file ("input: position: ...", or exit 1 for an infinite radius).
+TEST(Import, NonFiniteCoordinatesAndRadiiAreNamedWithTheirLine) {
+  const std::vector<std::pair<std::string, std::string>> rows = {
+      {"0.003 nan 0.001 0.001", "line 3: non-finite coordinate y = nan (grain 2)"},
+      {"0.003 0.001 inf 0.001", "line 3: non-finite coordinate z = inf (grain 2)"},
+      {"-inf 0.001 0.001 0.001", "line 3: non-finite coordinate x = -inf (grain 2)"},
+      {"0.003 0.001 1e400 0.001", "line 3: non-finite coordinate z = inf (grain 2)"},
+      {"0.003 0.001 0.001 nan", "line 3: radius nan is not a positive finite number (grain 2)"},
+      {"0.003 0.001 0.001 inf", "line 3: radius inf is not a positive finite number (grain 2)"},
+      {"0.003 0.001 0.001 -1e-3", "line 3: radius -0.001 is not a positive finite number (grain 2)"},
+  };
+  for (const auto& [row, expected] : rows) {
+    const auto p = tmp("nonfinite.csv");
+    std::ofstream(p) << "x y z r\n0.001 0.001 0.001 0.001\n" << row << "\n";
+    try {
+      gk::read_xyzr(p);
+      ADD_FAILURE() << row << " accepted";
+    } catch (const gk::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p + ": " + expected), std::string::npos) << e.what();
+    }
+  }
+  const auto d = tmp("nonfinite.dump");
+  std::ofstream(d) << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 10\n-5 5\n0 20\n"
+                      "ITEM: ATOMS id type x y z radius\n1 1 0.5 0 1 1\n7 1 nan 0 3 1\n";
+  try {
+    gk::read_liggghts_dump(d, 1e-3);
+    ADD_FAILURE() << "NaN atom accepted";
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(d + ": line 11: non-finite coordinate x = nan (atom id 7)"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Import, PeriodicDumpBoxBecomesTheDomainAndAtomsAreWrapped) {

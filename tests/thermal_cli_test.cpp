@@ -26,9 +26,16 @@ using gk::test::run;
 using gk::test::RunResult;
 
 // One directory per test: ctest runs tests in parallel and each checks its own leftovers.
+// Emptied at the test's first call, so files of an earlier run (another case numbering) are
+// never taken for this run's leftovers.
 std::string dir() {
+  static std::string emptied;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   auto p = fs::path(::testing::TempDir()) / (std::string("gk_cli_") + info->name());
+  if (emptied != p.string()) {
+    fs::remove_all(p);
+    emptied = p.string();
+  }
   fs::create_directories(p);
   return p.string();
 }
@@ -128,7 +135,9 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
          return p; }, "not a granular-keff packing file"},
       {"missing radius", [] { return without("noradius", "snapshots/000/radius"); }, "/snapshots/000/radius: missing dataset"},
       {"missing container", [] { return without("nocontainer", "snapshots/000/container"); }, "/snapshots/000/container: missing group"},
-      {"NaN centre", [] { return corrupt("nan", "snapshots/000/position", 4, NAN); }, "NaN or infinite coordinate"},
+      {"NaN centre", [] { return corrupt("nan", "snapshots/000/position", 4, NAN); }, "NaN or infinite coordinate y = nan"},
+      // issue 21: a non-finite centre is named as such (never as a grain outside the container)
+      {"infinite centre", [] { return corrupt("inf", "snapshots/000/position", 5, -INFINITY); }, "NaN or infinite coordinate z = -inf"},
       {"negative radius", [] { return corrupt("negr", "snapshots/000/radius", 2, -1e-3); }, "non-positive radius"},
       {"radius in mm", [] { return corrupt("mm", "snapshots/000/radius", 2, 1.5); }, "radii are in metres"},
       {"grain outside", [] { return corrupt("outside", "snapshots/000/position", 0, -0.05); }, "grain outside the container"},
@@ -249,4 +258,36 @@ TEST(ThermalCli, AllFourComparisonConventionsTogether) {
   EXPECT_EQ(H5Aexists(solve, "alpha_mean"), 0);  // infinite in a vacuum: not written
   H5Gclose(solve);
   H5Fclose(f);
+}
+
+// Issue 21: `packer lattice` then `thermal solve` with every default. The default contact
+// radius, hertz-rescaled, needs a DEM modulus a lattice does not have; the lattice now records
+// geometric overlaps (dem/overlaps), which hertz-rescaled takes as they are (factor 1), so the
+// solve runs and equals contact_radius = overlap. A lattice given --youngs-modulus is rescaled
+// from it, as before.
+TEST(ThermalCli, LatticeSolvesWithTheDefaults) {
+  const std::string lattice = dir() + "/lattice.h5";
+  const RunResult made = run(bin("packer/packer") + " lattice --n 3,3,4 --gap -2e-6 --plate-gap -1e-6 --out " + lattice);
+  ASSERT_EQ(made.code, 0) << made.output;
+  const RunResult r = run(bin("thermal/thermal") + " solve " + lattice + " --out " + dir() + "/default.h5 --json " +
+                          dir() + "/default.json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("contact_radius=hertz-rescaled (geometric overlaps: factor 1)"), std::string::npos) << r.output;
+  const RunResult o = run(bin("thermal/thermal") + " solve " + lattice + " --set model.contact_radius=overlap --out " +
+                          dir() + "/overlap.h5 --json " + dir() + "/overlap.json");
+  ASSERT_EQ(o.code, 0) << o.output;
+  std::ifstream a(dir() + "/default.json"), b(dir() + "/overlap.json");
+  const std::string ja((std::istreambuf_iterator<char>(a)), {}), jb((std::istreambuf_iterator<char>(b)), {});
+  const auto k_eff = [](const std::string& j) { return j.substr(j.find("\"k_eff_flux\""), 40); };
+  EXPECT_EQ(k_eff(ja), k_eff(jb));
+  // A soft modulus given to the lattice is still used: smaller contacts, lower k_eff.
+  const std::string soft = dir() + "/soft.h5";
+  ASSERT_EQ(run(bin("packer/packer") + " lattice --n 3,3,4 --gap -2e-6 --plate-gap -1e-6 --youngs-modulus 72e6 --out " +
+                soft).code, 0);
+  const RunResult s = run(bin("thermal/thermal") + " solve " + soft + " --out " + dir() + "/soft_r.h5 --json " +
+                          dir() + "/soft.json");
+  ASSERT_EQ(s.code, 0) << s.output;
+  EXPECT_EQ(s.output.find("geometric overlaps"), std::string::npos) << s.output;
+  std::ifstream c(dir() + "/soft.json");
+  EXPECT_NE(k_eff(std::string((std::istreambuf_iterator<char>(c)), {})), k_eff(ja));
 }

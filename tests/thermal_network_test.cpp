@@ -515,8 +515,17 @@ TEST(Network, GrainLayersMirrorSymmetry) {
 
 TEST(Network, HertzRescaledNeedsTheDemModulus) {
   auto s = sc_column(3, 1e-3, -1e-6);
-  EXPECT_THROW(gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),
+  auto dem_unknown = s;
+  dem_unknown.dem = {};  // a DEM packing (or an import) without its modulus: refused
+  EXPECT_THROW(gk::ThermalProblem(dem_unknown, gk::load_thermal_config("", {}, gk::default_database_dir()), "x"),
                gk::InputError);
+  // Issue 21: a lattice records geometric overlaps; without a modulus hertz-rescaled is factor 1.
+  ASSERT_EQ(s.dem.overlaps, "geometric");
+  auto lattice = gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "l").solve({1e5});
+  auto overlap = gk::ThermalProblem(s, config(), "o").solve({1e5});
+  EXPECT_EQ(lattice[0].model.contact_radius_factor, 1.0);
+  EXPECT_EQ(lattice[0].k_eff_flux, overlap[0].k_eff_flux);
+  EXPECT_NE(lattice[0].model.note.find("contact_radius=hertz-rescaled (geometric overlaps: factor 1)"), std::string::npos);
   s.dem = {"SiO2", 72e9, 0.17};  // DEM ran at the real modulus: factor 1, same as overlap
   auto a = gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "x").solve({1e5});
   auto b = gk::ThermalProblem(s, config(), "y").solve({1e5});

@@ -34,6 +34,18 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
   }
   // Sparse packings would make too many empty cells: keep at most ~4 cells per grain.
   cell = std::max(cell, std::cbrt(extent[0] * extent[1] * extent[2] / (4.0 * std::max<size_t>(p.size(), 1))));
+  // That bound holds the product of the extents, not of the cell counts: one grain far out on
+  // a walled axis (z = 1e300 m in an imported table) still made more cells than an int64 or
+  // memory holds. Far beyond any real packing's count, coarser cells (same pairs, found in
+  // more distance tests) keep the grid small.
+  const double max_cells = 16.0 * double(p.size()) + double(1 << 20);
+  auto cells_for = [&](double c) {
+    double total = 1;
+    for (int k = 0; k < 3; ++k)
+      total *= domain.periodic(k) ? std::max(1.0, std::floor(dlen[k] / c)) : std::floor((hi[k] - lo[k]) / c) + 1;
+    return total;
+  };
+  while (!(cells_for(cell) <= max_cells)) cell *= 2;
   cell_ = cell;
   for (int k = 0; k < 3; ++k) {
     if (periodic_[k]) {

@@ -40,10 +40,6 @@ auto optional_dem_facts(Dem& d) {
                                                      {"mean_overlap", &d.mean_overlap}}};
 }
 
-bool finite3(const Vec3& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
-
 // Bounds of the container's own shape; periodicity only on a box.
 void validate_domain_shape(const Domain& c, const std::string& file, const std::string& where) {
   const auto field = [&](const std::string& f) { return where + "/" + f; };
@@ -106,6 +102,9 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
     for (const auto& [name, value] : optional_dem_facts(d))
       if (!finite(*value) || *value < 0)
         throw InputError(file, field(std::string("dem/") + name), "must be finite and >= 0 (0 = not recorded)");
+    if (d.overlaps != "dem" && d.overlaps != "geometric")
+      throw InputError(file, field("dem/overlaps"), "must be 'dem' or 'geometric' (got '" + d.overlaps + "')",
+                       "'geometric' for a generated lattice, 'dem' (or no attribute) for a DEM packing");
   }
   const size_t n = s.radius.size();
   if (n == 0) throw InputError(file, field("radius"), "snapshot holds no grains");
@@ -132,8 +131,11 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
   for (size_t i = 0; i < n; ++i) {
     const std::string grain = " (grain id " + std::to_string(s.id[i]) + ", row " +
                               std::to_string(i) + ")";
-    if (!finite3(s.position[i]))
-      throw InputError(file, field("position"), "NaN or infinite coordinate" + grain);
+    for (int k = 0; k < 3; ++k)  // before any test of the container: NaN is not "outside"
+      if (!std::isfinite(s.position[i][k]))
+        throw InputError(file, field("position"),
+                         std::string("NaN or infinite coordinate ") + "xyz"[k] + " = " + std::to_string(s.position[i][k]) +
+                             grain);
     const double r = s.radius[i];
     if (!std::isfinite(r)) throw InputError(file, field("radius"), "NaN or infinite" + grain);
     if (!(r > 0)) throw InputError(file, field("radius"), "non-positive radius" + grain);
@@ -211,6 +213,7 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   h5::set_attr(d.id(), "poisson_ratio", s.dem.poisson_ratio);
   for (const auto& [name, value] : optional_dem_facts(s.dem))
     if (*value != 0) h5::set_attr(d.id(), name, *value);
+  if (s.dem.overlaps != "dem") h5::set_attr(d.id(), "overlaps", s.dem.overlaps);  // absent = "dem"
 }
 
 void write_provenance(hid_t file, const Provenance& p) {
@@ -330,6 +333,7 @@ Snapshot read_one(hid_t file, const std::string& name, int64_t version, const st
     s.dem.youngs_modulus = h5::get_double(d.id(), "youngs_modulus").value_or(0.0);
     s.dem.poisson_ratio = h5::get_double(d.id(), "poisson_ratio").value_or(0.0);
     for (const auto& [name, value] : optional_dem_facts(s.dem)) *value = h5::get_double(d.id(), name).value_or(0.0);
+    s.dem.overlaps = h5::get_string(d.id(), "overlaps").value_or("dem");
   }
   validate(s, path, where);
   return s;

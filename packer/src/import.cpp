@@ -55,6 +55,20 @@ DumpBox read_box_bounds(std::istream& f, const std::string& header, double scale
   return box;
 }
 
+// A row's grain, scaled to metres: a coordinate must be a finite number and the radius a
+// positive one (strtod reads "nan", "inf" and 1e400 as numbers). Refused here, with the line,
+// before the container is derived from the grains or any neighbour search sees them.
+void check_grain(const std::string& path, size_t lineno, const std::string& grain, const Vec3& p, double r) {
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(p[k]))
+      throw InputError(path, "line " + std::to_string(lineno),
+                       fmt::format("non-finite coordinate {} = {} ({})", "xyz"[k], p[k], grain),
+                       "every coordinate must be a finite number");
+  if (!(r > 0) || !std::isfinite(r))
+    throw InputError(path, "line " + std::to_string(lineno), fmt::format("radius {} is not a positive finite number ({})", r, grain),
+                     "every radius must be a finite number > 0");
+}
+
 }  // namespace
 
 Domain periodic_domain_of_dump(const DumpBox& box, double z_bottom, double z_top, const std::string& path) {
@@ -129,6 +143,7 @@ std::vector<Snapshot> read_liggghts_dump(const std::string& path, double scale, 
         s.id.push_back(static_cast<int64_t>(id));
         s.position.push_back({x * scale, y * scale, z * scale});
         s.radius.push_back(r * scale);
+        check_grain(path, lineno, "atom id " + tok[col["id"]], s.position.back(), s.radius.back());
         if (has_type) s.material.push_back(static_cast<int32_t>(type) - 1);
       }
       // A single type carries no information: drop it.
@@ -174,6 +189,7 @@ Snapshot read_xyzr(const std::string& path, double scale) {
     ++data_lines;
     s.position.push_back({v[0] * scale, v[1] * scale, v[2] * scale});
     s.radius.push_back(v[3] * scale);
+    check_grain(path, lineno, "grain " + std::to_string(data_lines), s.position.back(), s.radius.back());
     s.id.push_back(static_cast<int64_t>(data_lines));
   }
   if (s.radius.empty()) throw InputError(path, "", "no grains found");

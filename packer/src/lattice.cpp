@@ -120,6 +120,7 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   if (spec.periodic) {
     Snapshot s = periodic_lattice(spec, a_nn);
     s.radius.assign(s.position.size(), spec.radius);
+    s.dem.overlaps = "geometric";
     number_grains(s);
     return s;
   }
@@ -161,6 +162,7 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   else
     s.container = Container::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
   s.radius.assign(s.position.size(), r);
+  s.dem.overlaps = "geometric";  // set by --gap / --plate-gap, not by a DEM
   number_grains(s);
   return s;
 }

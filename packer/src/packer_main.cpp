@@ -251,6 +251,7 @@ int main(int argc, char** argv) {
       f.snapshots.push_back(gk::make_lattice(spec));
       f.snapshots.back().label = kind;
       f.snapshots.back().dem = dem;
+      f.snapshots.back().dem.overlaps = "geometric";  // --youngs-modulus, if given, is still the one used
       gk::check_overlaps(f.snapshots.back(), overlap, out_lat);
       gk::write_packing(out_lat, f);
       print_summary(out_lat, f);

@@ -14,8 +14,8 @@ namespace {
 
 class ModifiedBobModel : public ConductanceModel {
  public:
-  ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor)
-      : cfg_(cfg), factor_(contact_radius_factor), vacuum_(cfg.gas.is_vacuum()), chi_(make_chi_provider(cfg)),
+  ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor, bool geometric_overlaps)
+      : cfg_(cfg), factor_(contact_radius_factor), geometric_(geometric_overlaps), vacuum_(cfg.gas.is_vacuum()), chi_(make_chi_provider(cfg)),
         gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
 
   std::string name() const override { return "modified-bob"; }
@@ -68,7 +68,7 @@ class ModifiedBobModel : public ConductanceModel {
     stats.contact_radius_factor = factor_;
     stats.note = "cylinders=" + cfg_.cylinders + ", chi=" + cfg_.chi.describe() +
                  (vacuum_ ? ", vacuum" : cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
-                 ", contact_radius=" + cfg_.contact_radius;
+                 ", contact_radius=" + cfg_.contact_radius + (geometric_ ? " (geometric overlaps: factor 1)" : "");
     return g;
   }
 
@@ -110,6 +110,7 @@ class ModifiedBobModel : public ConductanceModel {
 
   const ThermalConfig& cfg_;
   double factor_;
+  bool geometric_;  // hertz-rescaled on geometric overlaps (a lattice): factor 1
   bool vacuum_;
   std::unique_ptr<ChiProvider> chi_;
   double gamma_;
@@ -121,7 +122,10 @@ std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& c
                                                           const Snapshot& snapshot,
                                                           const std::string& packing_file) {
   double factor = 1.0;
-  if (cfg.contact_radius == "hertz-rescaled") {
+  // A generated lattice's overlaps are geometric: without a recorded modulus there is no DEM
+  // softening to undo, and hertz-rescaled is the overlap radius itself (factor 1).
+  const bool geometric = snapshot.dem.overlaps == "geometric" && !(snapshot.dem.youngs_modulus > 0);
+  if (cfg.contact_radius == "hertz-rescaled" && !geometric) {
     if (!(snapshot.dem.youngs_modulus > 0))
       throw InputError(packing_file, "dem/youngs_modulus",
                        "unknown DEM modulus, needed by contact_radius = hertz-rescaled",
@@ -133,7 +137,7 @@ std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& c
     factor = bob::hertz_rescale_factor(snapshot.dem.youngs_modulus, nu_dem,
                                        cfg.material.youngs_modulus, cfg.material.poisson_ratio);
   }
-  return std::make_unique<ModifiedBobModel>(cfg, factor);
+  return std::make_unique<ModifiedBobModel>(cfg, factor, cfg.contact_radius == "hertz-rescaled" && geometric);
 }
 
 }  // namespace gk

@@ -23,6 +23,10 @@ struct DemInfo {
   double target_pressure = 0;       // Pa
   double max_overlap = 0;           // largest grain-grain overlap / diameter of the smaller grain
   double mean_overlap = 0;          // mean over contacting pairs, / diameter
+  // Where the overlaps come from: "dem" (a DEM run at youngs_modulus, possibly softened, or
+  // unknown: imports, old files) or "geometric" (placed by a generator, packer lattice: no DEM
+  // to undo, so contact_radius = hertz-rescaled needs no modulus and rescales by 1).
+  std::string overlaps = "dem";
 };
 
 struct Snapshot {

@@ -29,6 +29,7 @@ struct LatticeSpec {
 // grains). Larger --n is refused by name before anything is allocated.
 inline constexpr double kMaxLatticeGrains = 1e7;
 
+// The snapshot records dem.overlaps = "geometric": its overlaps are the given gaps, not a DEM's.
 // Box containers reach half the neighbour gap beyond the outer grains (touching lattices:
 // the outer grains touch the lateral walls), so an SC box is exactly n cells wide. A periodic
 // cell must be more than two neighbour distances long on every axis (one image per neighbour).
