@@ -20,6 +20,12 @@ TEST(CliOptions, UnitSuffixesAndOutOfRangeNumbersAreRefused) {
       {"packer/packer lattice --n 100000,100000,100000 --out " + out,
        "lattice.n: 100000 x 100000 x 100000 cells makes 1e+15 grains, more than the 1e+07 a lattice may have"},
       {"packer/packer lattice --kind fcc --n 136,136,136 --out " + out, "makes 1.01e+07 grains"},
+      // issue 21 (non-finite input named as such): NaN was "overlap larger than a diameter",
+      // inf "NaN or infinite coordinate (row 0)" without the option, --cylinder nan or 0 a box
+      {"packer/packer lattice --gap nan --out " + out, "lattice.gap: must be a finite number of metres (got nan) (fix: give --gap in m"},
+      {"packer/packer lattice --plate-gap inf --out " + out, "lattice.plate_gap: must be a finite number of metres (got inf)"},
+      {"packer/packer lattice --cylinder nan --out " + out, "lattice.cylinder_radius: must be a positive, finite radius in m (got nan)"},
+      {"packer/packer lattice --cylinder 0 --out " + out, "lattice.cylinder_radius: must be a positive, finite radius in m (got 0)"},
       {"packer/packer import data/external/box_1mm_pebbles_FFSN1_05.dat --scale 1e-3mm --box 0,1,0,1 --out " + out, "--scale: '1e-3mm' is not a number"},
       {"thermal/thermal solve x.h5 --pressures 10,1bar --out " + out, "Could not convert: --pressures = 10,1bar"},
       {"structure/structure analyse data/regression/fcc_lattice.h5 --threshold 0.7x --out " + out, "--threshold"},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "gk/error.hpp"
@@ -101,6 +102,17 @@ Snapshot periodic_lattice(const LatticeSpec& spec, double a_nn) {
 Snapshot make_lattice(const LatticeSpec& spec) {
   if (!(spec.radius > 0) || !std::isfinite(spec.radius))
     throw InputError("", "lattice.radius", "must be positive");
+  // NaN would pass every comparison below unseen ("--gap nan" read as an overlap beyond a
+  // diameter, "--cylinder nan" as no cylinder): name it.
+  for (const auto& [field, option, v] : {std::tuple{"lattice.gap", "--gap", spec.gap},
+                                         std::tuple{"lattice.plate_gap", "--plate-gap", spec.plate_gap}})
+    if (!std::isfinite(v))
+      throw InputError("", field, fmt::format("must be a finite number of metres (got {})", v),
+                       fmt::format("give {} in m, e.g. 0 (touching) or -2e-6 (overlapping)", option));
+  if (spec.cylinder && !(spec.cylinder_radius > 0 && std::isfinite(spec.cylinder_radius)))
+    throw InputError("", "lattice.cylinder_radius",
+                     fmt::format("must be a positive, finite radius in m (got {})", spec.cylinder_radius),
+                     "give --cylinder R with R > 0, or omit it for a box");
   if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1)
     throw InputError("", "lattice.n", "cell counts must be at least 1");
   // Counted in doubles: the product of three ints overflows long before memory runs out.

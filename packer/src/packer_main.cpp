@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
       spec.nx = n[0];
       spec.ny = n[1];
       spec.nz = n[2];
-      spec.cylinder = cyl > 0;
+      spec.cylinder = o_lat_cyl->count() > 0;  // a given --cylinder must be a radius: 0 is not "no cylinder"
       spec.cylinder_radius = cyl;
       spec.periodic = lat_periodic;
       gk::check_output_paths({}, {{"--out", out_lat}, {"XDMF beside --out", gk::xdmf_path_for(out_lat)}});
