@@ -182,6 +182,31 @@ TEST(Lattice, TooManyGrainsAreRefusedBeforeAllocating) {
   EXPECT_THROW(gk::make_lattice(s), gk::InputError);
 }
 
+// Non-finite gaps and a cylinder radius that is not positive are named (NaN passed every
+// comparison: "overlap larger than a diameter", or silently no cylinder).
+TEST(Lattice, NonFiniteGapsAndBadCylinderRadiiAreNamed) {
+  const auto field_of = [](gk::LatticeSpec s) {
+    try {
+      gk::make_lattice(s);
+    } catch (const gk::InputError& e) {
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  gk::LatticeSpec s;
+  s.gap = NAN;
+  EXPECT_EQ(field_of(s), "lattice.gap");
+  s.gap = 0;
+  s.plate_gap = -INFINITY;
+  EXPECT_EQ(field_of(s), "lattice.plate_gap");
+  s.plate_gap = 0;
+  s.cylinder = true;
+  for (double r : {0.0, -1e-3, double(NAN), double(INFINITY)}) {
+    s.cylinder_radius = r;
+    EXPECT_EQ(field_of(s), "lattice.cylinder_radius") << r;
+  }
+}
+
 TEST(Lattice, ScColumnTouchesBothPlates) {
   gk::LatticeSpec s;
   s.nx = s.ny = 1;

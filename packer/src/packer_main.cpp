@@ -161,10 +161,13 @@ int main(int argc, char** argv) {
     lat->add_option("--kind", kind, "sc | bcc | fcc | hcp")->check(CLI::IsMember({"sc", "bcc", "fcc", "hcp"}));
     lat->add_option("--radius", radius, "grain radius, m")->check(gk::number_at_least(0, true, "m"));
     lat->add_option("--n", n, "cells (or HCP sites/layers) along x y z")->expected(3)->delimiter(',');
-    lat->add_option("--gap", gap, "surface gap between nearest neighbours, m (negative = overlap)");
+    lat->add_option("--gap", gap, "surface gap between nearest neighbours, m (negative = overlap)")
+        ->check(gk::finite_number("m"));
     auto* o_plate_gap =
-        lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)");
-    auto* o_lat_cyl = lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box");
+        lat->add_option("--plate-gap", plate_gap, "gap between outer grains and plates, m (negative = overlap)")
+            ->check(gk::finite_number("m"));
+    auto* o_lat_cyl = lat->add_option("--cylinder", cyl, "cut a cylinder of this radius (m); default: tight box")
+                          ->check(gk::number_at_least(0, true, "m"));
     lat->add_flag("--periodic", lat_periodic,
                   "x, y and z periodic, no plates: the box is the lattice period (the cell tiles space, --gap "
                   "holds across its faces)")
@@ -183,12 +186,17 @@ int main(int argc, char** argv) {
     imp->add_option("--format", format, "dump | xyzr | auto (by extension: .dump/.liggghts = dump)")
         ->check(CLI::IsMember({"auto", "dump", "xyzr"}));
     imp->add_option("--scale", scale, "multiply coordinates and radii (1e-3 for mm)")->check(gk::number_at_least(0, true, "(a factor)"));
-    auto* o_cyl = imp->add_option("--cylinder", cyl_r, "cylinder container of this radius, m");
-    imp->add_option("--center", center, "cylinder axis position x,y (m)")->expected(2)->delimiter(',');
-    auto* o_box = imp->add_option("--box", box, "box container xmin,xmax,ymin,ymax (m)")->expected(4)->delimiter(',');
+    auto* o_cyl = imp->add_option("--cylinder", cyl_r, "cylinder container of this radius, m")
+                      ->check(gk::number_at_least(0, true, "m"));
+    imp->add_option("--center", center, "cylinder axis position x,y (m)")->expected(2)->delimiter(',')
+        ->check(gk::finite_number("m"));
+    auto* o_box = imp->add_option("--box", box, "box container xmin,xmax,ymin,ymax (m)")->expected(4)->delimiter(',')
+                      ->check(gk::finite_number("m"));
     o_cyl->excludes(o_box);
-    imp->add_option("--z-bottom", zb, "bottom plate height, m (default: lowest grain surface)");
-    imp->add_option("--z-top", zt, "top plate height, m (default: highest grain surface)");
+    // NaN marks "not given" below: a given value must be finite
+    imp->add_option("--z-bottom", zb, "bottom plate height, m (default: lowest grain surface)")
+        ->check(gk::finite_number("m"));
+    imp->add_option("--z-top", zt, "top plate height, m (default: highest grain surface)")->check(gk::finite_number("m"));
     imp->add_option("--frames", frames, "all | last");
     imp->add_option("--out", out_imp, "output HDF5 file")->required();
     add_dem(imp);

@@ -12,17 +12,33 @@ namespace gk {
 
 // Option checks with messages a user can act on (CLI11's own print the whole double range).
 // A number with a unit suffix ("1mm", "1bar") is not a number: values are in SI units.
+// Empty when `text` is a finite number (stored in v), else the message.
+inline std::string finite_or_message(const std::string& text, double& v, const char* unit) {
+  if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+    return "'" + text + "' is not a number (values are in " + unit + ", without a unit suffix)";
+  return "";
+}
+
 inline CLI::Validator number_at_least(double lo, bool strict, const char* unit) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
-          return "'" + text + "' is not a number (values are in " + unit + ", without a unit suffix)";
+        if (auto m = finite_or_message(text, v, unit); !m.empty()) return m;
         if (strict ? !(v > lo) : !(v >= lo))
           return "'" + text + "' must be " + (strict ? "> " : ">= ") + CLI::detail::to_string(lo) + " " + unit;
         return "";
       },
       strict ? "POSITIVE" : "NONNEGATIVE");
+}
+
+// Any finite number, e.g. a coordinate: "nan" and "inf" are refused like "1mm".
+inline CLI::Validator finite_number(const char* unit) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        return finite_or_message(text, v, unit);
+      },
+      "FINITE");
 }
 
 // The exit code when parsing ended the command (help or an error), nothing when it may go on.
