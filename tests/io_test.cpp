@@ -81,6 +81,9 @@ TEST(PackingFormat, RoundTripKeepsEverything) {
   // Snapshots without them (imports, lattices, files written before) read them as 0.
   EXPECT_EQ(g.snapshots[1].dem.plate_pressure, 0);
   EXPECT_EQ(g.snapshots[1].dem.max_overlap, 0);
+  // dem/overlaps: written only for a lattice (geometric); absent reads as "dem"
+  EXPECT_EQ(g.snapshots[0].dem.overlaps, "dem");
+  EXPECT_EQ(g.snapshots[1].dem.overlaps, "geometric");
   EXPECT_EQ(gk::read_snapshot(path, "second").label, "second");
   EXPECT_EQ(gk::read_snapshot(path, "0").label, f.snapshots[0].label);
   EXPECT_EQ(gk::read_snapshot(path).label, "second");
@@ -101,12 +104,15 @@ TEST(PackingFormat, ValidationNamesTheProblem) {
   };
   { auto b = s; b.radius[3] = -1e-3; expect_error(b, "non-positive radius"); }
   { auto b = s; b.radius[3] = NAN; expect_error(b, "radius: NaN"); }
-  { auto b = s; b.position[2][1] = INFINITY; expect_error(b, "NaN or infinite coordinate"); }
+  { auto b = s; b.position[2][1] = INFINITY; expect_error(b, "NaN or infinite coordinate y = inf (grain id 3, row 2)"); }
+  // NaN is named as such, not as a grain outside the container
+  { auto b = s; b.position[2][2] = NAN; expect_error(b, "/snapshots/000/position: NaN or infinite coordinate z = nan"); }
   { auto b = s; b.id[4] = b.id[5]; expect_error(b, "duplicate grain id"); }
   { auto b = s; b.position[0][0] = -1.0; expect_error(b, "outside the container"); }
   { auto b = s; b.container.z_top = -1; expect_error(b, "not above bottom plate"); }
   { auto b = s; b.radius.pop_back(); expect_error(b, "rows but radius has"); }
   { auto b = s; for (auto& r : b.radius) r *= 2000; expect_error(b, "implausible"); }
+  { auto b = s; b.dem.overlaps = "soft"; expect_error(b, "dem/overlaps: must be 'dem' or 'geometric' (got 'soft')"); }
 }
 
 TEST(PackingFormat, RejectsForeignAndIncompleteFiles) {
@@ -157,6 +163,50 @@ TEST(Lattice, CountsAndSpacings) {
   }
 }
 
+// Issue 21: a lattice beyond gk::kMaxLatticeGrains is refused by name before any allocation
+// (it ended in std::bad_alloc after filling memory); the count is taken in doubles.
+TEST(Lattice, TooManyGrainsAreRefusedBeforeAllocating) {
+  gk::LatticeSpec s;
+  s.nx = s.ny = s.nz = 100000;  // 1e15 sites; the int product would overflow
+  try {
+    gk::make_lattice(s);
+    FAIL() << "no error";
+  } catch (const gk::InputError& e) {
+    EXPECT_EQ(e.field(), "lattice.n");
+    EXPECT_NE(std::string(e.what()).find("1e+15 grains, more than the 1e+07"), std::string::npos) << e.what();
+  }
+  s.kind = gk::LatticeKind::FCC;
+  s.nx = s.ny = s.nz = 135;  // 9 841 500 grains: allowed (not built here)
+  EXPECT_LE(4.0 * 135 * 135 * 135, gk::kMaxLatticeGrains);
+  s.nx = s.ny = s.nz = 136;  // 10 061 824
+  EXPECT_THROW(gk::make_lattice(s), gk::InputError);
+}
+
+// Non-finite gaps and a cylinder radius that is not positive are named (NaN passed every
+// comparison: "overlap larger than a diameter", or silently no cylinder).
+TEST(Lattice, NonFiniteGapsAndBadCylinderRadiiAreNamed) {
+  const auto field_of = [](gk::LatticeSpec s) {
+    try {
+      gk::make_lattice(s);
+    } catch (const gk::InputError& e) {
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  gk::LatticeSpec s;
+  s.gap = NAN;
+  EXPECT_EQ(field_of(s), "lattice.gap");
+  s.gap = 0;
+  s.plate_gap = -INFINITY;
+  EXPECT_EQ(field_of(s), "lattice.plate_gap");
+  s.plate_gap = 0;
+  s.cylinder = true;
+  for (double r : {0.0, -1e-3, double(NAN), double(INFINITY)}) {
+    s.cylinder_radius = r;
+    EXPECT_EQ(field_of(s), "lattice.cylinder_radius") << r;
+  }
+}
+
 TEST(Lattice, ScColumnTouchesBothPlates) {
   gk::LatticeSpec s;
   s.nx = s.ny = 1;
@@ -202,6 +252,42 @@ TEST(Import, BadTablesAreNamed) {
   const auto d = tmp("bad.dump");
   std::ofstream(d) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z\n1 0 0 0\n";
   EXPECT_THROW(gk::read_liggghts_dump(d), gk::InputError);
+}
+
+// Issue 21: strtod reads "nan", "inf" and 1e400 as numbers; such a coordinate (or radius) is
+// named as what it is, with its line, when the table or dump is read. Before, the packer
+// derived the plates from the finite grains and the neighbour search refused the row without
+// naming the file ("input: position: ...", or exit 1 for an infinite radius).
+TEST(Import, NonFiniteCoordinatesAndRadiiAreNamedWithTheirLine) {
+  const std::vector<std::pair<std::string, std::string>> rows = {
+      {"0.003 nan 0.001 0.001", "line 3: non-finite coordinate y = nan (grain 2)"},
+      {"0.003 0.001 inf 0.001", "line 3: non-finite coordinate z = inf (grain 2)"},
+      {"-inf 0.001 0.001 0.001", "line 3: non-finite coordinate x = -inf (grain 2)"},
+      {"0.003 0.001 1e400 0.001", "line 3: non-finite coordinate z = inf (grain 2)"},
+      {"0.003 0.001 0.001 nan", "line 3: radius nan is not a positive finite number (grain 2)"},
+      {"0.003 0.001 0.001 inf", "line 3: radius inf is not a positive finite number (grain 2)"},
+      {"0.003 0.001 0.001 -1e-3", "line 3: radius -0.001 is not a positive finite number (grain 2)"},
+  };
+  for (const auto& [row, expected] : rows) {
+    const auto p = tmp("nonfinite.csv");
+    std::ofstream(p) << "x y z r\n0.001 0.001 0.001 0.001\n" << row << "\n";
+    try {
+      gk::read_xyzr(p);
+      ADD_FAILURE() << row << " accepted";
+    } catch (const gk::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p + ": " + expected), std::string::npos) << e.what();
+    }
+  }
+  const auto d = tmp("nonfinite.dump");
+  std::ofstream(d) << "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 10\n-5 5\n0 20\n"
+                      "ITEM: ATOMS id type x y z radius\n1 1 0.5 0 1 1\n7 1 nan 0 3 1\n";
+  try {
+    gk::read_liggghts_dump(d, 1e-3);
+    ADD_FAILURE() << "NaN atom accepted";
+  } catch (const gk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(d + ": line 11: non-finite coordinate x = nan (atom id 7)"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Import, PeriodicDumpBoxBecomesTheDomainAndAtomsAreWrapped) {

@@ -1,8 +1,11 @@
 #include "gk/lattice.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "gk/error.hpp"
@@ -99,8 +102,29 @@ Snapshot periodic_lattice(const LatticeSpec& spec, double a_nn) {
 Snapshot make_lattice(const LatticeSpec& spec) {
   if (!(spec.radius > 0) || !std::isfinite(spec.radius))
     throw InputError("", "lattice.radius", "must be positive");
+  // NaN would pass every comparison below unseen ("--gap nan" read as an overlap beyond a
+  // diameter, "--cylinder nan" as no cylinder): name it.
+  for (const auto& [field, option, v] : {std::tuple{"lattice.gap", "--gap", spec.gap},
+                                         std::tuple{"lattice.plate_gap", "--plate-gap", spec.plate_gap}})
+    if (!std::isfinite(v))
+      throw InputError("", field, fmt::format("must be a finite number of metres (got {})", v),
+                       fmt::format("give {} in m, e.g. 0 (touching) or -2e-6 (overlapping)", option));
+  if (spec.cylinder && !(spec.cylinder_radius > 0 && std::isfinite(spec.cylinder_radius)))
+    throw InputError("", "lattice.cylinder_radius",
+                     fmt::format("must be a positive, finite radius in m (got {})", spec.cylinder_radius),
+                     "give --cylinder R with R > 0, or omit it for a box");
   if (spec.nx < 1 || spec.ny < 1 || spec.nz < 1)
     throw InputError("", "lattice.n", "cell counts must be at least 1");
+  // Counted in doubles: the product of three ints overflows long before memory runs out.
+  const double per_cell = spec.kind == LatticeKind::BCC ? 2 : spec.kind == LatticeKind::FCC ? 4 : 1;
+  const double grains = double(spec.nx) * spec.ny * spec.nz * per_cell;
+  if (grains > kMaxLatticeGrains)
+    throw InputError("", "lattice.n",
+                     fmt::format("{} x {} x {} {} makes {:.3g} grains, more than the {:g} a lattice may have "
+                                 "(about 1 GB to build and write; the later stages need more)",
+                                 spec.nx, spec.ny, spec.nz,
+                                 spec.kind == LatticeKind::HCP ? "sites" : "cells", grains, kMaxLatticeGrains),
+                     "use fewer cells along x, y, z (--n)");
   const double a_nn = 2 * spec.radius + spec.gap;
   if (!(a_nn > 0)) throw InputError("", "lattice.gap", "overlap larger than a diameter");
   if (-spec.plate_gap >= spec.radius)
@@ -108,6 +132,7 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   if (spec.periodic) {
     Snapshot s = periodic_lattice(spec, a_nn);
     s.radius.assign(s.position.size(), spec.radius);
+    s.dem.overlaps = "geometric";
     number_grains(s);
     return s;
   }
@@ -149,6 +174,7 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   else
     s.container = Container::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
   s.radius.assign(s.position.size(), r);
+  s.dem.overlaps = "geometric";  // set by --gap / --plate-gap, not by a DEM
   number_grains(s);
   return s;
 }

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,7 +25,8 @@ struct CliRun {
   std::string out;
 };
 CliRun run(const std::string& args) {
-  const std::string log = tmp("stdout.txt");
+  // One log per process: ctest -j runs the tests of this file side by side.
+  const std::string log = tmp("stdout_" + std::to_string(getpid()) + ".txt");
   const int rc = std::system((std::string(GK_STRUCTURE_BIN) + " " + args + " > " + log + " 2>&1").c_str());
   std::stringstream ss;
   ss << std::ifstream(log).rdbuf();
@@ -83,6 +85,11 @@ TEST(StructureCli, AnalyseMapCorrelate) {
 
   const CliRun c = run("correlate " + structure + " " + result + " --out " + tmp("tensor.h5"));
   ASSERT_EQ(c.code, 0) << c.out;
+  // issue 21: S6 is constant on a lattice, so Pearson r is undefined: "-" in the table (null in
+  // the JSON), never nan.
+  EXPECT_EQ(c.out.find("nan"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("         -         -           -  "), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("\"pearson_S6_kzz\":null"), std::string::npos) << c.out;
   const auto cj = nlohmann::json::parse(last_line(c.out));
   const double kzz = cj["solves"][0]["kzz_volume_mean"].get<double>();
   EXPECT_NEAR(kzz / cj["solves"][0]["k_eff_gradient"].get<double>(), 1.0, 1e-9);
@@ -124,7 +131,12 @@ TEST(StructureCli, OptionsOutOfRangeAreRefusedBeforeAnyWork) {
   }
   EXPECT_EQ(run("analyse " + packing + " --out " + structure + " --threshold 1").code, 0);
   const std::vector<std::pair<std::string, std::string>> map = {
-      {"--bin -1e-3", "--bin: must be a positive cell size in m"},
+      {"--bin -1e-3", "--bin: must be a positive, finite cell size in m (got -0.001)"},
+      // 0 is a size, not "the default" (issue 21: it used to give one mean diameter)
+      {"--bin 0", "--bin: must be a positive, finite cell size in m (got 0)"},
+      {"--bin nan", "--bin: must be a positive, finite cell size in m (got nan)"},
+      {"--bin inf", "--bin: must be a positive, finite cell size in m (got inf)"},
+      {"--bin -inf", "--bin: must be a positive, finite cell size in m (got -inf)"},
       {"--bin 1e-9", "--bin: a bin of 1e-09 m makes"},
   };
   for (const auto& [args, expected] : map) {
