@@ -139,13 +139,19 @@ def test_tensor_of_a_laterally_periodic_bed_matches_the_cli(tmp_path):
     (LATTICE_SET, [], "pressures"),
     (LATTICE_SET, "abc", "pressures"),
     ({"gas.name": "vacuum", "model.contact_radius": "overlap"}, [10], "pressures"),
-    ({}, None, "dem/youngs_modulus"),  # hertz-rescaled needs the DEM's modulus, which a lattice lacks
     (42, None, "config"),
 ])
 def test_bad_config_is_named(fcc, config, pressures, field):
     with pytest.raises(gk.InputError) as e:
         gk.solve(gk.read_packing(fcc), config, pressures=pressures)
     assert e.value.field == field, str(e.value)
+
+
+def test_a_lattice_solves_with_the_defaults(fcc):
+    # a lattice's overlaps are geometric: hertz-rescaled (the default) is the overlap radius itself
+    default = gk.solve(gk.read_packing(fcc))[0]
+    overlap = gk.solve(gk.read_packing(fcc), {"model.contact_radius": "overlap"})[0]
+    assert default.k_eff_flux > 0 and default.k_eff_flux == overlap.k_eff_flux
 
 
 def test_missing_config_file_and_wrong_domains(tmp_path, fcc, fcc_periodic):
