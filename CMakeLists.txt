@@ -28,6 +28,7 @@ if(GK_BUILD_TESTS)
 endif()
 
 add_subdirectory(io)
+add_subdirectory(geometry)
 add_subdirectory(packer)
 add_subdirectory(thermal)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/structure/CMakeLists.txt)

@@ -345,13 +345,14 @@ bench: build
 
 # The network against a continuum FEM of periodic lattices (issue 19): SC, BCC, FCC with necks
 # a/r 0.02-0.1 and gaps h/r 0.001-0.1, alpha 4-1000 and vacuum; the paper's model and
-# chi = "fem" against thermal-fem cell (mirror cells, two meshes, < 0.5 % target), with the
+# chi = "fem" and partitioned-bob against thermal-fem cell (mirror cells, two meshes, < 0.5 % target), with the
 # Hashin-Shtrikman bounds. ~40 min on 2 cores, most of it the FEM of the FCC cells.
 FEM_TABLE_DIR := $(RUNS)/fem-table
-$(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) $(THERMAL_SRC) $(PACKER_SRC) | $(THERMAL) $(PACKER)
+$(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) configs/unit_table.h5 $(THERMAL_SRC) $(PACKER_SRC) | $(THERMAL) $(PACKER)
 	@mkdir -p $(@D)
 	@echo "fem_error_table.py -> $@ (commands in $(@D)/fem_error_table.log)"
-	@$(MPIRUN_ENV) /usr/bin/python3 scripts/fem_error_table.py --bin $(BIN) --out $(@D) --chi-table $(CHI_TABLE)
+	@$(MPIRUN_ENV) /usr/bin/python3 scripts/fem_error_table.py --bin $(BIN) --out $(@D) --chi-table $(CHI_TABLE) \
+	  --unit-table configs/unit_table.h5
 $(FEM_TABLE_DIR)/fig_fem_error.png: $(FEM_TABLE_DIR)/error_table.tsv scripts/fig_fem_error.gp scripts/plot.sh scripts/common.gp
 	PLOT_RUN="make fem-table: thermal-fem cell against thermal tensor on periodic lattices; git $$(git rev-parse --short HEAD 2>/dev/null)" \
 	  scripts/plot.sh scripts/fig_fem_error.gp $@ $<
@@ -359,3 +360,12 @@ fem-table-files: $(FEM_TABLE_DIR)/fig_fem_error.png
 .PHONY: fem-table fem-table-files
 fem-table: build
 	@$(MAKE) --no-print-directory fem-table-files
+
+# The FEM units partitioned-bob reads by default, committed as configs/unit_table.h5 (with its
+# .units.tsv and .fit.tsv): alpha 1 ... 1e6 (1e6 stands for a vacuum), necks r_cont/r_c 0.002 ...
+# 0.2, gaps h/r_c 1e-5 ... 0.5. About 10 min on 2 cores.
+UNIT_TABLE_GRID := --alphas 1,2,4,10,20,50,100,200,500,1000,1e4,1e5,1e6 \
+  --contact-radii 0.002,0.005,0.01,0.02,0.05,0.1,0.2 --gaps 1e-5,1e-4,1e-3,0.01,0.05,0.1,0.2,0.5
+.PHONY: unit-table
+unit-table: build
+	$(BIN)/thermal/thermal-fem chi-table --out configs/unit_table.h5 $(UNIT_TABLE_GRID)

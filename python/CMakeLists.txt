@@ -10,7 +10,7 @@ find_package(pybind11 CONFIG REQUIRED)
 include(GNUInstallDirs)
 
 # A shared module links the stage libraries, so they are position independent.
-set_target_properties(gk_io gk_thermal gk_structure gk_voronoi_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(gk_io gk_thermal gk_structure gk_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Where `make install` puts the module: a directory Debian's python3 searches.
 if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
@@ -33,7 +33,7 @@ target_link_options(granular_keff PRIVATE -Wl,--as-needed)
 set_target_properties(granular_keff PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 
 install(TARGETS granular_keff LIBRARY DESTINATION ${GK_PYTHON_INSTALL_DIR})
-install(FILES ${CMAKE_SOURCE_DIR}/configs/materials.toml ${CMAKE_SOURCE_DIR}/configs/gases.toml
+install(FILES ${CMAKE_SOURCE_DIR}/configs/materials.toml ${CMAKE_SOURCE_DIR}/configs/gases.toml ${CMAKE_SOURCE_DIR}/configs/unit_table.h5
         DESTINATION ${GK_DATA_INSTALL_DIR})
 
 # pytest under Debian's interpreter, one ctest entry per file (they run in parallel with -j).

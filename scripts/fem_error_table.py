@@ -20,7 +20,7 @@ import sys
 import time
 
 RADIUS = 1e-3  # m; every length of the table is / r
-CELLS = {"sc": 4, "bcc": 3, "fcc": 3}  # lattice cells per axis: the network needs > 2 search radii
+CELLS = {"sc": 5, "bcc": 4, "fcc": 4}  # lattice cells per axis: the network needs > 2 search radii
 NECKS = [0.02, 0.05, 0.1]
 GAPS = [0.001, 0.01, 0.1]
 ALPHAS = [4, 10, 100, 1000]
@@ -57,10 +57,12 @@ def reusable(fem_json, fem_cmd):
     return fem if fem["provenance"]["command"].split()[1:] == fem_cmd[1:] else None
 
 
-def network_models(chi_table):
+def network_models(chi_table, unit_table):
     models = [("paper", ["model.chi=paper"])]
     if chi_table:
         models.append(("chi_fem", ["model.chi=fem", f"model.chi_table={chi_table}"]))
+    if unit_table:
+        models.append(("partitioned", ["model.name=partitioned-bob", f"model.unit_table={unit_table}"]))
     return models
 
 
@@ -81,6 +83,7 @@ def main():
     ap.add_argument("--bin", required=True, help="build directory")
     ap.add_argument("--out", required=True, help="output directory")
     ap.add_argument("--chi-table", default="", help="thermal chi-table file: adds the chi = fem network")
+    ap.add_argument("--unit-table", default="", help="FEM unit table for partitioned-bob (default: none, model left out)")
     ap.add_argument("--lattices", default="sc,bcc,fcc")
     ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice (a smoke run)")
     ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
@@ -96,7 +99,9 @@ def main():
         specs = [("neck", 0.05), ("gap", 0.01)]
     os.makedirs(os.path.join(a.out, "cases"), exist_ok=True)
     log = os.path.join(a.out, "fem_error_table.log")
-    models = network_models(a.chi_table)
+    if a.unit_table and not os.path.exists(a.unit_table):
+        sys.exit(f"fem_error_table: --unit-table {a.unit_table} does not exist (configs/unit_table.h5 ships with the code)")
+    models = network_models(a.chi_table, a.unit_table)
     rows = []
     cases = [(k, s) for k in lattices for s in specs]
     t0 = time.time()

@@ -1,11 +1,11 @@
 # Network against the continuum FEM of periodic lattices (issue 19): `data` is error_table.tsv
-# of scripts/fem_error_table.py. One panel per network model: K_network / K_FEM - 1 against
+# of scripts/fem_error_table.py. One panel per network model (paper, chi = fem, partitioned-bob): K_network / K_FEM - 1 against
 # alpha for each lattice and contact (vacuum drawn at alpha = 1e5); the HS upper bound of each
 # row as K_HS / K_FEM - 1 (crosses): a network above it exceeds every arrangement of the phases.
 load scriptdir.'/common.gp'
-set terminal pngcairo size 1600,700 font ",11" noenhanced
+set terminal pngcairo size 2200,700 font ",11" noenhanced
 set output out
-set multiplot layout 1,2
+set multiplot layout 1,3
 set logscale x
 set xrange [2:3e5]
 set xtics ("4" 4, "10" 10, "100" 100, "1000" 1000, "vacuum" 1e5)
@@ -18,7 +18,7 @@ cases = "sc:neck:0.02 sc:neck:0.05 sc:neck:0.1 sc:gap:0.001 sc:gap:0.01 sc:gap:0
 part(s, i) = word(system(sprintf("echo '%s' | tr ':' ' '", s)), i)
 lt(l) = (l eq 'sc' ? 1 : (l eq 'bcc' ? 2 : 3))
 pt(c, r) = (c eq 'neck' ? (r < 0.03 ? 4 : (r < 0.07 ? 6 : 8)) : (r < 0.005 ? 5 : (r < 0.05 ? 7 : 9)))
-do for [model in "paper chi_fem"] {
+do for [model in "paper chi_fem partitioned"] {
   set title sprintf("network %s against the FEM (lines); HS upper bound (crosses)", model)
   set arrow 1 from 2, 10 to 3e5, 10 nohead dt 2 lc rgb "gray40"
   set arrow 2 from 2, -10 to 3e5, -10 nohead dt 2 lc rgb "gray40"

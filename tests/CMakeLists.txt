@@ -89,3 +89,9 @@ gtest_discover_tests(shipped_configs_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} 
 add_executable(thermal_fem_cell_test thermal_fem_cell_test.cpp)
 target_link_libraries(thermal_fem_cell_test PRIVATE gk_fem GTest::gtest_main)
 gtest_discover_tests(thermal_fem_cell_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# partitioned-bob (issue 19): face formulas by hand, lattices against the continuum FEM
+add_executable(thermal_partitioned_test thermal_partitioned_test.cpp)
+target_link_libraries(thermal_partitioned_test PRIVATE gk_thermal nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(thermal_partitioned_test thermal packer)
+gtest_discover_tests(thermal_partitioned_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

@@ -6,6 +6,9 @@ add_library(gk_thermal
   src/conductance_model.cpp
   src/model_modified_bob.cpp
   src/model_liggghts_contact.cpp
+  src/model_partitioned_bob.cpp
+  src/face_tubes.cpp
+  src/unit_table.cpp
   src/network.cpp
   src/linear_solver.cpp
   src/solver_cholmod.cpp
@@ -22,7 +25,7 @@ target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}
 target_include_directories(gk_thermal PRIVATE ${HYPRE_INCLUDE_DIR})  # HYPRE_config.h: the version in the provenance
 find_package(OpenMP REQUIRED)
 target_link_libraries(gk_thermal PUBLIC gk_io Eigen3::Eigen gk::cholmod OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PRIVATE gk_geometry tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # The amg solver (hypre BoomerAMG, Open MPI and their libraries) is a module that
 # make_amg_solver loads on first use: cholmod and pcg runs never load them (issue 21).

@@ -1,4 +1,5 @@
 #include "gk/structure.hpp"
+#include "gk/radical_faces.hpp"
 
 #include <fmt/format.h>
 
@@ -76,21 +77,6 @@ void check_linked_overlaps(const Snapshot& s, const NeighbourTable& table, const
   check_plate_overlaps(s, limit, source);
 }
 
-namespace {
-
-// The radical cells of a snapshot: periodic copies along periodic axes, wall images elsewhere.
-PowerCells cells_of(const Snapshot& s, const StructureOptions& o) {
-  // A periodic axis has no wall: its cells close through periodic copies, not mirrors.
-  const Container& c = s.container;
-  if (!c.any_periodic()) return radical_cells(s, o.image_depth_diameters);
-  return periodic_radical_cells(
-      s.position, s.radius,
-      PeriodicBox{{c.x_min, c.y_min, c.z_bottom}, {c.x_max, c.y_max, c.z_top}, c.periodic_axes},
-      o.image_depth_diameters);
-}
-
-}  // namespace
-
 StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
                                   const std::string& source, StructurePhases* phases) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -110,7 +96,7 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
   GrainStructure& g = res.grains;
   t0 = std::chrono::steady_clock::now();
   {
-    PowerCells cells = cells_of(s, o);
+    PowerCells cells = snapshot_radical_cells(s, o.image_depth_diameters);
     g.volume = std::move(cells.volume);
     g.faces = std::move(cells.faces);
     g.cell_flags = std::move(cells.flags);

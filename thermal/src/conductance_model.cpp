@@ -1,16 +1,60 @@
 #include "gk/conductance_model.hpp"
 
+#include <array>
+
+#include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
 
 namespace gk {
 
+namespace {
+
+using Factory = std::unique_ptr<ConductanceModel> (*)(const ThermalConfig&, const Snapshot&, const std::string&);
+
+// The registry: a model is one file and one line here.
+const std::array<std::pair<const char*, Factory>, 3> kModels = {{
+    {"modified-bob", make_modified_bob_model},
+    {"liggghts-contact", [](const ThermalConfig& c, const Snapshot&, const std::string&) { return make_liggghts_contact_model(c); }},
+    {"partitioned-bob", make_partitioned_bob_model},
+}};
+
+}  // namespace
+
+bool is_conductance_model(const std::string& name) {
+  for (const auto& m : kModels)
+    if (name == m.first) return true;
+  return false;
+}
+
+std::string conductance_model_names() {
+  std::string out;
+  for (size_t k = 0; k < kModels.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == kModels.size() ? " or " : ", ") + std::string(kModels[k].first);
+  return out;
+}
+
 std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cfg,
                                                          const Snapshot& snapshot,
                                                          const std::string& packing_file) {
-  if (cfg.model == "modified-bob") return make_modified_bob_model(cfg, snapshot, packing_file);
-  if (cfg.model == "liggghts-contact") return make_liggghts_contact_model(cfg);
-  throw InputError(cfg.source, "model.name", "unknown model '" + cfg.model + "'",
-                   "use modified-bob or liggghts-contact");
+  for (const auto& m : kModels)
+    if (cfg.model == m.first) return m.second(cfg, snapshot, packing_file);
+  throw InputError(cfg.source, "model.name", "unknown model '" + cfg.model + "'", "use " + conductance_model_names());
+}
+
+double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,
+                             double r_cont, double pressure) {
+  const double k_g = cfg.k_gas();
+  if (!cfg.smoluchowski) return k_g;
+  const double h = c.gap();
+  double length;
+  if (c.is_wall())
+    length = c.is_contact() ? bob::feature_length_wall_contact(c.r_i, r_cont)
+                            : bob::feature_length_wall_gap(c.r_i, h);
+  else
+    length = c.is_contact() ? bob::feature_length_pair_contact(c.r_i, c.r_j, r_cont)
+                            : bob::feature_length_pair_gap(c.r_i, c.r_j, h);
+  return bob::smoluchowski_conductivity(
+      k_g, gamma, bob::knudsen(cfg.temperature, cfg.gas.molecular_diameter, pressure, length));
 }
 
 }  // namespace gk

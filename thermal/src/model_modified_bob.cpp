@@ -40,7 +40,7 @@ class ModifiedBobModel : public ConductanceModel {
         alpha = std::numeric_limits<double>::infinity();
         resistance = 1.0 / bob::vacuum_contact_conductance(k_s, r_cont);
       } else {
-        const double k_gas = unit_gas_conductivity(c, r_cont, pressure);
+        const double k_gas = unit_gas_conductivity(cfg_, gamma_, c, r_cont, pressure);
         alpha = k_s / k_gas;
         const double f = c.is_contact()
                              ? bob::contact_factor(alpha, bob::contact_beta(alpha, r_cont, c.r_eff))
@@ -82,22 +82,6 @@ class ModifiedBobModel : public ConductanceModel {
       return c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
                          : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
     return factor_ * bob::hertz_contact_radius(c.r_eff, c.overlap);
-  }
-
-  // k'_g of the unit: Smoluchowski-reduced over its feature length L_f (eq. 2-6 ... 2-12).
-  double unit_gas_conductivity(const ContactUnit& c, double r_cont, double pressure) const {
-    const double k_g = cfg_.k_gas();
-    if (!cfg_.smoluchowski) return k_g;
-    const double h = c.gap();
-    double length;
-    if (c.is_wall())
-      length = c.is_contact() ? bob::feature_length_wall_contact(c.r_i, r_cont)
-                              : bob::feature_length_wall_gap(c.r_i, h);
-    else
-      length = c.is_contact() ? bob::feature_length_pair_contact(c.r_i, c.r_j, r_cont)
-                              : bob::feature_length_pair_gap(c.r_i, c.r_j, h);
-    return bob::smoluchowski_conductivity(
-        k_g, gamma_, bob::knudsen(cfg_.temperature, cfg_.gas.molecular_diameter, pressure, length));
   }
 
   bool use_cylinders(double alpha) const {

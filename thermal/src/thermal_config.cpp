@@ -1,4 +1,5 @@
 #include "gk/thermal_config.hpp"
+#include "gk/conductance_model.hpp"
 
 #include <toml++/toml.h>
 
@@ -39,7 +40,7 @@ const std::map<std::string, std::set<std::string>> kSchema = {
     {"material", {"name", "k_s", "molar_mass", "youngs_modulus", "poisson_ratio", "density"}},
     {"gas", {"name", "pressure", "temperature", "conductivity"}},
     {"model", {"name", "cylinders", "original_bob_above_alpha", "smoluchowski", "contact_radius",
-               "gap_cutoff", "chi", "chi_table"}},
+               "gap_cutoff", "chi", "chi_table", "unit_table"}},
     {"boundary", {"kind"}},
     {"solver", {"name", "tolerance", "auto_amg_above"}},
     {"sweep", {"pressures"}},
@@ -193,6 +194,15 @@ void check_combinations(const ThermalConfig& c, const std::string& file) {
   if (c.chi.kind != ChiRule::Kind::Paper && c.model != "modified-bob")
     throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + c.model + " has none",
                      "drop model.chi or use model.name = modified-bob");
+  if (c.model == "partitioned-bob") {
+    if (c.contact_radius != "lens")
+      throw InputError(file, "model.contact_radius", "partitioned-bob takes its necks from the grains' own geometry, "
+                       "the lens of the overlapping spheres (the geometry of its FEM units), not '" + c.contact_radius + "'",
+                       "set model.contact_radius = lens");
+    if (c.cylinders != "auto")
+      throw InputError(file, "model.cylinders", "partitioned-bob has no cylinders (its grains' bulk is in its flux tubes)",
+                       "drop model.cylinders");
+  }
   if (constant_chi && c.cylinders == "off")
     throw InputError(file, "model.chi", "a constant chi sets the cylinders' radius, but model.cylinders = off",
                      "drop model.chi or set model.cylinders = auto or on");
@@ -266,6 +276,7 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.chi = load_chi_rule(t, file);
   c.boundary = parse_boundary_kind(file, get<std::string>(t, "boundary", "kind", "plates", file));
   c.chi_table = get<std::string>(t, "model", "chi_table", c.chi_table, file);
+  c.unit_table = get<std::string>(t, "model", "unit_table", db + "/unit_table.h5", file);
   c.solver = get<std::string>(t, "solver", "name", c.solver, file);
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);
@@ -298,9 +309,8 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
     throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive or infinite k_g here", "check the gas entry's coefficients in gases.toml or give gas.conductivity");
   require_positive(c.original_bob_above_alpha, file, "model.original_bob_above_alpha", "alpha");
   if (c.auto_amg_above <= 0) throw InputError(file, "solver.auto_amg_above", "must be a positive number of unknowns", "the default is 50000");
-  if (c.model != "modified-bob" && c.model != "liggghts-contact")
-    throw InputError(file, "model.name", "unknown model '" + c.model + "'",
-                     "use modified-bob or liggghts-contact");
+  if (!is_conductance_model(c.model))
+    throw InputError(file, "model.name", "unknown model '" + c.model + "'", "use " + conductance_model_names());
   if (c.cylinders != "auto" && c.cylinders != "on" && c.cylinders != "off")
     throw InputError(file, "model.cylinders", "must be auto, on or off", "auto switches them off above original_bob_above_alpha");
   if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled" && c.contact_radius != "lens")

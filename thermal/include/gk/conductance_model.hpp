@@ -35,11 +35,22 @@ class ConductanceModel {
 std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cfg,
                                                          const Snapshot& snapshot,
                                                          const std::string& packing_file);
+// The registered model names (the one list: conductance_model.cpp).
+bool is_conductance_model(const std::string& name);
+std::string conductance_model_names();  // "a, b or c"
+
+// k'_g of a unit: k_g Smoluchowski-reduced over the unit's feature length L_f (eq. 2-6 ... 2-12),
+// or k_g itself with model.smoluchowski = false. r_cont: the unit's contact radius (0: a gap).
+double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,
+                             double r_cont, double pressure);
 
 // Implementations (one per file).
 std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& cfg,
                                                           const Snapshot& snapshot,
                                                           const std::string& packing_file);
 std::unique_ptr<ConductanceModel> make_liggghts_contact_model(const ThermalConfig& cfg);
+std::unique_ptr<ConductanceModel> make_partitioned_bob_model(const ThermalConfig& cfg,
+                                                             const Snapshot& snapshot,
+                                                             const std::string& packing_file);
 
 }  // namespace gk

@@ -57,7 +57,7 @@ struct ThermalConfig {
   double pressure = 1e5;       // Pa
   double temperature = 293.15; // K
   std::optional<double> fixed_gas_conductivity;  // W/mK, replaces the correlation
-  std::string model = "modified-bob";            // | "liggghts-contact"
+  std::string model = "modified-bob";            // | "liggghts-contact" | "partitioned-bob"
   std::string cylinders = "auto";                // auto | on | off
   double original_bob_above_alpha = 1e4;         // cylinders=auto switches them off above
   bool smoluchowski = true;
@@ -66,6 +66,7 @@ struct ThermalConfig {
   BoundaryKind boundary = BoundaryKind::Plates;  // boundary.kind
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
   std::string chi_table;                         // chi-table HDF5 file, for chi = fem
+  std::string unit_table;                        // FEM units for partitioned-bob (default: the database's)
   std::string solver = "auto";                   // cholmod | amg | pcg | auto
   double amg_tolerance = 1e-12;                  // relative residual
   long auto_amg_above = 50000;                   // unknowns: auto picks amg above this

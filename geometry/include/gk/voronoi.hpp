@@ -22,8 +22,26 @@ enum CellFlag : uint8_t {
 struct PowerSites {
   std::vector<Vec3> centre;
   std::vector<double> weight;  // r^2
+  std::vector<uint32_t> origin;  // the grain each site is (a copy or an image of); may be empty
   size_t n_real = 0;
   size_t n_periodic = 0;
+};
+
+// A face of grain `grain`'s cell, recorded on request (power_cells(..., record_faces)). The
+// other site is a grain (`other`, real when !other_copy), a periodic copy of grain `other`, or a
+// wall image of grain `other` (other_wall). A face between two real grains is recorded once,
+// from either of them; a face across a periodic boundary twice, once from each side, each time
+// against the other grain's copy. So the faces of grain g are those with grain == g and those
+// with other == g, !other_copy, !other_wall.
+struct CellFace {
+  uint32_t grain = 0;
+  uint32_t other = 0;
+  bool other_copy = false;
+  bool other_wall = false;
+  Vec3 grain_centre{0, 0, 0};  // the grain's centre as the triangulation had it (wrapped)
+  Vec3 other_centre{0, 0, 0};  // the other site's centre (a copy's or an image's own position)
+  double area = 0;
+  uint32_t first_vertex = 0, n_vertices = 0;  // its polygon in PowerCells::face_vertices, in order
 };
 
 // Per real site. Volume is NaN when the cell is unbounded or hidden.
@@ -31,6 +49,8 @@ struct PowerCells {
   std::vector<double> volume;
   std::vector<int32_t> faces;  // faces of non-negligible area, wall faces included
   std::vector<uint8_t> flags;  // CellFlag bits
+  std::vector<CellFace> face_list;  // only with record_faces: bounded faces of real grains
+  std::vector<Vec3> face_vertices;
 };
 
 // CellFlag bits that a cell vertex (power centre x of a tetrahedron, power = its squared
@@ -38,7 +58,8 @@ struct PowerCells {
 using VertexFlags = std::function<uint8_t(const Vec3& x, double power)>;
 
 // The CGAL part: regular triangulation of the sites and the volumes of the dual cells.
-PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags);
+// With `record_faces` (needs sites.origin) also the faces themselves.
+PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces = false);
 
 // Appends the mirror images across the plane x_axis = plane of those of the first `count` sites
 // that lie on the side `side` (+1: above the plane, -1: below) closer than `image_depth`.
@@ -54,6 +75,6 @@ PowerSites sites_with_wall_images(const Snapshot& s, double image_depth);
 bool inside_container(const Container& c, const Vec3& x, double tolerance);
 
 // Radical cells of a snapshot; images reach `image_depth_diameters` largest diameters deep.
-PowerCells radical_cells(const Snapshot& s, double image_depth_diameters = 3.0);
+PowerCells radical_cells(const Snapshot& s, double image_depth_diameters = 3.0, bool record_faces = false);
 
 }  // namespace gk

@@ -36,6 +36,7 @@ void add_periodic_copies(PowerSites& s, const Axes& a, int axis, double depth) {
       const double w = s.weight[i];
       p[axis] += k * a.length[axis];
       if (k != 0 && p[axis] >= lo - depth && p[axis] < hi + depth) {
+        s.origin.push_back(s.origin[i]);
         s.centre.push_back(p);
         s.weight.push_back(w);
       }
@@ -51,6 +52,8 @@ PowerSites sites_with_periodic_images(const std::vector<Vec3>& centre,
   s.centre = centre;
   s.weight = weight;
   s.n_real = centre.size();
+  s.origin.resize(centre.size());
+  for (size_t i = 0; i < centre.size(); ++i) s.origin[i] = static_cast<uint32_t>(i);
   for (int axis = 0; axis < 3; ++axis)
     if (a.periodic[axis]) add_periodic_copies(s, a, axis, depth);
   s.n_periodic = s.centre.size() - s.n_real;
@@ -102,7 +105,7 @@ double sure_depth(const Axes& a, double weight_spread) {
 }
 
 PowerCells cells_by_images(const std::vector<Vec3>& centre, const std::vector<double>& weight,
-                           const Axes& a, double depth) {
+                           const Axes& a, double depth, bool record_faces) {
   const auto [w_min, w_max] = std::minmax_element(weight.begin(), weight.end());
   const double longest = *std::max_element(a.length.begin(), a.length.end());
   const double tolerance = 1e-9 * std::max(longest, 2 * std::sqrt(*w_max));  // as radical_cells
@@ -112,7 +115,7 @@ PowerCells cells_by_images(const std::vector<Vec3>& centre, const std::vector<do
     PowerCells cells = power_cells(sites, [&](const Vec3& x, double power) -> uint8_t {
       return (inside_walls(a, x, tolerance) ? 0 : kCellOutside) |
              (copies_suffice(reach_of_copies(a, x, depth), power, *w_max) ? 0 : kCellShallowImages);
-    });
+    }, record_faces);
     const bool shallow = std::any_of(cells.flags.begin(), cells.flags.end(),
                                      [](uint8_t f) { return f & kCellShallowImages; });
     if (!shallow) return cells;
@@ -137,7 +140,8 @@ Axes checked_axes(const PeriodicBox& box) {
 
 PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
                                   const std::vector<double>& radius, const PeriodicBox& box,
-                                  double image_depth_diameters, PeriodicRoute route) {
+                                  double image_depth_diameters, PeriodicRoute route,
+                                  bool record_faces) {
   const Axes a = checked_axes(box);
   if (position.size() != radius.size() || position.empty())
     throw InputError("", "radius", "needs one radius per position and at least one grain");
@@ -154,6 +158,8 @@ PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
   // grains 4.7-5.8 s against 1.4-2.2 s, most of it P3RT3's insertion), and P3RT3 needs a set
   // dense enough for its 1-sheeted covering besides. The Periodic route stays as a cross-check.
   if (route == PeriodicRoute::Periodic) {
+    if (record_faces)
+      throw InputError("", "route", "faces are recorded on the images route only", "use PeriodicRoute::Auto");
     if (!is_periodic_cube(a))
       throw InputError("", "box", "CGAL's periodic triangulation takes fully periodic cubes only",
                        "use PeriodicRoute::Auto (explicit images)");
@@ -168,7 +174,7 @@ PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
   }
   // At least one radius deep: the doubling in cells_by_images must start above zero.
   const double r_max = *std::max_element(radius.begin(), radius.end());
-  return cells_by_images(centre, weight, a, std::max(image_depth_diameters * 2 * r_max, r_max));
+  return cells_by_images(centre, weight, a, std::max(image_depth_diameters * 2 * r_max, r_max), record_faces);
 }
 
 }  // namespace gk

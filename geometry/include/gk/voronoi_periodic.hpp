@@ -31,7 +31,8 @@ enum class PeriodicRoute {
 PowerCells periodic_radical_cells(const std::vector<Vec3>& position,
                                   const std::vector<double>& radius, const PeriodicBox& box,
                                   double image_depth_diameters = 3.0,
-                                  PeriodicRoute route = PeriodicRoute::Auto);
+                                  PeriodicRoute route = PeriodicRoute::Auto,
+                                  bool record_faces = false);
 
 // The CGAL route: a fully periodic cube [0, side)^3, centres inside it. Empty when P3RT3
 // cannot take the set: a weight spread of side^2/64 or more, or too few grains for CGAL's

@@ -7,7 +7,9 @@
 namespace gk {
 namespace {
 
-void add_site(PowerSites& s, const Vec3& c, double w) {
+// A copy or image of site k.
+void add_site(PowerSites& s, const Vec3& c, double w, size_t k) {
+  if (!s.origin.empty()) s.origin.push_back(s.origin[k]);
   s.centre.push_back(c);
   s.weight.push_back(w);
 }
@@ -41,7 +43,7 @@ void add_mirror_images(PowerSites& s, size_t count, int axis, double plane, int 
     const Vec3 p = s.centre[i];
     const double w = s.weight[i];
     if (wants_image(side * (p[axis] - plane), std::sqrt(w), image_depth))
-      add_site(s, mirror(p, axis, plane), w);
+      add_site(s, mirror(p, axis, plane), w, i);
   }
 }
 
@@ -51,6 +53,8 @@ PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
   out.centre = s.position;
   out.weight.reserve(s.size());
   for (double r : s.radius) out.weight.push_back(r * r);
+  out.origin.resize(s.size());
+  for (size_t i = 0; i < s.size(); ++i) out.origin[i] = static_cast<uint32_t>(i);
   const Container& c = s.container;
   const size_t n = s.size();
   add_mirror_images(out, n, 2, c.z_bottom, +1, image_depth);
@@ -65,7 +69,7 @@ PowerSites sites_with_wall_images(const Snapshot& s, double image_depth) {
   }
   for (size_t i = 0; i < n; ++i)
     if (wants_image(c.lateral_clearance(s.position[i]), s.radius[i], image_depth))
-      add_site(out, radial_reflection(s.position[i], c), out.weight[i]);
+      add_site(out, radial_reflection(s.position[i], c), out.weight[i], i);
   return out;
 }
 
@@ -74,14 +78,14 @@ bool inside_container(const Container& c, const Vec3& x, double tolerance) {
   return c.lateral_clearance(x) >= -tolerance;
 }
 
-PowerCells radical_cells(const Snapshot& s, double image_depth_diameters) {
+PowerCells radical_cells(const Snapshot& s, double image_depth_diameters, bool record_faces) {
   const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
   const PowerSites sites = sites_with_wall_images(s, image_depth_diameters * 2 * r_max);
   // Vertices on a wall come out within round-off of it.
   const double tolerance = 1e-9 * std::max(s.container.height(), 2 * r_max);
   return power_cells(sites, [&](const Vec3& x, double) -> uint8_t {
     return inside_container(s.container, x, tolerance) ? 0 : kCellOutside;
-  });
+  }, record_faces);
 }
 
 }  // namespace gk

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "gk/voronoi.hpp"
 #include "power_face.hpp"
@@ -33,9 +34,33 @@ using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, K, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 
+// The face between sites i and j (one of them real) in out.face_list, seen from a real grain.
+void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t j,
+                 const std::vector<Vec3>& ring) {
+  if (sites.origin.size() != sites.centre.size())
+    throw std::logic_error("power_cells: record_faces needs PowerSites::origin");
+  const size_t n = sites.n_real, first_wall = n + sites.n_periodic;
+  if (i >= n) std::swap(i, j);
+  const Vec3 d = power_face::sub(sites.centre[j], sites.centre[i]);
+  const double distance = std::sqrt(power_face::dot(d, d));
+  const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
+  CellFace f;
+  f.grain = i;
+  f.other = sites.origin[j];
+  f.other_copy = j >= n && j < first_wall;
+  f.other_wall = j >= first_wall;
+  f.grain_centre = sites.centre[i];
+  f.other_centre = sites.centre[j];
+  f.area = power_face::polygon_area(ring, u);
+  f.first_vertex = static_cast<uint32_t>(out.face_vertices.size());
+  f.n_vertices = static_cast<uint32_t>(ring.size());
+  out.face_vertices.insert(out.face_vertices.end(), ring.begin(), ring.end());
+  out.face_list.push_back(f);
+}
+
 }  // namespace
 
-PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags) {
+PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces) {
   const size_t n_all = sites.centre.size(), n = sites.n_real;
   std::vector<std::pair<WPoint, uint32_t>> points;
   points.reserve(n_all);
@@ -109,6 +134,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags)
         if (j < n) out.flags[j] |= bad;
         if (unbounded) continue;
         power_face::add_face(out, end(i), end(j), ring);
+        if (record_faces) record_face(out, sites, i, j, ring);
       }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))

@@ -1,0 +1,218 @@
+// partitioned-bob (issue 19): the face geometry and tube formulas by hand, the model against
+// the continuum FEM of SC and FCC lattices (the independent gmsh + dolfinx values quoted in the
+// issue, < 0.2 % converged), alpha = 1 exact, plates and grain layers against the periodic
+// cell, and the refusals.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cli_run.hpp"
+#include "gk/composite_bounds.hpp"
+#include "gk/face_tubes.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using gk::test::bin;
+using gk::test::run;
+
+std::string number(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string dir() {
+  static const std::string d = [] {
+    const auto p = fs::path(::testing::TempDir()) / ("gk_partitioned_" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p.string();
+  }();
+  return d;
+}
+
+// The square face of an SC pair, side 2 (r = 1), foot at its centre, normal z.
+gk::face::Polygon sc_face() {
+  return gk::face::polygon_about_foot({{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}, {0, 0, 1}, {0, 0, 1});
+}
+
+TEST(FaceTubes, ArcLengthInsideASquareByHand) {
+  const auto f = sc_face();
+  EXPECT_NEAR(f.inradius, 1.0, 1e-15);
+  EXPECT_NEAR(f.outradius, std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(gk::face::arc_length_inside(f, 0.5), M_PI, 1e-14);  // the whole circle
+  // beyond the inradius each of the 4 edges cuts away 2 acos(1/rho) of the circle
+  EXPECT_NEAR(gk::face::arc_length_inside(f, 1.2), 1.2 * (2 * M_PI - 8 * std::acos(1 / 1.2)), 1e-13);
+  EXPECT_NEAR(gk::face::arc_length_inside(f, 1.5), 0.0, 1e-14);
+  // the area: integral of L
+  EXPECT_NEAR(gk::face::integrate([](double) { return 1.0; }, &f, 0, f.outradius, {}), 4.0, 1e-9);
+  // a foot outside the face is refused
+  EXPECT_THROW(gk::face::polygon_about_foot({{1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {1, 2, 0}}, {0, 0, 0}, {0, 0, 1}),
+               std::invalid_argument);
+}
+
+TEST(FaceTubes, TubeSolidLengthAndConductanceByHand) {
+  EXPECT_NEAR(gk::face::tube_solid_length(1, 1.2, 0.6), 0.8, 1e-15);
+  EXPECT_NEAR(gk::face::tube_solid_length(1, 0.9, 0.1), 0.9, 1e-15);  // in the neck: up to the face
+  EXPECT_EQ(gk::face::tube_solid_length(1, 1.2, 1.1), 0.0);
+  const gk::face::TubeSides t{1, 1.1, 1, 1.1};
+  // rho = 0.6: solid 0.8 + 0.8 at k_s = 1, gas 0.3 + 0.3 at k_g = 0.1
+  EXPECT_NEAR(gk::face::tube_conductance_per_area(t, 1, 0.1, 0.6), 1 / (1.6 + 6.0), 1e-14);
+  EXPECT_EQ(gk::face::tube_conductance_per_area(t, 1, 0.0, 0.6), 0.0);  // a vacuum gap
+  const gk::face::TubeSides neck{1, 0.99, 1, 0.99};
+  EXPECT_NEAR(gk::face::tube_conductance_per_area(neck, 2, 0.0, 0.05), 2 / 1.98, 1e-14);
+}
+
+// One SC pair with gap h (r = 1): on the disc rho < 1 the tubes integrate in closed form,
+// 2 pi int_0^1 s ds / (A - B s) = 2 pi [-1/B - (A/B^2) ln((A - B)/A)], A = D/k_g,
+// B = 2 (1/k_g - 1/k_s); the square's corners beyond rho = 1 are gas of length D.
+TEST(FaceTubes, FaceIntegralOfOneSimpleCubicPairByHand) {
+  const double h = 0.01, D = 2 + h, k_s = 1, k_g = 0.1;
+  const gk::face::TubeSides t{1, D / 2, 1, D / 2};
+  auto tube = [&](double rho) { return gk::face::tube_conductance_per_area(t, k_s, k_g, rho); };
+  const double A = D / k_g, B = 2 * (1 / k_g - 1 / k_s);
+  const double disc = 2 * M_PI * (-1 / B - A / (B * B) * std::log((A - B) / A));
+  EXPECT_NEAR(gk::face::integrate(tube, nullptr, 0, 1, {}, 0), disc, 1e-5 * disc);
+  const auto f = sc_face();
+  const double face = gk::face::integrate(tube, nullptr, 0, 1, {}, 0) + gk::face::integrate(tube, &f, 1, f.outradius, {1});
+  EXPECT_NEAR(face, disc + k_g * (4 - M_PI) / D, 1e-5 * face);
+  // alpha = 1: k A / D
+  auto homogeneous = [&](double rho) { return gk::face::tube_conductance_per_area(t, 1, 1, rho); };
+  EXPECT_NEAR(gk::face::integrate(homogeneous, &f, 0, f.outradius, {1}), 4 / D, 1e-9);
+}
+
+struct Lattice {
+  std::string kind;
+  double neck;  // a / r of the lens
+  int cells;
+};
+
+// A periodic lattice of grains of radius 1 mm whose necks have radius a = neck r.
+std::string periodic_lattice(const Lattice& l) {
+  const std::string out = dir() + "/" + l.kind + "_" + std::to_string(l.neck) + ".h5";
+  if (fs::exists(out)) return out;
+  const double r = 1e-3, overlap = 2 * r * (1 - std::sqrt(1 - l.neck * l.neck));
+  const std::string c = std::to_string(l.cells);
+  const auto res = run(bin("packer/packer") + " lattice --periodic --kind " + l.kind + " --radius 0.001 --n " + c +
+                       "," + c + "," + c + " --gap " + number(-overlap) + " --out " + out);
+  EXPECT_EQ(res.code, 0) << res.output;
+  return out;
+}
+
+std::string partitioned_sets(double alpha) {
+  std::string s = " --set model.name=partitioned-bob --set model.contact_radius=lens --set material.k_s=1"
+                  " --set model.smoluchowski=false";
+  s += alpha > 0 ? " --set gas.conductivity=" + number(1 / alpha) : " --set gas.name=vacuum";
+  return s;
+}
+
+nlohmann::json read_json(const std::string& h5) {
+  std::ifstream f(h5.substr(0, h5.size() - 3) + ".json");
+  return nlohmann::json::parse(f);
+}
+
+// K of the periodic cell (k_s = 1), mean of the diagonal; checks symmetry on the way.
+double tensor_k(const std::string& cell, double alpha, const std::string& extra = "") {
+  static int n = 0;
+  const std::string out = dir() + "/tensor_" + std::to_string(n++) + ".h5";
+  const auto r = run(bin("thermal/thermal") + " tensor " + cell + " --quiet --out " + out + partitioned_sets(alpha) + extra);
+  EXPECT_EQ(r.code, 0) << r.output;
+  if (r.code != 0) return NAN;
+  const auto K = read_json(out)["tensors"][0]["K"];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) {
+        EXPECT_LT(std::fabs(K[a][b].get<double>()), 1e-5 * K[0][0].get<double>());
+      }
+  return (K[0][0].get<double>() + K[1][1].get<double>() + K[2][2].get<double>()) / 3;
+}
+
+TEST(PartitionedBob, HomogeneousCellsConductExactly) {
+  for (const Lattice& l : {Lattice{"sc", 0.05, 5}, Lattice{"fcc", 0.05, 4}})
+    EXPECT_NEAR(tensor_k(periodic_lattice(l), 1.0), 1.0, 1e-4) << l.kind;
+}
+
+// The continuum FEM of the issue (gmsh + dolfinx, P2, < 0.2 %), K / k_g, necks a/r = 0.05:
+// SC 3.508, 10.68, 54.75 at alpha = 10, 100, 1000 and 0.04786 k_s in a vacuum; FCC 5.539,
+// 23.59, 142.5. The paper's model misses them by -29 ... +63 %.
+TEST(PartitionedBob, SimpleCubicAndFccWithinTenPercentOfTheContinuum) {
+  struct Row {
+    Lattice lattice;
+    double alpha, fem_over_ks, phi;
+  };
+  const double phi_sc = 0.525524, phi_fcc = 0.74;  // solid fractions (FEM cells), for the HS bound
+  const Row rows[] = {{{"sc", 0.05, 5}, 10, 0.3508, phi_sc},   {{"sc", 0.05, 5}, 100, 0.1068, phi_sc},
+                      {{"sc", 0.05, 5}, 1000, 0.05475, phi_sc}, {{"sc", 0.05, 5}, 0, 0.04786, phi_sc},
+                      {{"fcc", 0.05, 4}, 10, 0.5539, phi_fcc},  {{"fcc", 0.05, 4}, 100, 0.2359, phi_fcc},
+                      {{"fcc", 0.05, 4}, 1000, 0.1425, phi_fcc}};
+  for (const Row& row : rows) {
+    const double k = tensor_k(periodic_lattice(row.lattice), row.alpha);
+    const std::string name = row.lattice.kind + " alpha " + std::to_string(row.alpha);
+    EXPECT_NEAR(k / row.fem_over_ks, 1.0, 0.10) << name << ": K = " << k;
+    if (row.lattice.kind == "sc") {
+      EXPECT_NEAR(k / row.fem_over_ks, 1.0, 0.03) << name;  // measured <= 1.6 %
+    }
+    if (row.alpha > 0) {
+      EXPECT_LT(k, gk::hashin_shtrikman_upper(1.0, 1 / row.alpha, row.phi)) << name;
+    }
+  }
+}
+
+// An SC column between plates whose outer grains sit half a gap from them: every plate unit is
+// half a pair, so k_eff of eq. 2-13 equals K_zz of the periodic cell; grain layers likewise
+// cover whole periods. Lateral box walls are adiabatic faces.
+TEST(PartitionedBob, PlatesAndGrainLayersMatchThePeriodicCell) {
+  const double gap = 2e-5;  // h / r = 0.02
+  const std::string cell = dir() + "/sc_gap_periodic.h5", bed = dir() + "/sc_gap_bed.h5";
+  ASSERT_EQ(run(bin("packer/packer") + " lattice --periodic --kind sc --radius 0.001 --n 5,5,5 --gap " + std::to_string(gap) +
+                " --out " + cell).code, 0);
+  ASSERT_EQ(run(bin("packer/packer") + " lattice --kind sc --radius 0.001 --n 3,3,6 --gap " + std::to_string(gap) +
+                " --plate-gap " + number(gap / 2) + " --out " + bed).code, 0);
+  for (double alpha : {1.0, 10.0, 300.0}) {
+    const double k_cell = tensor_k(cell, alpha);
+    const std::string out = dir() + "/bed_" + std::to_string(int(alpha)) + ".h5";
+    const auto r = run(bin("thermal/thermal") + " solve " + bed + " --quiet --out " + out + partitioned_sets(alpha));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const double k_bed = read_json(out)["solves"][0]["k_eff_flux"].get<double>();
+    EXPECT_NEAR(k_bed / k_cell, 1.0, 1e-3) << "plates, alpha " << alpha;
+    if (alpha == 1.0) {
+      EXPECT_NEAR(k_bed, 1.0, 1e-4);
+    }
+    const std::string out_layers = dir() + "/layers_" + std::to_string(int(alpha)) + ".h5";
+    const auto rl = run(bin("thermal/thermal") + " solve " + bed + " --quiet --out " + out_layers +
+                        partitioned_sets(alpha) + " --set boundary.kind=grain-layers");
+    ASSERT_EQ(rl.code, 0) << rl.output;
+    const double k_layers = read_json(out_layers)["solves"][0]["k_eff_flux"].get<double>();
+    EXPECT_NEAR(k_layers / k_cell, 1.0, 1e-3) << "grain layers, alpha " << alpha;
+  }
+}
+
+TEST(PartitionedBob, BadCombinationsAreNamedErrors) {
+  const std::string cell = periodic_lattice({"sc", 0.05, 5});
+  const struct {
+    std::string sets, expected;
+  } cases[] = {
+      {" --set model.contact_radius=hertz-rescaled", "model.contact_radius: partitioned-bob takes its necks"},
+      {" --set model.cylinders=on", "model.cylinders: partitioned-bob has no cylinders"},
+      {" --set model.chi=0.7", "model.chi: sets the cylinders of modified-bob"},
+      {" --set model.unit_table=" + dir() + "/none.h5", "model.unit_table: unit table does not exist"},
+  };
+  for (const auto& c : cases) {
+    std::string sets = partitioned_sets(10);
+    // the later --set wins
+    const auto r = run(bin("thermal/thermal") + " tensor " + cell + " --quiet --out " + dir() + "/bad.h5" + sets + c.sets);
+    EXPECT_EQ(r.code, 2) << c.sets << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.sets << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir() + "/bad.h5"));
+  }
+}
+
+}  // namespace

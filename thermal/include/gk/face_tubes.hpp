@@ -1,0 +1,85 @@
+#pragma once
+// Geometry and formulas of partitioned-bob (docs/thermal-model.md, "partitioned-bob", eqs. P1-P5):
+// a pair owns the gas of the radical face it shares; the face is crossed by axial flux tubes
+// from one centre plane to the other, each tube solid inside the spheres and gas between them.
+// Lengths in m, conductivities in W/mK.
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "gk/packing.hpp"
+
+namespace gk::face {
+
+// A convex face polygon in polar coordinates (rho, phi) about the foot of the line of centres
+// (the point where it crosses the face plane): each edge's line at distance p from the foot,
+// the edge seen under angles [phi0, phi1] measured from the line's normal.
+struct Edge {
+  double p = 0, phi0 = 0, phi1 = 0;
+};
+struct Polygon {
+  std::vector<Edge> edges;
+  double inradius = 0;   // min p: the disc of this radius about the foot lies in the face
+  double outradius = 0;  // largest vertex distance
+  std::vector<double> kinks;  // the p's and vertex distances: where L(rho) has a kink
+};
+
+// The face with vertices `ring` (in order, in the plane through `foot` normal to `normal`).
+// Throws std::invalid_argument when the foot lies outside the polygon (a grain hidden behind
+// its neighbour's face, which a radical face of two spheres never has).
+Polygon polygon_about_foot(const std::vector<Vec3>& ring, const Vec3& foot, const Vec3& normal);
+
+// L(rho): the length of the circle of radius rho about the foot inside the face (eq. P1), so that
+// the integral of g(rho) over the face is the integral of g(rho) L(rho) d rho.
+double arc_length_inside(const Polygon& face, double rho);
+
+// A pair's two sides: radius r and distance d from the centre to the face plane.
+struct TubeSides {
+  double r_i = 0, d_i = 0, r_j = 0, d_j = 0;
+  double length() const { return d_i + d_j; }
+};
+
+// Solid length of one side's tube at distance rho from the axis: sqrt(r^2 - rho^2), at most d
+// (past d the tube is in the neck: solid throughout); 0 beyond r (eq. P2).
+double tube_solid_length(double r, double d, double rho);
+
+// Conductance per area of the tube at rho, 1 / sum over sides [s/k_s + (d - s)/k_g] (eq. P3);
+// in a vacuum (k_g = 0) only tubes through the neck conduct.
+double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho);
+
+// Integral over rho in [lo, hi] of g(rho) w(rho) with w = L(rho) of `face` (or 2 pi rho when
+// face is null: a disc), Gauss-Legendre on pieces split at every kink of L, at `extra_breaks`
+// and, with `grade_from` >= lo, on pieces shrinking by 4 towards grade_from from above (where g
+// varies fastest: just outside the neck rim, or at the axis of a thin gap).
+double integrate(const std::function<double(double)>& g, const Polygon* face, double lo, double hi,
+                 const std::vector<double>& extra_breaks, double grade_from = -1);
+
+// The pieces of that rule: [lo, hi] split at the kinks of L (with a face), at extra_breaks and
+// by the grading.
+std::vector<double> quadrature_pieces(const Polygon* face, double lo, double hi,
+                                      const std::vector<double>& extra_breaks, double grade_from);
+
+// Its nodes: node(rho, weight) for every node, the weight including the map's Jacobian (the
+// caller multiplies by L(rho) or 2 pi rho). One pass serves several integrals.
+template <class Node>
+void for_each_node(const std::vector<double>& pieces, Node&& node) {
+  // 8-point Gauss-Legendre on [-1, 1]; on each piece rho = a + (b - a) S(u), S = 3u^2 - 2u^3:
+  // S' vanishes at both ends, which smooths the square-root ends of L(rho) (at an edge's
+  // distance) and of the tubes' solid length (at a sphere's radius) for the Gauss rule.
+  static constexpr std::array<double, 8> kNode = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                                  -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                                  0.7966664774136267,  0.9602898564975363};
+  static constexpr std::array<double, 8> kWeight = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                                    0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                                    0.2223810344533745, 0.1012285362903763};
+  for (size_t k = 0; k + 1 < pieces.size(); ++k) {
+    const double a = pieces[k], b = pieces[k + 1];
+    for (size_t q = 0; q < kNode.size(); ++q) {
+      const double u = 0.5 * (1 + kNode[q]);
+      node(a + (b - a) * u * u * (3 - 2 * u), 0.5 * kWeight[q] * (b - a) * 6 * u * (1 - u));
+    }
+  }
+}
+
+}  // namespace gk::face

@@ -1,0 +1,297 @@
+// partitioned-bob: each pair owns the gas of the radical face it shares (no gas counted twice,
+// the corner gas included), crossed by axial flux tubes; the neck and near-gap field of the
+// FEM unit (thermal chi-table) is added where the tubes cannot see it; the grains' solid is
+// shared between their faces so that the network is exact to first order in alpha - 1.
+// Equations P1-P5 of docs/thermal-model.md ("partitioned-bob").
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "gk/bob_formulas.hpp"
+#include "gk/chi_provider.hpp"
+#include "gk/conductance_model.hpp"
+#include "gk/error.hpp"
+#include "gk/face_tubes.hpp"
+#include "gk/radical_faces.hpp"
+#include "gk/unit_table.hpp"
+
+namespace gk {
+
+namespace {
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// One face with the geometry the formulas need, seen from grain i towards the other site.
+struct FaceGeometry {
+  face::Polygon polygon;
+  face::TubeSides sides;
+  double area = 0;
+  Vec3 direction{0, 0, 0};  // unit vector from grain i to the other site
+};
+
+// Volume of the cap of a sphere of radius r beyond a plane at distance d < r from its centre.
+double cap_volume(double r, double d) {
+  if (d >= r) return 0;
+  const double h = r - d;
+  return M_PI * h * h * (3 * r - h) / 3;
+}
+
+std::string fmt_share(double part, double whole) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g %%", whole > 0 ? 100 * part / whole : 0.0);
+  return buf;
+}
+
+constexpr uint32_t kNoGrain = std::numeric_limits<uint32_t>::max();
+
+uint64_t pair_key(uint32_t a, uint32_t b) {
+  return (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+class PartitionedBobModel : public ConductanceModel {
+ public:
+  PartitionedBobModel(const ThermalConfig& cfg, const Snapshot& s)
+      : cfg_(cfg), vacuum_(cfg.gas.is_vacuum()), table_(cfg.unit_table, "model.unit_table", false),
+        gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {
+    build_faces(s);
+    unit_excess_contact_ = tabulate_unit_excess(true);
+    unit_excess_gap_ = tabulate_unit_excess(false);
+  }
+
+  std::string name() const override { return "partitioned-bob"; }
+  // Every pair with a face is a unit: look as far as radical neighbours reach (in a vacuum
+  // only touching pairs conduct).
+  double gap_reach(double configured_cutoff) const override {
+    return vacuum_ ? 0.0 : std::max(configured_cutoff, kFaceReach);
+  }
+
+  std::vector<double> conductances(const std::vector<ContactUnit>& units, double pressure,
+                                   ModelStats& stats) const override {
+    std::vector<double> g(units.size(), 0.0);
+    std::vector<char> used(faces_.size(), 0);
+    double sum_alpha = 0;
+    size_t without_face = 0;
+    for (size_t u = 0; u < units.size(); ++u) {
+      const ContactUnit& c = units[u];
+      const int f = find_face(c);
+      if (f < 0) {
+        ++without_face;  // no shared face: its gas belongs to other pairs
+        continue;
+      }
+      const FaceGeometry& fg = faces_[size_t(f)];
+      used[size_t(f)] = 1;
+      const double r_cont = c.is_contact() ? (c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
+                                                          : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap))
+                                           : 0.0;
+      const double k_g = vacuum_ ? 0.0 : unit_gas_conductivity(cfg_, gamma_, c, r_cont, pressure);
+      if (!vacuum_) sum_alpha += cfg_.material.k_s / k_g;
+      // A plate unit is half of the pair of the grain and its mirror image (the plate is the
+      // face plane, at the unit's temperature): twice that pair's conductance.
+      const double c_share = c.is_wall() ? solid_share_[size_t(c.i)]
+                                         : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
+      const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
+      const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
+      const double h = pair_conductance(fg, k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
+      g[u] = c.is_wall() ? 2 * h : h;
+      if (!(g[u] >= 0) || !std::isfinite(g[u]))
+        throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
+                                 std::to_string(c.i) + "-" + std::to_string(c.j));
+    }
+    double area = 0, area_unused = 0;
+    for (size_t k = 0; k < faces_.size(); ++k) {
+      area += faces_[k].area;
+      if (!used[k]) area_unused += faces_[k].area;
+    }
+    stats.has_gas = !vacuum_;
+    stats.mean_alpha = vacuum_ || units.size() == without_face ? 0 : sum_alpha / double(units.size() - without_face);
+    stats.mean_chi = 0;
+    stats.units_with_cylinders = 0;
+    stats.contact_radius_factor = 1;
+    stats.note = "partitioned-bob: " + std::to_string(faces_.size()) + " radical faces, " +
+                 std::to_string(without_face) + " units without a face (no conductance), " +
+                 fmt_share(area_unused, area) + " of the face area beyond the units (no conductance), unit table " +
+                 table_.path() + (vacuum_ ? ", vacuum" : cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off");
+    return g;
+  }
+
+ private:
+  // Radical neighbours in a packing lie within about one radius of each other's surface;
+  // the faces beyond are counted in the note (their gas is left out).
+  static constexpr double kFaceReach = 1.0;
+  // Faces below this share of r_i r_j are where four or more cells meet along an edge (cubic
+  // lattices): round-off slivers, no face.
+  static constexpr double kSliverArea = 1e-8;
+
+  // Eq. P5: H = G_F + c (T_F - G_F) + w dH, with G_F = k_g A_F / D the face's gas alone, T_F the
+  // tube integral over the face (P3 with P1), c the grains' solid share (P4), dH = H_unit - T_unit
+  // the FEM unit's excess over the tubes of its own geometry (equal spheres of radius r_ij, the
+  // table's neck or gap, disc of radius r_ij), and w the share of the pair's tube excess on that
+  // disc that lies inside this face.
+  double pair_conductance(const FaceGeometry& fg, double k_g, double c_share, double r_unit, bool contact,
+                          double r_cont, double gap) const {
+    const double k_s = cfg_.material.k_s;
+    const face::TubeSides& t = fg.sides;
+    const double D = t.length();
+    auto tube = [&](double rho) { return face::tube_conductance_per_area(t, k_s, k_g, rho); };
+    const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;
+    const double inner = std::min(fg.polygon.inradius, r_unit);
+    const double outer = fg.polygon.outradius;
+    // [0, inner] lies in the face and in the disc: graded towards the neck rim (or a gap's axis)
+    double i_in = 0;
+    face::for_each_node(face::quadrature_pieces(nullptr, 0, inner, {neck, t.r_i, t.r_j}, neck),
+                        [&](double rho, double w) { i_in += w * 2 * M_PI * rho * tube(rho); });
+    // beyond it, one pass: the face inside and outside the disc, the disc, their common area
+    double t_face_disc = 0, t_face_beyond = 0, t_disc = 0, a_face_disc = M_PI * inner * inner;
+    face::for_each_node(
+        face::quadrature_pieces(&fg.polygon, inner, std::max(outer, r_unit), {neck, t.r_i, t.r_j, r_unit, outer}, -1),
+        [&](double rho, double w) {
+          const double f = tube(rho), l = rho < outer ? face::arc_length_inside(fg.polygon, rho) : 0.0;
+          if (rho < r_unit) {
+            t_face_disc += w * l * f;
+            a_face_disc += w * l;
+            t_disc += w * 2 * M_PI * rho * f;
+          } else {
+            t_face_beyond += w * l * f;
+          }
+        });
+    const double t_face = i_in + t_face_disc + t_face_beyond;
+    // the excess over the gas alone (k_g / D per area) on the disc and on face and disc
+    const double x_disc = i_in + t_disc - k_g / D * M_PI * r_unit * r_unit;
+    const double x_face_disc = i_in + t_face_disc - k_g / D * a_face_disc;
+    // alpha = 1 has no excess to share: share by area
+    const double w = x_disc > 0 ? std::clamp(x_face_disc / x_disc, 0.0, 1.0)
+                                : std::min(1.0, a_face_disc / (M_PI * r_unit * r_unit));
+    const double g_face = k_g * fg.area / D;
+    return g_face + c_share * (t_face - g_face) + w * unit_excess(k_g, r_unit, contact, r_cont, gap);
+  }
+
+  // dH of eq. P5 for a unit of radius r: the table's grid of dH / (k_s r) interpolated
+  // bilinearly in (ln alpha, ln ratio), clamped to its range; a vacuum is its largest alpha
+  // (1e6 in the shipped table: the gas then carries ~1e-5 of a neck's heat).
+  double unit_excess(double k_g, double r, bool contact, double r_cont, double gap) const {
+    if (vacuum_ && !contact) return 0;
+    const double k_s = cfg_.material.k_s;
+    const double alpha = vacuum_ ? table_.max_alpha() : k_s / k_g;
+    const UnitTable::Grid& g = table_.grid(contact);
+    const double ratio = contact ? r_cont / r : gap / r;
+    return k_s * r * bilinear_clamped(g.ln_alpha, g.ln_ratio, contact ? unit_excess_contact_ : unit_excess_gap_,
+                                      std::log(alpha), std::log(std::max(ratio, 1e-300)));
+  }
+
+  // At every node of the table: the FEM unit (equal spheres of radius 1, k_s = 1, cylinder of
+  // radius 1, centre planes isothermal) less the tubes of eq. P3 on the same disc. Zero at
+  // alpha = 1 (both are pi / D there), so the interpolation keeps alpha = 1 exact.
+  std::vector<double> tabulate_unit_excess(bool contact) const {
+    const UnitTable::Grid& g = table_.grid(contact);
+    std::vector<double> out;
+    for (size_t k = 0; k < g.ln_alpha.size(); ++k)
+      for (size_t l = 0; l < g.ln_ratio.size(); ++l) {
+        const double alpha = std::exp(g.ln_alpha[k]), ratio = std::exp(g.ln_ratio[l]);
+        const double d = contact ? std::sqrt(1 - ratio * ratio) : 1 + ratio / 2;
+        const face::TubeSides unit{1, d, 1, d};
+        auto tube = [&](double rho) { return face::tube_conductance_per_area(unit, 1, 1 / alpha, rho); };
+        const double neck = contact ? ratio : 0.0;
+        out.push_back(std::exp(g.ln_h_fem[k * g.ln_ratio.size() + l]) - face::integrate(tube, nullptr, 0, 1, {neck}, neck));
+      }
+    return out;
+  }
+
+  void build_faces(const Snapshot& s) {
+    const PowerCells cells = snapshot_radical_cells(s, 3.0, true);
+    const size_t n = s.size();
+    std::vector<double> measure(n, 0.0), solid(n, 0.0);
+    for (size_t i = 0; i < n; ++i) solid[i] = 4 * M_PI * s.radius[i] * s.radius[i] * s.radius[i] / 3;
+    for (const CellFace& cf : cells.face_list) {
+      const uint32_t i = cf.grain, j = cf.other;
+      const double r_i = s.radius[i], r_j = s.radius[j];
+      const Vec3 d = sub(cf.other_centre, cf.grain_centre);
+      const double distance = std::sqrt(dot(d, d));
+      FaceGeometry fg;
+      fg.direction = {d[0] / distance, d[1] / distance, d[2] / distance};
+      const double d_i = (distance * distance + r_i * r_i - r_j * r_j) / (2 * distance);
+      fg.sides = {r_i, d_i, r_j, distance - d_i};
+      const Vec3 foot = {cf.grain_centre[0] + d_i * fg.direction[0], cf.grain_centre[1] + d_i * fg.direction[1],
+                         cf.grain_centre[2] + d_i * fg.direction[2]};
+      std::vector<Vec3> ring(cells.face_vertices.begin() + cf.first_vertex,
+                             cells.face_vertices.begin() + cf.first_vertex + cf.n_vertices);
+      try {
+        fg.polygon = face::polygon_about_foot(ring, foot, fg.direction);
+      } catch (const std::invalid_argument&) {
+        continue;  // a sliver the line of centres misses: no tubes through it
+      }
+      fg.area = cf.area;
+      if (!(fg.area > kSliverArea * r_i * r_j)) continue;  // an edge of a degenerate lattice, not a face
+      // Eq. P4's measure: the solid length of each side's tubes integrated over its faces.
+      auto add_side = [&](uint32_t g, double r, double dd) {
+        measure[g] += face::integrate([&](double rho) { return face::tube_solid_length(r, dd, rho); },
+                                      &fg.polygon, 0, std::min(r, fg.polygon.outradius), {}, -1);
+        solid[g] -= cap_volume(r, dd);
+      };
+      add_side(i, r_i, d_i);
+      const bool other_real = !cf.other_copy && !cf.other_wall;
+      if (other_real) add_side(j, r_j, distance - d_i);
+      // Units: grain pairs (periodic copies included) and each grain's face with its own
+      // mirror image in a plate.
+      uint64_t key;
+      if (!cf.other_wall) {
+        key = pair_key(i, j);
+      } else {
+        const bool plate = j == i && std::fabs(fg.direction[2]) > 1 - 1e-9 && s.container.has_plates();
+        if (!plate) continue;  // lateral walls are adiabatic; faces with other grains' images carry nothing
+        key = pair_key(i, fg.direction[2] < 0 ? kNoGrain - 1 : kNoGrain - 2);
+      }
+      auto& entries = index_[key];
+      // a face across a periodic boundary comes twice, once from each grain: keep one
+      const bool twin = cf.other_copy && std::any_of(entries.begin(), entries.end(), [&](const auto& e) {
+        return e.second == j && dot(faces_[e.first].direction, fg.direction) < -0.99999;
+      });
+      if (twin) continue;
+      entries.push_back({faces_.size(), i});
+      faces_.push_back(std::move(fg));
+    }
+    solid_share_.assign(n, 1.0);
+    for (size_t i = 0; i < n; ++i)
+      if (measure[i] > 0) solid_share_[i] = solid[i] / (measure[i] / 3);
+  }
+
+  // The face of a unit: same grains, and the direction of the unit's normal (periodic copies
+  // of one pair have several faces).
+  int find_face(const ContactUnit& c) const {
+    const uint32_t i = uint32_t(c.i);
+    const uint32_t j = c.is_wall() ? (c.j == kBottomPlate ? kNoGrain - 1 : kNoGrain - 2) : uint32_t(c.j);
+    const auto it = index_.find(pair_key(i, j));
+    if (it == index_.end()) return -1;
+    int best = -1;
+    double best_align = 0.99;
+    for (const auto& [k, from] : it->second) {
+      const double align = (from == i ? 1.0 : -1.0) * dot(faces_[k].direction, c.normal);
+      if (align > best_align) {
+        best_align = align;
+        best = int(k);
+      }
+    }
+    return best;
+  }
+
+  const ThermalConfig& cfg_;
+  bool vacuum_;
+  UnitTable table_;
+  double gamma_;
+  std::vector<FaceGeometry> faces_;
+  std::vector<double> solid_share_;  // eq. P4 per grain
+  std::vector<double> unit_excess_contact_, unit_excess_gap_;  // dH / (k_s r) on the table's grid
+  std::unordered_map<uint64_t, std::vector<std::pair<size_t, uint32_t>>> index_;  // faces of a pair, seen from
+};
+
+}  // namespace
+
+std::unique_ptr<ConductanceModel> make_partitioned_bob_model(const ThermalConfig& cfg, const Snapshot& snapshot,
+                                                             const std::string&) {
+  return std::make_unique<PartitionedBobModel>(cfg, snapshot);
+}
+
+}  // namespace gk
