@@ -14,6 +14,7 @@
 
 #include "cli_run.hpp"
 #include "gk/composite_bounds.hpp"
+#include "gk/bob_formulas.hpp"
 #include "gk/face_tubes.hpp"
 
 namespace fs = std::filesystem;
@@ -195,12 +196,30 @@ TEST(PartitionedBob, PlatesAndGrainLayersMatchThePeriodicCell) {
   }
 }
 
+// Necks: a lattice's overlaps are geometric, so the default hertz-rescaled is the lens itself;
+// a packing that records a soft DEM modulus gets the real modulus' smaller Hertz neck, and in
+// a vacuum (conduction through the necks alone, nearly 2 k_s a each) K follows the neck radius.
+TEST(PartitionedBob, NecksFromTheGeometryOrRescaledFromASoftDem) {
+  const std::string lattice = periodic_lattice({"sc", 0.05, 5});
+  const std::string lens = " --set model.contact_radius=lens";
+  EXPECT_EQ(tensor_k(lattice, 10, " --set model.contact_radius=hertz-rescaled"), tensor_k(lattice, 10, lens));
+  const std::string soft = dir() + "/sc_soft_dem.h5";
+  const double r = 1e-3, overlap = 2 * r * (1 - std::sqrt(1 - 0.05 * 0.05));
+  ASSERT_EQ(run(bin("packer/packer") + " lattice --periodic --kind sc --radius 0.001 --n 5,5,5 --gap " + number(-overlap) +
+                " --youngs-modulus 5e6 --poisson 0.24 --out " + soft).code, 0);
+  const double k_lens = tensor_k(soft, 0, lens);
+  const double k_hertz = tensor_k(soft, 0, " --set model.contact_radius=hertz-rescaled");
+  const double a_lens = gk::bob::lens_contact_radius(r, r, overlap);
+  const double a_hertz = gk::bob::hertz_rescale_factor(5e6, 0.24, 72e9, 0.17) * gk::bob::hertz_contact_radius(r, overlap);
+  EXPECT_NEAR(k_lens, tensor_k(lattice, 0, lens), 1e-12);  // a recorded modulus changes nothing for the lens
+  EXPECT_NEAR((k_hertz / k_lens) / (a_hertz / a_lens), 1.0, 0.1) << k_hertz << " " << k_lens;
+}
+
 TEST(PartitionedBob, BadCombinationsAreNamedErrors) {
   const std::string cell = periodic_lattice({"sc", 0.05, 5});
   const struct {
     std::string sets, expected;
   } cases[] = {
-      {" --set model.contact_radius=hertz-rescaled", "model.contact_radius: partitioned-bob takes its necks"},
       {" --set model.cylinders=on", "model.cylinders: partitioned-bob has no cylinders"},
       {" --set model.chi=0.7", "model.chi: sets the cylinders of modified-bob"},
       {" --set model.unit_table=" + dir() + "/none.h5", "model.unit_table: unit table does not exist"},

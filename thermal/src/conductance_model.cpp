@@ -41,6 +41,24 @@ std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cf
   throw InputError(cfg.source, "model.name", "unknown model '" + cfg.model + "'", "use " + conductance_model_names());
 }
 
+HertzRescaling hertz_rescaling(const ThermalConfig& cfg, const Snapshot& snapshot, const std::string& packing_file) {
+  HertzRescaling r;
+  r.geometric = snapshot.dem.overlaps == "geometric" && !(snapshot.dem.youngs_modulus > 0);
+  if (cfg.contact_radius == "hertz-rescaled" && !r.geometric) {
+    if (!(snapshot.dem.youngs_modulus > 0))
+      throw InputError(packing_file, "dem/youngs_modulus",
+                       "unknown DEM modulus, needed by contact_radius = hertz-rescaled",
+                       "record it (packer import --youngs-modulus) or set model.contact_radius=overlap");
+    if (!(cfg.material.youngs_modulus > 0))
+      throw InputError(cfg.source, "material.youngs_modulus", "needed by hertz-rescaled");
+    const double nu_dem = snapshot.dem.poisson_ratio > 0 ? snapshot.dem.poisson_ratio
+                                                         : cfg.material.poisson_ratio;
+    r.factor = bob::hertz_rescale_factor(snapshot.dem.youngs_modulus, nu_dem,
+                                         cfg.material.youngs_modulus, cfg.material.poisson_ratio);
+  }
+  return r;
+}
+
 double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,
                              double r_cont, double pressure) {
   const double k_g = cfg.k_gas();

@@ -106,23 +106,8 @@ class ModifiedBobModel : public ConductanceModel {
 std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& cfg,
                                                           const Snapshot& snapshot,
                                                           const std::string& packing_file) {
-  double factor = 1.0;
-  // A generated lattice's overlaps are geometric: without a recorded modulus there is no DEM
-  // softening to undo, and hertz-rescaled is the overlap radius itself (factor 1).
-  const bool geometric = snapshot.dem.overlaps == "geometric" && !(snapshot.dem.youngs_modulus > 0);
-  if (cfg.contact_radius == "hertz-rescaled" && !geometric) {
-    if (!(snapshot.dem.youngs_modulus > 0))
-      throw InputError(packing_file, "dem/youngs_modulus",
-                       "unknown DEM modulus, needed by contact_radius = hertz-rescaled",
-                       "record it (packer import --youngs-modulus) or set model.contact_radius=overlap");
-    if (!(cfg.material.youngs_modulus > 0))
-      throw InputError(cfg.source, "material.youngs_modulus", "needed by hertz-rescaled");
-    const double nu_dem = snapshot.dem.poisson_ratio > 0 ? snapshot.dem.poisson_ratio
-                                                         : cfg.material.poisson_ratio;
-    factor = bob::hertz_rescale_factor(snapshot.dem.youngs_modulus, nu_dem,
-                                       cfg.material.youngs_modulus, cfg.material.poisson_ratio);
-  }
-  return std::make_unique<ModifiedBobModel>(cfg, factor, cfg.contact_radius == "hertz-rescaled" && geometric);
+  const HertzRescaling rescaling = hertz_rescaling(cfg, snapshot, packing_file);
+  return std::make_unique<ModifiedBobModel>(cfg, rescaling.factor, cfg.contact_radius == "hertz-rescaled" && rescaling.geometric);
 }
 
 }  // namespace gk

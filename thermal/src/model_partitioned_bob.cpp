@@ -54,8 +54,8 @@ uint64_t pair_key(uint32_t a, uint32_t b) {
 
 class PartitionedBobModel : public ConductanceModel {
  public:
-  PartitionedBobModel(const ThermalConfig& cfg, const Snapshot& s)
-      : cfg_(cfg), vacuum_(cfg.gas.is_vacuum()), table_(cfg.unit_table, "model.unit_table", false),
+  PartitionedBobModel(const ThermalConfig& cfg, const Snapshot& s, const HertzRescaling& rescaling)
+      : cfg_(cfg), rescaling_(rescaling), vacuum_(cfg.gas.is_vacuum()), table_(cfg.unit_table, "model.unit_table", false),
         gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {
     build_faces(s);
     unit_excess_contact_ = tabulate_unit_excess(true);
@@ -84,9 +84,7 @@ class PartitionedBobModel : public ConductanceModel {
       }
       const FaceGeometry& fg = faces_[size_t(f)];
       used[size_t(f)] = 1;
-      const double r_cont = c.is_contact() ? (c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
-                                                          : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap))
-                                           : 0.0;
+      const double r_cont = neck_radius(c);
       const double k_g = vacuum_ ? 0.0 : unit_gas_conductivity(cfg_, gamma_, c, r_cont, pressure);
       if (!vacuum_) sum_alpha += cfg_.material.k_s / k_g;
       // A plate unit is half of the pair of the grain and its mirror image (the plate is the
@@ -95,7 +93,7 @@ class PartitionedBobModel : public ConductanceModel {
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
       const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
-      const double h = pair_conductance(fg, k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
+      const double h = pair_conductance(relaxed(fg, c, r_cont), k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
       g[u] = c.is_wall() ? 2 * h : h;
       if (!(g[u] >= 0) || !std::isfinite(g[u]))
         throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
@@ -125,6 +123,28 @@ class PartitionedBobModel : public ConductanceModel {
   // Faces below this share of r_i r_j are where four or more cells meet along an edge (cubic
   // lattices): round-off slivers, no face.
   static constexpr double kSliverArea = 1e-8;
+
+  // The neck radius a of a contacting unit: the lens of the overlapping spheres (the geometry
+  // itself) for contact_radius = lens and for geometric overlaps (a lattice); with DEM overlaps
+  // the Hertz radius of the dumped overlap, rescaled to the real modulus (hertz-rescaled) or not
+  // (overlap), as modified-bob takes it.
+  double neck_radius(const ContactUnit& c) const {
+    if (!c.is_contact()) return 0.0;
+    if (cfg_.contact_radius == "lens" || rescaling_.geometric)
+      return c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap) : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
+    return rescaling_.factor * bob::hertz_contact_radius(c.r_eff, c.overlap);
+  }
+
+  // The face's tubes with the two spheres moved apart along the line of centres until their
+  // lens is the neck radius a (a soft DEM's overlap overstates the real one): each side then
+  // reaches its face plane at d = sqrt(r^2 - a^2). Unchanged for gaps and lens necks.
+  static FaceGeometry relaxed(const FaceGeometry& fg, const ContactUnit& c, double a) {
+    if (!c.is_contact()) return fg;
+    FaceGeometry out = fg;
+    out.sides.d_i = std::max(fg.sides.d_i, std::sqrt(std::max(0.0, fg.sides.r_i * fg.sides.r_i - a * a)));
+    out.sides.d_j = std::max(fg.sides.d_j, std::sqrt(std::max(0.0, fg.sides.r_j * fg.sides.r_j - a * a)));
+    return out;
+  }
 
   // Eq. P5: H = G_F + c (T_F - G_F) + w dH, with G_F = k_g A_F / D the face's gas alone, T_F the
   // tube integral over the face (P3 with P1), c the grains' solid share (P4), dH = H_unit - T_unit
@@ -177,9 +197,18 @@ class PartitionedBobModel : public ConductanceModel {
     const double k_s = cfg_.material.k_s;
     const double alpha = vacuum_ ? table_.max_alpha() : k_s / k_g;
     const UnitTable::Grid& g = table_.grid(contact);
+    const std::vector<double>& dh = contact ? unit_excess_contact_ : unit_excess_gap_;
+    auto at = [&](double ratio) {
+      return bilinear_clamped(g.ln_alpha, g.ln_ratio, dh, std::log(alpha), std::log(std::max(ratio, 1e-300)));
+    };
     const double ratio = contact ? r_cont / r : gap / r;
-    return k_s * r * bilinear_clamped(g.ln_alpha, g.ln_ratio, contact ? unit_excess_contact_ : unit_excess_gap_,
-                                      std::log(alpha), std::log(std::max(ratio, 1e-300)));
+    // necks below the table: linear in a from its two smallest (dH -> the touching unit's as a ->
+    // 0; a vacuum neck's 2 k_s a is linear), not clamped, which would give a small neck a big one's
+    if (contact && g.ln_ratio.size() > 1 && ratio < std::exp(g.ln_ratio[0])) {
+      const double a0 = std::exp(g.ln_ratio[0]), a1 = std::exp(g.ln_ratio[1]);
+      return k_s * r * (at(a0) + (ratio - a0) * (at(a1) - at(a0)) / (a1 - a0));
+    }
+    return k_s * r * at(ratio);
   }
 
   // At every node of the table: the FEM unit (equal spheres of radius 1, k_s = 1, cylinder of
@@ -278,6 +307,7 @@ class PartitionedBobModel : public ConductanceModel {
   }
 
   const ThermalConfig& cfg_;
+  HertzRescaling rescaling_;
   bool vacuum_;
   UnitTable table_;
   double gamma_;
@@ -290,8 +320,8 @@ class PartitionedBobModel : public ConductanceModel {
 }  // namespace
 
 std::unique_ptr<ConductanceModel> make_partitioned_bob_model(const ThermalConfig& cfg, const Snapshot& snapshot,
-                                                             const std::string&) {
-  return std::make_unique<PartitionedBobModel>(cfg, snapshot);
+                                                             const std::string& packing_file) {
+  return std::make_unique<PartitionedBobModel>(cfg, snapshot, hertz_rescaling(cfg, snapshot, packing_file));
 }
 
 }  // namespace gk

@@ -195,10 +195,6 @@ void check_combinations(const ThermalConfig& c, const std::string& file) {
     throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + c.model + " has none",
                      "drop model.chi or use model.name = modified-bob");
   if (c.model == "partitioned-bob") {
-    if (c.contact_radius != "lens")
-      throw InputError(file, "model.contact_radius", "partitioned-bob takes its necks from the grains' own geometry, "
-                       "the lens of the overlapping spheres (the geometry of its FEM units), not '" + c.contact_radius + "'",
-                       "set model.contact_radius = lens");
     if (c.cylinders != "auto")
       throw InputError(file, "model.cylinders", "partitioned-bob has no cylinders (its grains' bulk is in its flux tubes)",
                        "drop model.cylinders");

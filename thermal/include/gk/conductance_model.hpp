@@ -39,6 +39,15 @@ std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cf
 bool is_conductance_model(const std::string& name);
 std::string conductance_model_names();  // "a, b or c"
 
+// contact_radius = hertz-rescaled: the factor (E*_DEM / E*_real)^(1/3) on the dumped overlap's
+// Hertz radius; 1 otherwise and for geometric overlaps (a generated lattice without a recorded
+// modulus: no DEM softening to undo). Throws when the moduli it needs are unknown.
+struct HertzRescaling {
+  double factor = 1.0;
+  bool geometric = false;  // the snapshot's overlaps are geometric, not a DEM's
+};
+HertzRescaling hertz_rescaling(const ThermalConfig& cfg, const Snapshot& snapshot, const std::string& packing_file);
+
 // k'_g of a unit: k_g Smoluchowski-reduced over the unit's feature length L_f (eq. 2-6 ... 2-12),
 // or k_g itself with model.smoluchowski = false. r_cont: the unit's contact radius (0: a gap).
 double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,
