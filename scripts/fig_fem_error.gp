@@ -20,6 +20,7 @@ lt(l) = (l eq 'sc' ? 1 : (l eq 'bcc' ? 2 : 3))
 pt(c, r) = (c eq 'neck' ? (r < 0.03 ? 4 : (r < 0.07 ? 6 : 8)) : (r < 0.005 ? 5 : (r < 0.05 ? 7 : 9)))
 do for [model in "paper chi_fem partitioned"] {
   set title sprintf("network %s against the FEM (lines); HS upper bound (crosses)", model)
+  if (model eq "partitioned") { set yrange [-25:25] } else { set autoscale y }
   set arrow 1 from 2, 10 to 3e5, 10 nohead dt 2 lc rgb "gray40"
   set arrow 2 from 2, -10 to 3e5, -10 nohead dt 2 lc rgb "gray40"
   plot for [k=1:words(cases)] data using (sel(part(word(cases,k),1), part(word(cases,k),2), part(word(cases,k),3)+0) ? column('alpha_plot') : NaN):(column(model.'_error_pct')) \
