@@ -215,6 +215,17 @@ TEST(PartitionedBob, NecksFromTheGeometryOrRescaledFromASoftDem) {
   EXPECT_NEAR((k_hertz / k_lens) / (a_hertz / a_lens), 1.0, 0.1) << k_hertz << " " << k_lens;
 }
 
+// A pressure sweep gives each pressure what a single solve there gives, bit for bit (the face
+// quadrature's stored arc lengths are used the same way at the first pressure and the others).
+TEST(PartitionedBob, SweepEqualsSingleSolves) {
+  const std::string cell = periodic_lattice({"sc", 0.05, 5});
+  const std::string sets = " --quiet --set model.name=partitioned-bob --set gas.name=helium";
+  ASSERT_EQ(run(bin("thermal/thermal") + " tensor " + cell + sets + " --pressures 100,1000 --out " + dir() + "/sweep.h5").code, 0);
+  ASSERT_EQ(run(bin("thermal/thermal") + " tensor " + cell + sets + " --set gas.pressure=1000 --out " + dir() + "/single.h5").code, 0);
+  const auto sweep = read_json(dir() + "/sweep.h5")["tensors"][1]["K"], single = read_json(dir() + "/single.h5")["tensors"][0]["K"];
+  EXPECT_EQ(sweep, single);
+}
+
 TEST(PartitionedBob, BadCombinationsAreNamedErrors) {
   const std::string cell = periodic_lattice({"sc", 0.05, 5});
   const struct {

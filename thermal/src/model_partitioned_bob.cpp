@@ -93,7 +93,8 @@ class PartitionedBobModel : public ConductanceModel {
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
       const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
-      const double h = pair_conductance(relaxed(fg, c, r_cont), k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
+      const double h = pair_conductance(relaxed(fg, c, r_cont), arc_cache_[size_t(f)], k_g, c_share, r_unit,
+                                        c.is_contact(), r_cont, gap_unit);
       g[u] = c.is_wall() ? 2 * h : h;
       if (!(g[u] >= 0) || !std::isfinite(g[u]))
         throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
@@ -151,8 +152,10 @@ class PartitionedBobModel : public ConductanceModel {
   // the FEM unit's excess over the tubes of its own geometry (equal spheres of radius r_ij, the
   // table's neck or gap, disc of radius r_ij), and w the share of the pair's tube excess on that
   // disc that lies inside this face.
-  double pair_conductance(const FaceGeometry& fg, double k_g, double c_share, double r_unit, bool contact,
-                          double r_cont, double gap) const {
+  // `arcs` holds L(rho) at the face's outer quadrature nodes: geometry, the same at every
+  // pressure, filled on the first call (the arc lengths are half of the model's time).
+  double pair_conductance(const FaceGeometry& fg, std::vector<float>& arcs, double k_g, double c_share, double r_unit,
+                          bool contact, double r_cont, double gap) const {
     const double k_s = cfg_.material.k_s;
     const face::TubeSides& t = fg.sides;
     const double D = t.length();
@@ -166,10 +169,19 @@ class PartitionedBobModel : public ConductanceModel {
                         [&](double rho, double w) { i_in += w * 2 * M_PI * rho * tube(rho); });
     // beyond it, one pass: the face inside and outside the disc, the disc, their common area
     double t_face_disc = 0, t_face_beyond = 0, t_disc = 0, a_face_disc = M_PI * inner * inner;
+    const bool cached = !arcs.empty();
+    size_t node = 0;
     face::for_each_node(
         face::quadrature_pieces(&fg.polygon, inner, std::max(outer, r_unit), {neck, t.r_i, t.r_j, r_unit, outer}, -1),
         [&](double rho, double w) {
-          const double f = tube(rho), l = rho < outer ? face::arc_length_inside(fg.polygon, rho) : 0.0;
+          double l;
+          if (cached) {
+            l = arcs[node++];
+          } else {
+            arcs.push_back(float(rho < outer ? face::arc_length_inside(fg.polygon, rho) : 0.0));
+            l = arcs.back();  // as stored: the first pressure of a sweep sees what the others do
+          }
+          const double f = tube(rho);
           if (rho < r_unit) {
             t_face_disc += w * l * f;
             a_face_disc += w * l;
@@ -282,6 +294,7 @@ class PartitionedBobModel : public ConductanceModel {
       entries.push_back({faces_.size(), i});
       faces_.push_back(std::move(fg));
     }
+    arc_cache_.assign(faces_.size(), {});
     solid_share_.assign(n, 1.0);
     for (size_t i = 0; i < n; ++i)
       if (measure[i] > 0) solid_share_[i] = solid[i] / (measure[i] / 3);
@@ -312,6 +325,7 @@ class PartitionedBobModel : public ConductanceModel {
   UnitTable table_;
   double gamma_;
   std::vector<FaceGeometry> faces_;
+  mutable std::vector<std::vector<float>> arc_cache_;  // per face, see pair_conductance
   std::vector<double> solid_share_;  // eq. P4 per grain
   std::vector<double> unit_excess_contact_, unit_excess_gap_;  // dH / (k_s r) on the table's grid
   std::unordered_map<uint64_t, std::vector<std::pair<size_t, uint32_t>>> index_;  // faces of a pair, seen from
