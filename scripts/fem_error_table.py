@@ -47,6 +47,14 @@ def run(cmd, log):
         sys.exit(f"fem_error_table: command failed (exit {r.returncode}), see {log}: {' '.join(cmd)}")
 
 
+def run_fem(cmd, log):
+    """The FEM command; False (logged) when it fails, e.g. a cell gmsh cannot mesh at the table's settings."""
+    with open(log, "a") as f:
+        f.write("$ " + " ".join(cmd) + "\n")
+        f.flush()
+        return subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT).returncode == 0
+
+
 def reusable(fem_json, fem_cmd):
     """The FEM result of an earlier run of the same command (arguments after the executable), or None."""
     try:
@@ -103,6 +111,7 @@ def main():
         sys.exit(f"fem_error_table: --unit-table {a.unit_table} does not exist (configs/unit_table.h5 ships with the code)")
     models = network_models(a.chi_table, a.unit_table)
     rows = []
+    failed = []
     cases = [(k, s) for k in lattices for s in specs]
     t0 = time.time()
     for n, (kind, spec) in enumerate(cases):
@@ -123,7 +132,10 @@ def main():
             print(f"[fem-table] {name}: no FEM result yet, left out (--only-existing)", file=sys.stderr)
             continue
         if fem is None:
-            run(fem_cmd, log)
+            if not run_fem(fem_cmd, log):
+                print(f"[fem-table] {name}: the FEM failed (see {log}), left out of the table", file=sys.stderr)
+                failed.append(name)
+                continue
             with open(fem_json) as f:
                 fem = json.load(f)
         for res in fem["results"]:
@@ -154,6 +166,10 @@ def main():
     above = {m: sum(r[f"{m}_above_hs_upper"] for r in rows) for m, _ in models}
     for m, _ in models:
         print(f"{m}: largest |error| {worst[m]:.1f} %, {above[m]} of {len(rows)} rows above the HS upper bound")
+    with open(os.path.join(a.out, "fem_failed.txt"), "w") as f:
+        f.write("".join(n + "\n" for n in failed))
+    if failed:
+        print(f"FEM failed, left out: {', '.join(failed)} (listed in fem_failed.txt)")
 
 
 if __name__ == "__main__":
