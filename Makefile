@@ -11,7 +11,7 @@ DEBS := cmake g++ make pkg-config git \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libhdf5-dev libsuitesparse-dev libopenblas-dev libmetis-dev \
   libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
-  libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libspdlog-dev \
+  libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev \
   liggghts libliggghts-dev gnuplot-nox \
   libgmsh-dev libgetfem-dev python3 \
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py

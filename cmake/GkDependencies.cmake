@@ -1,7 +1,6 @@
 # Every third-party library comes from Debian packages (see Makefile DEPS).
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C CXX)
