@@ -92,6 +92,6 @@ gtest_discover_tests(thermal_fem_cell_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEO
 
 # partitioned-bob (issue 19): face formulas by hand, lattices against the continuum FEM
 add_executable(thermal_partitioned_test thermal_partitioned_test.cpp)
-target_link_libraries(thermal_partitioned_test PRIVATE gk_thermal nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(thermal_partitioned_test PRIVATE gk_thermal gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(thermal_partitioned_test thermal packer)
 gtest_discover_tests(thermal_partitioned_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

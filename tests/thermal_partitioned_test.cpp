@@ -16,6 +16,9 @@
 #include "gk/composite_bounds.hpp"
 #include "gk/bob_formulas.hpp"
 #include "gk/face_tubes.hpp"
+#include "gk/lattice.hpp"
+#include "gk/packing.hpp"
+#include "gk/provenance.hpp"
 
 namespace fs = std::filesystem;
 
@@ -213,6 +216,36 @@ TEST(PartitionedBob, NecksFromTheGeometryOrRescaledFromASoftDem) {
   const double a_hertz = gk::bob::hertz_rescale_factor(5e6, 0.24, 72e9, 0.17) * gk::bob::hertz_contact_radius(r, overlap);
   EXPECT_NEAR(k_lens, tensor_k(lattice, 0, lens), 1e-12);  // a recorded modulus changes nothing for the lens
   EXPECT_NEAR((k_hertz / k_lens) / (a_hertz / a_lens), 1.0, 0.1) << k_hertz << " " << k_lens;
+}
+
+// Unequal radii: a CsCl cell (BCC sites, corners r = 1.1 mm, centres 0.9 mm: the radical plane
+// off the middle, r_ij = 0.99 mm), necks a/r_ij = 0.05, gaps h/r_ij = 0.097 between corners.
+// thermal-fem cell (mirror cell, two meshes, changes 0.5 %) gives K/k_s 0.675019, 0.494318,
+// 0.173941, 0.0925854 at alpha 4, 10, 100, 1000 and 0.0815467 in a vacuum (run 2026-12-21);
+// partitioned-bob measured +2.2, +2.0, -4.3, -4.3, -0.2 %; the paper's model +65, +42, +10,
+// -30, +5 %.
+TEST(PartitionedBob, UnequalRadiiWithinTenPercentOfTheContinuum) {
+  gk::LatticeSpec spec;
+  spec.kind = gk::LatticeKind::BCC;
+  spec.periodic = true;
+  spec.gap = -2.4765954252593987e-06;  // with r 1.1 / 0.9 mm: lens a = 0.05 r_ij
+  gk::PackingFile f;
+  f.provenance = gk::make_provenance("test", "");
+  f.snapshots.push_back(gk::make_lattice(spec));
+  gk::Snapshot& s = f.snapshots.back();
+  const double a = s.container.lengths()[0] / spec.nx;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double fx = std::fmod(s.position[i][0] / a, 1.0);
+    s.radius[i] = std::min(fx, 1 - fx) < 0.1 ? 1.1e-3 : 0.9e-3;  // corners and body centres
+  }
+  const std::string cell = dir() + "/cscl.h5";
+  gk::write_packing(cell, f);
+  const double alphas[] = {4, 10, 100, 1000, 0};
+  const double fem[] = {0.675019, 0.494318, 0.173941, 0.0925854, 0.0815467};
+  for (int k = 0; k < 5; ++k) {
+    const double K = tensor_k(cell, alphas[k], " --set packing.max_overlap=0.1");
+    EXPECT_NEAR(K / fem[k], 1.0, 0.10) << "alpha " << alphas[k] << ": K = " << K;
+  }
 }
 
 // A pressure sweep gives each pressure what a single solve there gives, bit for bit (the face
