@@ -8,6 +8,7 @@
 #include "gk/composite_bounds.hpp"
 #include "gk/error.hpp"
 #include "gk/fem_cell.hpp"
+#include "gk/fem_unit.hpp"
 
 using namespace gk::fem;
 
@@ -125,6 +126,15 @@ TEST(FemCell, SimpleCubicAgreesWithAnIndependentFem) {
   const double a = 0.05, t = 1 - std::sqrt(1 - a * a), d = 2 * std::sqrt(1 - a * a);
   const double solid = 4.0 / 3 * M_PI - 6 * M_PI * t * t * (3 - t) / 3;
   EXPECT_NEAR(c.finest().solid_fraction, solid / (d * d * d), 2e-4);
+  // In a vacuum the SC octant's solid is the axisymmetric unit's (the sphere fits in both the
+  // square prism and the cylinder of radius r, the gas carries nothing): the 3-D cell equals
+  // `thermal unit` (2-D, alpha = 1e6: gas ~1e-5 of the neck's heat), H = 2 r K. Measured +1.0 %:
+  // the cell's neck-ring error, as against dolfinx above.
+  gk::fem::UnitGeometry unit;
+  unit.alpha = 1e6;
+  unit.contact_radius = a;
+  const double h_unit = gk::fem::solve_unit_converged(unit).h_fem;
+  EXPECT_NEAR(2 * k_of(c, 2, 2) / h_unit, 1, 0.015) << "unit " << h_unit;
 }
 
 TEST(FemCell, PrimitiveCellOfALatticeBlock) {
