@@ -1,4 +1,5 @@
 #include "gk/packing.hpp"
+#include "gk/sphere.hpp"
 
 #include <algorithm>
 #include <array>
@@ -176,7 +177,7 @@ void validate(const Snapshot& s, const std::string& file, const std::string& whe
 
 double container_packing_fraction(const Snapshot& s) {
   double v = 0;
-  for (double r : s.radius) v += 4.0 / 3.0 * M_PI * r * r * r;
+  for (double r : s.radius) v += sphere_volume(r);
   return v / s.container.volume();
 }
 

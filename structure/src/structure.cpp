@@ -1,4 +1,5 @@
 #include "gk/structure.hpp"
+#include "gk/sphere.hpp"
 #include "gk/radical_faces.hpp"
 
 #include <fmt/format.h>
@@ -58,7 +59,7 @@ double wall_distance(const Container& c, const Vec3& p) {
 }
 
 double voronoi_packing_fraction(double radius, double cell_volume) {
-  return 4.0 / 3.0 * M_PI * radius * radius * radius / cell_volume;
+  return sphere_volume(radius) / cell_volume;
 }
 
 // The shared overlap limit over the pairs the neighbour table links (every overlapping pair is

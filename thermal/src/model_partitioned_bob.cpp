@@ -16,6 +16,7 @@
 #include "gk/error.hpp"
 #include "gk/face_tubes.hpp"
 #include "gk/radical_faces.hpp"
+#include "gk/sphere.hpp"
 #include "gk/unit_table.hpp"
 
 namespace gk {
@@ -32,13 +33,6 @@ struct FaceGeometry {
   double area = 0;
   Vec3 direction{0, 0, 0};  // unit vector from grain i to the other site
 };
-
-// Volume of the cap of a sphere of radius r beyond a plane at distance d < r from its centre.
-double cap_volume(double r, double d) {
-  if (d >= r) return 0;
-  const double h = r - d;
-  return M_PI * h * h * (3 * r - h) / 3;
-}
 
 std::string fmt_share(double part, double whole) {
   char buf[32];
@@ -245,7 +239,7 @@ class PartitionedBobModel : public ConductanceModel {
     const PowerCells cells = snapshot_radical_cells(s, 3.0, true);
     const size_t n = s.size();
     std::vector<double> measure(n, 0.0), solid(n, 0.0);
-    for (size_t i = 0; i < n; ++i) solid[i] = 4 * M_PI * s.radius[i] * s.radius[i] * s.radius[i] / 3;
+    for (size_t i = 0; i < n; ++i) solid[i] = sphere_volume(s.radius[i]);
     for (const CellFace& cf : cells.face_list) {
       const uint32_t i = cf.grain, j = cf.other;
       const double r_i = s.radius[i], r_j = s.radius[j];
@@ -270,7 +264,7 @@ class PartitionedBobModel : public ConductanceModel {
       auto add_side = [&](uint32_t g, double r, double dd) {
         measure[g] += face::integrate([&](double rho) { return face::tube_solid_length(r, dd, rho); },
                                       &fg.polygon, 0, std::min(r, fg.polygon.outradius), {}, -1);
-        solid[g] -= cap_volume(r, dd);
+        solid[g] -= sphere_cap_volume(r, dd);
       };
       add_side(i, r_i, d_i);
       const bool other_real = !cf.other_copy && !cf.other_wall;
