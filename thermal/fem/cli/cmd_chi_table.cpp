@@ -9,6 +9,7 @@
 #include "fem_cli.hpp"
 #include "gk/atomic_file.hpp"
 #include "gk/chi_table.hpp"
+#include "gk/number_text.hpp"
 #include "gk/cli_main.hpp"
 #include "gk/elapsed.hpp"
 #include "gk/path_guard.hpp"
@@ -38,8 +39,8 @@ Run add_chi_table(CLI::App& table) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto units = compute_chi_table(grid, [](size_t done, size_t total, const ConvergedUnit& u, double elapsed) {
       const double eta = elapsed / done * (total - done);
-      fmt::print(stderr, "[chi-table] {:3d}/{} {:28s} H_FEM {:.5e} chi {:8.4f} {}{:.1f} s, ETA {:.0f} s\n", done, total,
-                 u.geometry.describe(), u.h_fem, std::isfinite(u.chi) ? u.chi : 0.0, u.converged ? "" : "NOT CONVERGED ",
+      fmt::print(stderr, "[chi-table] {:3d}/{} {:28s} H_FEM {:.5e} chi {:>8} {}{:.1f} s, ETA {:.0f} s\n", done, total,
+                 u.geometry.describe(), u.h_fem, number_or_dash(u.chi, "{:.4f}"), u.converged ? "" : "NOT CONVERGED ",
                  u.seconds, eta);
     });
     const std::vector<PowerFit> fits = standard_fits(units);

@@ -96,8 +96,11 @@ std::string cell_text(const ConvergedCell& c, const CellGeometry& g, const CellR
     for (const CellConductivity& r : l.results) s += fmt::format(" {:.6g}", r.mean_diagonal());
     s += "\n";
   }
-  s += fmt::format("  change over the last refinement: {:.3g} % ({}converged to {:g} %)\n", 100 * c.last_change,
-                   c.converged ? "" : "NOT ", 100 * ctx.tolerance);
+  if (c.levels.size() < 2)  // one mesh: no change to measure, so no claim of convergence
+    s += fmt::format("  one mesh only: convergence to {:g} % not checked (--max-levels 2 or more)\n", 100 * ctx.tolerance);
+  else
+    s += fmt::format("  change over the last refinement: {:.3g} % ({}converged to {:g} %)\n", 100 * c.last_change,
+                     c.converged ? "" : "NOT ", 100 * ctx.tolerance);
   s += "     alpha       K/k_s        K/k_g   HS lower/k_s  HS upper/k_s  anisotropy\n";
   for (const CellConductivity& r : f.results) {
     const double kg = gas_ratio(r.alpha);
