@@ -6,15 +6,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "gk/vec3.hpp"
 #include "gk/voronoi.hpp"
 
 namespace gk::power_face {
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using gk::cross;
+using gk::dot;
+using gk::sub;
 
 // Power of x with respect to a site: |x - c|^2 - w (the squared orthoradius for a vertex).
 inline double power(const Vec3& x, const Vec3& centre, double weight) {

@@ -1,5 +1,7 @@
 #include "gk/face_tubes.hpp"
 
+#include "gk/vec3.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -7,22 +9,13 @@
 namespace gk::face {
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 unit(const Vec3& a) {
-  const double n = std::sqrt(dot(a, a));
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
 double wrap_angle(double a) { return std::remainder(a, 2 * M_PI); }
 
 }  // namespace
 
 Polygon polygon_about_foot(const std::vector<Vec3>& ring, const Vec3& foot, const Vec3& normal) {
-  const Vec3 n = unit(normal);
-  const Vec3 e1 = unit(cross(n, std::fabs(n[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));
+  const Vec3 n = unit_vector(normal);
+  const Vec3 e1 = unit_vector(cross(n, std::fabs(n[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}));
   const Vec3 e2 = cross(n, e1);
   std::vector<std::array<double, 2>> v;
   for (const Vec3& x : ring) v.push_back({dot(sub(x, foot), e1), dot(sub(x, foot), e2)});

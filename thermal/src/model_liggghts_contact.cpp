@@ -23,8 +23,7 @@ class LiggghtsContactModel : public ConductanceModel {
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       if (!c.is_contact()) continue;
-      const double a = c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
-                                   : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
+      const double a = unit_contact_radius(c, true, 1.0);  // the lens
       g[u] = k_harm * std::sqrt(M_PI) * a;
     }
     stats.note = "solid contacts only (no gas), as LIGGGHTS heat/gran/conduction";

@@ -32,7 +32,7 @@ class ModifiedBobModel : public ConductanceModel {
 #pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static) if (units.size() > 5 * kParallelAboveGrains)
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
-      const double r_cont = contact_radius(c);
+      const double r_cont = unit_contact_radius(c, cfg_.contact_radius == "lens", factor_);
       double resistance, alpha;
       if (vacuum_) {
         g[u] = 0;  // a gap carries nothing
@@ -74,16 +74,6 @@ class ModifiedBobModel : public ConductanceModel {
   }
 
  private:
-  // r_cont of a contacting unit (0 for a gap): Hertz from the overlap (sec. 2.1), optionally
-  // rescaled to the real modulus, or the exact lens circle of the undeformed spheres.
-  double contact_radius(const ContactUnit& c) const {
-    if (!c.is_contact()) return 0.0;
-    if (cfg_.contact_radius == "lens")
-      return c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap)
-                         : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
-    return factor_ * bob::hertz_contact_radius(c.r_eff, c.overlap);
-  }
-
   bool use_cylinders(double alpha) const {
     if (cfg_.cylinders == "on") return true;
     if (cfg_.cylinders == "off") return false;

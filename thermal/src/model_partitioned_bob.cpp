@@ -3,9 +3,10 @@
 // FEM unit (thermal chi-table) is added where the tubes cannot see it; the grains' solid is
 // shared between their faces so that the network is exact to first order in alpha - 1.
 // Equations P1-P5 of docs/thermal-model.md ("partitioned-bob").
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <unordered_map>
@@ -18,13 +19,11 @@
 #include "gk/radical_faces.hpp"
 #include "gk/sphere.hpp"
 #include "gk/unit_table.hpp"
+#include "gk/vec3.hpp"
 
 namespace gk {
 
 namespace {
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // One face with the geometry the formulas need, seen from grain i towards the other site.
 struct FaceGeometry {
@@ -33,12 +32,6 @@ struct FaceGeometry {
   double area = 0;
   Vec3 direction{0, 0, 0};  // unit vector from grain i to the other site
 };
-
-std::string fmt_share(double part, double whole) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g %%", whole > 0 ? 100 * part / whole : 0.0);
-  return buf;
-}
 
 constexpr uint32_t kNoGrain = std::numeric_limits<uint32_t>::max();
 
@@ -87,8 +80,8 @@ class PartitionedBobModel : public ConductanceModel {
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
       const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
-      const double h = pair_conductance(relaxed(fg, c, r_cont), arc_cache_[size_t(f)], k_g, c_share, r_unit,
-                                        c.is_contact(), r_cont, gap_unit);
+      const double h = pair_conductance(fg, relaxed(fg.sides, c, r_cont), arc_cache_[size_t(f)], k_g, c_share,
+                                        r_unit, c.is_contact(), r_cont, gap_unit);
       g[u] = c.is_wall() ? 2 * h : h;
       if (!(g[u] >= 0) || !std::isfinite(g[u]))
         throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
@@ -106,7 +99,7 @@ class PartitionedBobModel : public ConductanceModel {
     stats.contact_radius_factor = 1;
     stats.note = "partitioned-bob: " + std::to_string(faces_.size()) + " radical faces, " +
                  std::to_string(without_face) + " units without a face (no conductance), " +
-                 fmt_share(area_unused, area) + " of the face area beyond the units (no conductance), unit table " +
+                 fmt::format("{:.2g} %", area > 0 ? 100 * area_unused / area : 0.0) + " of the face area beyond the units (no conductance), unit table " +
                  table_.path() + (vacuum_ ? ", vacuum" : cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off");
     return g;
   }
@@ -119,25 +112,20 @@ class PartitionedBobModel : public ConductanceModel {
   // lattices): round-off slivers, no face.
   static constexpr double kSliverArea = 1e-8;
 
-  // The neck radius a of a contacting unit: the lens of the overlapping spheres (the geometry
-  // itself) for contact_radius = lens and for geometric overlaps (a lattice); with DEM overlaps
-  // the Hertz radius of the dumped overlap, rescaled to the real modulus (hertz-rescaled) or not
-  // (overlap), as modified-bob takes it.
+  // The neck radius a of a contacting unit: as modified-bob takes it, except that geometric
+  // overlaps (a lattice) give the lens, the geometry itself, whatever contact_radius says.
   double neck_radius(const ContactUnit& c) const {
-    if (!c.is_contact()) return 0.0;
-    if (cfg_.contact_radius == "lens" || rescaling_.geometric)
-      return c.is_wall() ? bob::plane_lens_contact_radius(c.r_i, c.overlap) : bob::lens_contact_radius(c.r_i, c.r_j, c.overlap);
-    return rescaling_.factor * bob::hertz_contact_radius(c.r_eff, c.overlap);
+    return unit_contact_radius(c, cfg_.contact_radius == "lens" || rescaling_.geometric, rescaling_.factor);
   }
 
   // The face's tubes with the two spheres moved apart along the line of centres until their
   // lens is the neck radius a (a soft DEM's overlap overstates the real one): each side then
   // reaches its face plane at d = sqrt(r^2 - a^2). Unchanged for gaps and lens necks.
-  static FaceGeometry relaxed(const FaceGeometry& fg, const ContactUnit& c, double a) {
-    if (!c.is_contact()) return fg;
-    FaceGeometry out = fg;
-    out.sides.d_i = std::max(fg.sides.d_i, std::sqrt(std::max(0.0, fg.sides.r_i * fg.sides.r_i - a * a)));
-    out.sides.d_j = std::max(fg.sides.d_j, std::sqrt(std::max(0.0, fg.sides.r_j * fg.sides.r_j - a * a)));
+  static face::TubeSides relaxed(const face::TubeSides& t, const ContactUnit& c, double a) {
+    if (!c.is_contact()) return t;
+    face::TubeSides out = t;
+    out.d_i = std::max(t.d_i, std::sqrt(std::max(0.0, t.r_i * t.r_i - a * a)));
+    out.d_j = std::max(t.d_j, std::sqrt(std::max(0.0, t.r_j * t.r_j - a * a)));
     return out;
   }
 
@@ -148,10 +136,10 @@ class PartitionedBobModel : public ConductanceModel {
   // disc that lies inside this face.
   // `arcs` holds L(rho) at the face's outer quadrature nodes: geometry, the same at every
   // pressure, filled on the first call (the arc lengths are half of the model's time).
-  double pair_conductance(const FaceGeometry& fg, std::vector<float>& arcs, double k_g, double c_share, double r_unit,
-                          bool contact, double r_cont, double gap) const {
+  // `t`: the face's tube sides, relaxed to the unit's neck.
+  double pair_conductance(const FaceGeometry& fg, const face::TubeSides& t, std::vector<float>& arcs, double k_g,
+                          double c_share, double r_unit, bool contact, double r_cont, double gap) const {
     const double k_s = cfg_.material.k_s;
-    const face::TubeSides& t = fg.sides;
     const double D = t.length();
     auto tube = [&](double rho) { return face::tube_conductance_per_area(t, k_s, k_g, rho); };
     const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;

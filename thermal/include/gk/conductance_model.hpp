@@ -48,6 +48,11 @@ struct HertzRescaling {
 };
 HertzRescaling hertz_rescaling(const ThermalConfig& cfg, const Snapshot& snapshot, const std::string& packing_file);
 
+// r_cont of a contacting unit (0 for a gap): with `lens` the circle in which the undeformed
+// spheres (or sphere and plate) intersect, else the Hertz radius of the overlap (sec. 2.1)
+// times `hertz_factor` (hertz_rescaling's factor, 1 for contact_radius = overlap).
+double unit_contact_radius(const ContactUnit& c, bool lens, double hertz_factor);
+
 // k'_g of a unit: k_g Smoluchowski-reduced over the unit's feature length L_f (eq. 2-6 ... 2-12),
 // or k_g itself with model.smoluchowski = false. r_cont: the unit's contact radius (0: a gap).
 double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,
