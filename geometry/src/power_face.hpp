@@ -56,8 +56,9 @@ inline void add_to_cell(PowerCells& out, const End& self, const End& other, doub
   if (other.wall) out.flags[self.grain] |= kCellCutByWall;
 }
 
-// Adds the bounded face between a and b (ring = its vertices in order) to their cells.
-inline void add_face(PowerCells& out, const End& a, const End& b, const std::vector<Vec3>& ring) {
+// Adds the bounded face between a and b (ring = its vertices in order) to their cells; returns
+// its area.
+inline double add_face(PowerCells& out, const End& a, const End& b, const std::vector<Vec3>& ring) {
   const Vec3 d = sub(b.centre, a.centre);
   const double distance = std::sqrt(dot(d, d));
   const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
@@ -65,6 +66,7 @@ inline void add_face(PowerCells& out, const End& a, const End& b, const std::vec
   const bool counted = area > 1e-10 * std::max(a.weight, b.weight);  // not a degenerate sliver
   add_to_cell(out, a, b, distance, area, counted);
   add_to_cell(out, b, a, distance, area, counted);
+  return area;
 }
 
 }  // namespace gk::power_face

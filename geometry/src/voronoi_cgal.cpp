@@ -34,16 +34,14 @@ using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, K, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 
-// The face between sites i and j (one of them real) in out.face_list, seen from a real grain.
+// The face between sites i and j (one of them real), of area `area`, in out.face_list, seen
+// from a real grain.
 void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t j,
-                 const std::vector<Vec3>& ring) {
+                 const std::vector<Vec3>& ring, double area) {
   if (sites.origin.size() != sites.centre.size())
     throw std::logic_error("power_cells: record_faces needs PowerSites::origin");
   const size_t n = sites.n_real, first_wall = n + sites.n_periodic;
   if (i >= n) std::swap(i, j);
-  const Vec3 d = power_face::sub(sites.centre[j], sites.centre[i]);
-  const double distance = std::sqrt(power_face::dot(d, d));
-  const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
   CellFace f;
   f.grain = i;
   f.other = sites.origin[j];
@@ -51,7 +49,7 @@ void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t 
   f.other_wall = j >= first_wall;
   f.grain_centre = sites.centre[i];
   f.other_centre = sites.centre[j];
-  f.area = power_face::polygon_area(ring, u);
+  f.area = area;
   f.first_vertex = static_cast<uint32_t>(out.face_vertices.size());
   f.n_vertices = static_cast<uint32_t>(ring.size());
   out.face_vertices.insert(out.face_vertices.end(), ring.begin(), ring.end());
@@ -133,8 +131,8 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
         if (i < n) out.flags[i] |= bad;
         if (j < n) out.flags[j] |= bad;
         if (unbounded) continue;
-        power_face::add_face(out, end(i), end(j), ring);
-        if (record_faces) record_face(out, sites, i, j, ring);
+        const double area = power_face::add_face(out, end(i), end(j), ring);
+        if (record_faces) record_face(out, sites, i, j, ring, area);
       }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))
