@@ -276,6 +276,16 @@ TEST(PartitionedBob, BadCombinationsAreNamedErrors) {
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.sets << ": " << r.output;
     EXPECT_FALSE(fs::exists(dir() + "/bad.h5"));
   }
+  // the unit table is an input: an output over it is refused and the table left as it was
+  const std::string table = dir() + "/unit_table_copy.h5";
+  fs::copy_file("configs/unit_table.h5", table, fs::copy_options::overwrite_existing);
+  const auto size = fs::file_size(table);
+  const auto r = run(bin("thermal/thermal") + " tensor " + cell + " --quiet --out " + table + partitioned_sets(10) +
+                     " --set model.unit_table=" + table);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("model.unit_table"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(table), size);
+  EXPECT_EQ(run("cmp -s " + table + " configs/unit_table.h5").code, 0);
 }
 
 }  // namespace

@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
     if (units) sets.push_back("output.units=true");
     if (allow_overlap) sets.push_back("packing.allow_overlap=true");
     gk::ThermalConfig cfg = gk::load_thermal_config(config, sets, database);
-    gk::check_output_paths({{"model.chi_table", cfg.chi_table}}, outputs);  // named by the config
+    gk::check_output_paths({{"model.chi_table", cfg.chi_table}, {"model.unit_table", cfg.unit_table}},
+                           outputs);  // named by the config
     const gk::Provenance packing_prov = gk::read_provenance(packing);
     gk::Snapshot snap = gk::read_snapshot(packing, cfg.snapshot);
     const gk::ResultProvenance prov{packing, cfg.snapshot + " (" + snap.label + ")", packing_prov.generator,
