@@ -389,38 +389,42 @@ void radiation_case(int repeats) {
              pairs, images, vf.links.size() - pairs - images, vf.escaped, worst_sum, returned, exposed);
 }
 
-// Issue 20's second goal: the operating-point solve (k(T) in every unit, radiation through the
-// radiosity network, Picard) against one linear solve of the same D40 packing, both after their
-// geometry (and view factors); goal <= 5x, median of `repeats`.
+// Issue 20's second goal: the operating-point solve against one linear solve of the same network
+// (goal <= 5x, median of `repeats`, each after its geometry and view factors), in two cases:
+// k(T) alone (cholmod, the same network as the linear conduction solve), and k(T) with
+// radiation through the radiosity network (amg: the linear reference is one solve of the full
+// conduction + radiosity network at 850 K, from zero to the solver tolerance).
 void nonlinear_case(int repeats) {
   const gk::Snapshot s = d40();
   const std::vector<std::string> base = {"material.name=SiO2", "packing.max_overlap=0.1"};
-  std::vector<std::string> hot = base;
-  for (const char* k : {"model.properties=temperature", "radiation.model=view-factor", "radiation.emissivity=0.9",
-                        "boundary.hot_temperature=1000", "boundary.cold_temperature=700"})
-    hot.push_back(k);
-  const auto lin_cfg = gk::load_thermal_config("", base, gk::default_database_dir());
-  const auto hot_cfg = gk::load_thermal_config("", hot, gk::default_database_dir());
-  const gk::ThermalProblem lin(s, lin_cfg, "bench"), nl(s, hot_cfg, "bench");
-  auto median_solve = [&](const gk::ThermalProblem& p, gk::SolveResult& last) {
+  auto with = [&](std::initializer_list<const char*> keys) {
+    std::vector<std::string> v = base;
+    for (const char* k : keys) v.push_back(k);
+    return gk::load_thermal_config("", v, gk::default_database_dir());
+  };
+  const auto lin_cfg = with({});
+  const auto kt_cfg = with({"model.properties=temperature", "boundary.hot_temperature=1000",
+                            "boundary.cold_temperature=300"});
+  const auto hot_cfg = with({"model.properties=temperature", "radiation.model=view-factor", "radiation.emissivity=0.9",
+                             "boundary.hot_temperature=1000", "boundary.cold_temperature=700"});
+  const gk::ThermalProblem lin(s, lin_cfg, "bench"), kt(s, kt_cfg, "bench"), nl(s, hot_cfg, "bench");
+  auto median_of = [&](auto&& run) {
     std::vector<double> t;
     for (int k = 0; k < repeats; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      last = p.solve({1e5}).front();
+      run();
       t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
   };
-  gk::SolveResult a, b;
-  const double t_lin = median_solve(lin, a), t_nl = median_solve(nl, b);
-  // One linear solve of the same conduction + radiosity network (conductances at 850 K, amg to
-  // the solver tolerance from zero): what a single Picard iteration would cost without reuse.
+  gk::SolveResult a, b, c;
+  const double t_lin = median_of([&] { a = lin.solve({1e5}).front(); });
+  const double t_kt = median_of([&] { c = kt.solve({1e5}).front(); });
+  const double t_nl = median_of([&] { b = nl.solve({1e5}).front(); });
   double t_same = 0;
-  if (const gk::RadiationNetwork* rad = nl.radiation()) {
-    std::vector<double> t_same_runs;
-    for (int k = 0; k < repeats; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
+  if (const gk::RadiationNetwork* rad = nl.radiation())
+    t_same = median_of([&] {
       gk::ModelStats st;
       std::vector<gk::ContactUnit> units = nl.units();
       units.insert(units.end(), rad->units.begin(), rad->units.end());
@@ -434,22 +438,28 @@ void nonlinear_case(int repeats) {
       solver->analyse(net.matrix);
       solver->factorize(net.matrix);
       (void)solver->solve(rhs);
-      t_same_runs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(t_same_runs.begin(), t_same_runs.end());
-    t_same = t_same_runs[t_same_runs.size() / 2];
-  }
+    });
+  auto parts = [](const gk::SolveResult& r) {
+    fmt::print("    its parts: conductances {:.3f} s, pattern {:.3f} s, assembly {:.3f} s, factorisations / set-ups {:.3f} s, "
+               "solves {:.3f} s (most inner iterations {})\n",
+               r.conductance_s, r.pattern_s, r.assemble_s, r.timings.factorize_s, r.timings.solve_s, r.timings.iterations);
+  };
+  auto verdict = [](double ratio) { return ratio <= 5 ? "met" : "NOT met"; };
   fmt::print("operating point, D40 dump ({} grains, SiO2 in helium at 1e5 Pa, load average {:.2f}; median of {}):\n",
              s.size(), load_average(), repeats);
-  fmt::print("  linear solve {:.3f} s (k_eff {:.6g} W/mK at 293.15 K)\n", t_lin, a.k_eff_flux);
-  fmt::print("  k(T) + radiation (e 0.9, plates 700 / 1000 K, {} radiation units, view factors {:.2f} s apart): {:.3f} s, "
-             "{} Picard iterations, k_eff {:.6g} W/mK, radiative share {:.3f}\n",
-             nl.radiation() ? nl.radiation()->units.size() : 0, b.radiation_s, t_nl, b.iterations, b.k_eff_flux,
-             b.radiative_share);
-  // One Picard iteration is one linear solve of the full (conduction + radiosity) network.
-  fmt::print("  solver {}; one linear solve of the same network {:.3f} s; ratio to it {:.2f} (goal <= 5: {}); to the "
-             "linear conduction solve {:.1f}\n",
-             b.solver, t_same, t_nl / t_same, t_nl <= 5 * t_same ? "met" : "NOT met", t_nl / t_lin);
+  fmt::print("  linear conduction solve ({}) {:.3f} s (k_eff {:.6g} W/mK at 293.15 K)\n", a.solver, t_lin, a.k_eff_flux);
+  fmt::print("  k(T) alone ({}, plates 300 / 1000 K): {:.3f} s, {} Picard iterations, k_eff {:.6g} W/mK; ratio to the "
+             "linear solve {:.2f} (goal <= 5: {})\n",
+             c.solver, t_kt, c.iterations, c.k_eff_flux, t_kt / t_lin, verdict(t_kt / t_lin));
+  parts(c);
+  fmt::print("  k(T) + radiation ({}, e 0.9, plates 700 / 1000 K, {} radiation units, view factors {:.2f} s apart): "
+             "{:.3f} s, {} Picard iterations, k_eff {:.6g} W/mK, radiative share {:.3f}\n",
+             b.solver, nl.radiation() ? nl.radiation()->units.size() : 0, b.radiation_s, t_nl, b.iterations,
+             b.k_eff_flux, b.radiative_share);
+  parts(b);
+  fmt::print("    one linear solve of the same network {:.3f} s; ratio to it {:.2f} (goal <= 5: {}); to the linear "
+             "conduction solve {:.1f}\n",
+             t_same, t_nl / t_same, verdict(t_nl / t_same), t_nl / t_lin);
 }
 
 std::vector<std::string> split(const std::string& s) {

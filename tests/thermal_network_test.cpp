@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
@@ -339,6 +340,102 @@ TEST(Network, SolvingThreeRightHandSidesAtOnceEqualsThreeSolves) {
     }
     EXPECT_EQ(solver->factorizations(), 1) << solver->name();
   }
+}
+
+// A conduction network's reduced Laplacian: a 3-D grid of unknowns, each edge a conductance
+// `scale(edge) * g`, g in [1, 2), and a conductance to a held boundary on the grid's faces.
+gk::SymmetricLower grid_laplacian(int n, const std::function<double(int)>& scale) {
+  uint64_t seed = 777;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  const int size = n * n * n;
+  std::vector<Eigen::Triplet<double, int64_t>> entries;
+  int edge = 0;
+  auto index = [n](int i, int j, int k) { return (k * n + j) * n + i; };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = index(i, j, k);
+        const int next[3] = {i + 1 < n ? index(i + 1, j, k) : -1, j + 1 < n ? index(i, j + 1, k) : -1,
+                             k + 1 < n ? index(i, j, k + 1) : -1};
+        for (int b : next) {
+          const double g = (1 + uniform()) * scale(edge++);
+          if (b < 0) {
+            entries.emplace_back(a, a, g);  // to the boundary
+            continue;
+          }
+          entries.emplace_back(a, a, g);
+          entries.emplace_back(b, b, g);
+          entries.emplace_back(std::max(a, b), std::min(a, b), -g);
+        }
+      }
+  gk::SymmetricLower m(size, size);
+  m.setFromTriplets(entries.begin(), entries.end());
+  return m;
+}
+
+// A nonlinear loop's solves (issue 20): after a factorisation or AMG set-up, a matrix whose
+// values moved a little is solved on the old one as preconditioner, to the tolerance asked
+// and without a new factorisation; values that moved far make the solver set up afresh,
+// still to the tolerance. pcg cannot reuse and says so.
+TEST(Network, SolversReuseTheirFactorisationWhenTheValuesMoveLittle) {
+  const int n = 12;
+  uint64_t seed = 99;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0;
+  };
+  std::vector<double> near(3 * n * n * n), far(near.size());
+  for (size_t e = 0; e < near.size(); ++e) {
+    near[e] = 1 + 0.2 * uniform();                // a Picard step: conductances within 20 %
+    far[e] = std::pow(10.0, 8 * uniform() - 4);  // a different network: 1e-4 .. 1e4
+  }
+  const gk::SymmetricLower a = grid_laplacian(n, [](int) { return 1.0; });
+  const gk::SymmetricLower a_near = grid_laplacian(n, [&](int e) { return near[static_cast<size_t>(e)]; });
+  const gk::SymmetricLower a_far = grid_laplacian(n, [&](int e) { return far[static_cast<size_t>(e)]; });
+  std::vector<double> rhs(static_cast<size_t>(a.rows()));
+  for (double& v : rhs) v = uniform();
+  auto exact = [&](const gk::SymmetricLower& m) {
+    auto d = gk::make_cholmod_solver();
+    d->analyse(m);
+    d->factorize(m);
+    return d->solve(rhs);
+  };
+  auto largest_difference = [](const std::vector<double>& x, const std::vector<double>& y) {
+    double err = 0, norm = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      err = std::max(err, std::abs(x[i] - y[i]));
+      norm = std::max(norm, std::abs(y[i]));
+    }
+    return err / norm;
+  };
+  const std::vector<double> x_near = exact(a_near), x_far = exact(a_far);
+  for (auto& solver : {gk::make_cholmod_solver(), gk::make_amg_solver(1e-12)}) {
+    solver->analyse(a);
+    solver->factorize(a);
+    (void)solver->solve(rhs);
+    ASSERT_TRUE(solver->update_values(a_near)) << solver->name();
+    solver->set_tolerance(1e-11);
+    const std::vector<double> x = solver->solve(rhs);
+    EXPECT_LE(gk::relative_residual(a_near, x, rhs), 1e-10) << solver->name();
+    EXPECT_LT(largest_difference(x, x_near), 1e-8) << solver->name();
+    EXPECT_GT(solver->timings().iterations, 0) << solver->name();  // it iterated on the old factor
+    EXPECT_EQ(solver->factorizations(), 1) << solver->name();
+    EXPECT_EQ(solver->reuses(), 1) << solver->name();
+    // A second update from the same preconditioner, starting from a guess.
+    ASSERT_TRUE(solver->update_values(a_far)) << solver->name();
+    solver->set_initial_guess(x);
+    const std::vector<double> y = solver->solve(rhs);
+    EXPECT_LE(gk::relative_residual(a_far, y, rhs), 1e-10) << solver->name();
+    EXPECT_LT(largest_difference(y, x_far), 1e-6) << solver->name();
+    EXPECT_EQ(solver->factorizations(), 2) << solver->name() << ": values 1e8 apart must be set up afresh";
+  }
+  auto pcg = gk::make_pcg_solver(1e-12);
+  pcg->analyse(a);
+  pcg->factorize(a);
+  EXPECT_FALSE(pcg->update_values(a_near));
 }
 
 // CHOLMOD names the column (of the reordered matrix) where one not positive definite fails.

@@ -24,6 +24,14 @@ void LinearSolver::factorize(const SymmetricLower& a) {
   timings_.factorize_s = seconds_since(t0);
 }
 
+bool LinearSolver::update_values(const SymmetricLower& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool kept = do_update_values(a);
+  if (kept) ++reuses_;
+  timings_.factorize_s = seconds_since(t0);
+  return kept;
+}
+
 Eigen::MatrixXd LinearSolver::solve(const Eigen::MatrixXd& b) {
   const auto t0 = std::chrono::steady_clock::now();
   timings_.iterations = 0;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 
 #include "gk/linear_solver.hpp"
@@ -61,6 +62,45 @@ class AmgSolver : public IterativeSolver {
 
   void do_factorize(const SymmetricLower& a) override {
     release();
+    load(a);
+    set_up_hierarchy();
+  }
+
+  // The hierarchy stays (its coarse levels are those of the last factorize); a V-cycle smooths
+  // on the finest level of whatever matrix PCG passes it, so only PCG sees the new values. The
+  // matrix the hierarchy was built on stays alive with it.
+  bool do_update_values(const SymmetricLower& a) override {
+    if (!amg_) return false;
+    if (ij_ != hierarchy_ij_) HYPRE_IJMatrixDestroy(ij_);
+    load(a);
+    make_pcg(reinterpret_cast<HYPRE_PtrToSolverFcn>(keep_hierarchy));
+    stale_ = true;
+    return true;
+  }
+
+  Eigen::VectorXd solve_one(const Eigen::VectorXd& rhs) override {
+    if (stale_) {
+      HYPRE_PCGSetMaxIter(pcg_, kStaleHierarchyIterations);
+      std::optional<Eigen::VectorXd> x = pcg_solve(rhs, /*throw_if_unconverged=*/false);
+      if (x) return *x;
+      // the values moved too far for the old hierarchy: set one up on the matrix they are now
+      HYPRE_IJMatrix current = ij_;
+      ij_ = nullptr;
+      release();
+      ij_ = current;
+      HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void**>(&parcsr_));
+      set_up_hierarchy();
+      count_factorization();
+    }
+    return *pcg_solve(rhs, true);
+  }
+
+ private:
+  // PCG iterations on an old hierarchy before setting up a new one.
+  static constexpr HYPRE_Int kStaleHierarchyIterations = 60;
+  static HYPRE_Int keep_hierarchy(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_ParVector) { return 0; }
+
+  void load(const SymmetricLower& a) {
     const auto full = full_by_rows<HYPRE_BigInt>(a);
     std::vector<HYPRE_Int> ncols(n_);
     for (HYPRE_BigInt r = 0; r < n_; ++r) ncols[r] = static_cast<HYPRE_Int>(full.outerIndexPtr()[r + 1] - full.outerIndexPtr()[r]);
@@ -72,7 +112,11 @@ class AmgSolver : public IterativeSolver {
                             full.valuePtr());
     HYPRE_IJMatrixAssemble(ij_);
     HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void**>(&parcsr_));
+  }
 
+  void set_up_hierarchy() {
+    hierarchy_ij_ = ij_;
+    stale_ = false;
     HYPRE_BoomerAMGCreate(&amg_);
     HYPRE_BoomerAMGSetCoarsenType(amg_, 10);   // HMIS: cheap, good in 3-D
     HYPRE_BoomerAMGSetInterpType(amg_, 6);     // extended+i, pairs with HMIS
@@ -84,18 +128,23 @@ class AmgSolver : public IterativeSolver {
     HYPRE_BoomerAMGSetMaxIter(amg_, 1);
     HYPRE_BoomerAMGSetTol(amg_, 0.0);
     HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
+    make_pcg(reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup));
+  }
 
+  // A fresh PCG on parcsr_ with the hierarchy as its preconditioner, set up by `setup` on first solve.
+  void make_pcg(HYPRE_PtrToSolverFcn setup) {
+    if (pcg_) HYPRE_ParCSRPCGDestroy(pcg_);
     HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg_);
     HYPRE_PCGSetTol(pcg_, tol_);
     HYPRE_PCGSetTwoNorm(pcg_, 1);
     HYPRE_PCGSetMaxIter(pcg_, 1000);
     HYPRE_PCGSetPrintLevel(pcg_, 0);
-    HYPRE_PCGSetPrecond(pcg_, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
-                        reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup), amg_);
+    HYPRE_PCGSetPrecond(pcg_, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve), setup, amg_);
     setup_done_ = false;
   }
 
-  Eigen::VectorXd solve_one(const Eigen::VectorXd& rhs) override {
+  // nullopt when PCG stops short of the tolerance and `throw_if_unconverged` is false.
+  std::optional<Eigen::VectorXd> pcg_solve(const Eigen::VectorXd& rhs, bool throw_if_unconverged) {
     HYPRE_IJVector b, x;
     make_vector(b, rhs);
     // the caller's start (a nonlinear loop's last iterate), else zero
@@ -103,7 +152,6 @@ class AmgSolver : public IterativeSolver {
       make_vector(x, Eigen::Map<const Eigen::VectorXd>(initial_guess_.data(), rhs.size()));
     else
       make_vector(x, Eigen::VectorXd::Zero(rhs.size()));
-    initial_guess_.clear();
     HYPRE_ParVector pb, px;
     HYPRE_IJVectorGetObject(b, reinterpret_cast<void**>(&pb));
     HYPRE_IJVectorGetObject(x, reinterpret_cast<void**>(&px));
@@ -121,13 +169,15 @@ class AmgSolver : public IterativeSolver {
     HYPRE_IJVectorDestroy(b);
     HYPRE_IJVectorDestroy(x);
     timings_.iterations = std::max(timings_.iterations, static_cast<int>(iters));
-    if (!(res <= tol_ * 10))
+    if (!(res <= tol_ * 10)) {
+      if (!throw_if_unconverged) return std::nullopt;
       throw std::runtime_error("AMG-PCG did not converge: relative residual " + std::to_string(res) +
                                " after " + std::to_string(iters) + " iterations");
+    }
+    initial_guess_.clear();
     return out;
   }
 
- private:
   void make_vector(HYPRE_IJVector& v, const Eigen::VectorXd& data) {
     HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n_ - 1, &v);
     HYPRE_IJVectorSetObjectType(v, HYPRE_PARCSR);
@@ -138,18 +188,19 @@ class AmgSolver : public IterativeSolver {
   void release() {
     if (pcg_) HYPRE_ParCSRPCGDestroy(pcg_);
     if (amg_) HYPRE_BoomerAMGDestroy(amg_);
+    if (hierarchy_ij_ && hierarchy_ij_ != ij_) HYPRE_IJMatrixDestroy(hierarchy_ij_);
     if (ij_) HYPRE_IJMatrixDestroy(ij_);
     pcg_ = amg_ = nullptr;
-    ij_ = nullptr;
+    ij_ = hierarchy_ij_ = nullptr;
   }
 
   double tol_;
   HYPRE_BigInt n_ = 0;
   std::vector<HYPRE_BigInt> rows_;
-  HYPRE_IJMatrix ij_ = nullptr;
+  HYPRE_IJMatrix ij_ = nullptr, hierarchy_ij_ = nullptr;  // the matrix solved; the one the hierarchy was built on
   HYPRE_ParCSRMatrix parcsr_ = nullptr;
   HYPRE_Solver amg_ = nullptr, pcg_ = nullptr;
-  bool setup_done_ = false;
+  bool setup_done_ = false, stale_ = false;
 };
 
 }  // namespace

@@ -21,6 +21,12 @@ namespace {
 
 double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
+// An inexact Picard solve reduces the nonlinear residual by this factor (a forcing term in the
+// sense of Eisenstat & Walker 1996): small against Picard's own contraction (~0.1 per
+// iteration here), so the outer convergence keeps its rate.
+constexpr double kForcing = 1e-2;
+
+
 }  // namespace
 
 // Peak of a uniform slab 0 <= z <= L with volumetric source q and conductivity k (textbook 1-D
@@ -181,6 +187,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
       g.insert(g.end(), g_rad.begin(), g_rad.end());
     }
     r.conductance_s += seconds_since(t0);
+    bool fresh = false;  // the solver sets up this iteration's matrix afresh
     if (!solver || !same_active_set(net, units, g)) {
       t0 = std::chrono::steady_clock::now();
       net = build_reduced_network(nodes, units, g, held);
@@ -206,6 +213,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
       r.pattern_s += seconds_since(t0);
       solver->analyse(net.matrix);
       r.timings.analyse_s = solver->timings().analyse_s;
+      fresh = true;
     }
     t0 = std::chrono::steady_clock::now();
     assemble(net, units, g, plates, rhs);
@@ -214,15 +222,18 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
         if (static_cast<size_t>(net.grain_of_unknown[k]) < n)  // radiosity nodes generate nothing
           rhs[k] += generated[static_cast<size_t>(net.grain_of_unknown[k])];
     r.assemble_s += seconds_since(t0);
-    // Inexact Picard: while the temperatures still move, an iterative solver starts from the last
-    // iterate and stops at 1e-3 of the last change (the tolerance itself once near convergence).
-    bool exact = true;  // this solve reaches the solver's own tolerance
-    if (it > 1 && x.size() == net.unknowns()) {
-      solver->set_initial_guess(x);
-      exact = change <= 100 * c.nonlinear_tolerance;
-      solver->set_tolerance(exact ? c.amg_tolerance : std::clamp(1e-3 * change, c.amg_tolerance, 1e-6));
-    }
-    solver->factorize(net.matrix);
+    // Inexact Picard (NT-2): each solve starts from the last iterate and reduces its residual,
+    // the nonlinear residual b(T) - A(T) T, by kForcing only; the tolerance itself once the
+    // temperatures have nearly stopped moving. After the first, the solves keep the first
+    // factorisation or AMG hierarchy as their preconditioner while it converges quickly.
+    std::vector<double> x0(net.unknowns());
+    for (size_t k = 0; k < x0.size(); ++k) x0[k] = temperature[static_cast<size_t>(net.grain_of_unknown[k])];
+    // this solve reaches the solver's own tolerance (a linear problem: its only solve)
+    const bool exact = !follows_temperature || change <= 100 * c.nonlinear_tolerance;
+    const double tolerance = solver->direct() ? kRoundOffResidual : c.amg_tolerance;
+    solver->set_tolerance(exact ? tolerance : std::max(tolerance, kForcing * relative_residual(net.matrix, x0, rhs)));
+    solver->set_initial_guess(x0);
+    if (fresh || !solver->update_values(net.matrix)) solver->factorize(net.matrix);
     x = solver->solve(rhs);
     r.timings.factorize_s += solver->timings().factorize_s;
     r.timings.solve_s += solver->timings().solve_s;

@@ -17,10 +17,16 @@ struct SolverTimings {
   int iterations = 0;  // 0 for a direct solve; the most any right-hand side of the last solve took
 };
 
+// The relative residual a direct solve reaches (round-off on these networks); a direct
+// solver's iterations on an earlier factor (update_values) go this far when asked to be exact.
+constexpr double kRoundOffResidual = 1e-15;
+
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
   virtual std::string name() const = 0;
+  // A direct solver: its solves are exact to round-off (kRoundOffResidual), not to a tolerance.
+  virtual bool direct() const { return false; }
   // Reads only the pattern of `a`.
   void analyse(const SymmetricLower& a);
   // `a` has the pattern analysed.
@@ -35,16 +41,25 @@ class LinearSolver {
   // until told otherwise. A direct solver ignores both.
   void set_initial_guess(std::vector<double> x0) { initial_guess_ = std::move(x0); }
   virtual void set_tolerance(double) {}
+  // The values of `a` (the analysed pattern) changed a little since the last factorize, as in a
+  // nonlinear loop: the next solves run conjugate gradients on `a`, preconditioned by that
+  // factorisation (cholmod) or AMG hierarchy (amg), to set_tolerance's tolerance, and set up
+  // afresh from `a` only when that does not converge quickly. Far cheaper than factorize when it
+  // works. Returns false for a solver that cannot reuse (then call factorize).
+  bool update_values(const SymmetricLower& a);
+  int reuses() const { return reuses_; }  // update_values calls that kept the preconditioner, since construction
 
  protected:
   virtual void do_analyse(const SymmetricLower& a) = 0;
   virtual void do_factorize(const SymmetricLower& a) = 0;
   virtual Eigen::MatrixXd do_solve(const Eigen::MatrixXd& b) = 0;
+  virtual bool do_update_values(const SymmetricLower&) { return false; }
+  void count_factorization() { ++factorizations_; }  // a fresh set-up made inside a solve
   SolverTimings timings_;
   std::vector<double> initial_guess_;  // used (and cleared) by the next one-column iterative solve
 
  private:
-  int factorizations_ = 0;
+  int factorizations_ = 0, reuses_ = 0;
 };
 
 // An iterative solver: one run per right-hand side, on one set-up. Defined here in full: the
