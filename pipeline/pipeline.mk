@@ -119,10 +119,10 @@ endif
 GEOMS := D30_H75 D40_H60 D50_H25
 FIG := $(PAPER)/figures
 # DEM seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
-# Three for D40 and D50 (the ordering targets and the D50-vs-D30 claims), one for D30: a 5000-grain
-# run to 16 s costs 900-1450 s on one shared core, so 3 x 3 would not fit `make paper`'s 2 h.
-# PAPER_SEEDS="1 2 3" sets every geometry at once.
-PAPER_SEEDS_D30_H75 ?= 1
+# Three for every geometry (issue 23). With the 64 s caps a 5000-grain run costs up to ~47 min on
+# one core (packer/README.md), so `make paper` no longer fits 2 h: PAPER_SEEDS_D30_H75=1 drops
+# two of its nine runs. PAPER_SEEDS="1 2 3" sets every geometry at once.
+PAPER_SEEDS_D30_H75 ?= 1 2 3
 PAPER_SEEDS_D40_H60 ?= 1 2 3
 PAPER_SEEDS_D50_H25 ?= 1 2 3
 seeds_of = $(if $(PAPER_SEEDS),$(PAPER_SEEDS),$(PAPER_SEEDS_$(1)))

@@ -6,7 +6,8 @@ set datafile columnheaders
 set datafile missing "nan"
 set grid
 # What was run (plot.sh passes PLOT_RUN), at the foot of the figure: every figure says it.
-if (exists("run") && strlen(run) > 0) set label 999 run at screen 0.005, 0.012 left font ",9" front
+# Room is kept below every x-axis label for it (the label sat on Fig. 5's x-axis labels).
+if (exists("run") && strlen(run) > 0) set label 999 run at screen 0.005, 0.012 left font ",9" front; set bmargin 5
 geoms = "D30_H75 D40_H60 D50_H25"
 # rows of one case (strcol('case')) at one pressure
 sel(c, p) = (strcol('case') eq c && abs(column('pressure_Pa') - p) <= 1e-6 * p)

@@ -4,7 +4,7 @@ load scriptdir.'/common.gp'
 set multiplot layout 1,3
 set xlabel "vibration duration / s"
 set logscale x 2
-set xrange [0.6:20]
+set xrange [0.6:*]  # to the longest vibration (caps up to 64 s)
 f = data.'/tables/vibration_seeds.tsv'
 # the compressed state (0 s) sits at 0.75 s on the log axis
 tx(t) = (t > 0) ? t : 0.75

@@ -44,4 +44,12 @@ bool s6_steady(double before, double now, double tolerance) {
   return std::isfinite(c) && c < tolerance;
 }
 
+SteadyBy s6_quasi_equilibrium(const std::vector<double>& series, double tolerance) {
+  const size_t n = series.size();
+  if (n < 2 || !s6_steady(series[n - 2], series[n - 1], tolerance)) return SteadyBy::NotYet;
+  if (series[n - 1] >= kOrderedMeanS6) return SteadyBy::Ordered;
+  if (n >= 3 && s6_steady(series[n - 3], series[n - 2], tolerance)) return SteadyBy::TwoDoublings;
+  return SteadyBy::NotYet;
+}
+
 }  // namespace gk

@@ -470,12 +470,22 @@ class Protocol {
       const SnapshotFacts& before = r_.facts[r_.facts.size() - 2];
       now.s6_change = relative_change(before.mean_s6, now.mean_s6);
       if (!c_.until_steady) continue;
-      const bool steady = s6_steady(before.mean_s6, now.mean_s6, c_.s6_tolerance);
+      std::vector<double> series;  // mean S6 of the vibrated snapshots, one doubling apart
+      for (const SnapshotFacts& f : r_.facts)
+        if (f.label.rfind("vibrated_", 0) == 0) series.push_back(f.mean_s6);
+      const SteadyBy by = s6_quasi_equilibrium(series, c_.s6_tolerance);
+      const bool steady = by != SteadyBy::NotYet;
+      const bool flat = s6_steady(before.mean_s6, now.mean_s6, c_.s6_tolerance);
       if (s_.rank() == 0)
         fmt::print("[vibrate rule      ] S6 {} -> {} from {} to {}: change {} % ({} {:.0f} %){}\n",
                    number_or_dash(before.mean_s6, "{:.3f}"), number_or_dash(now.mean_s6, "{:.3f}"), before.label, label,
-                   number_or_dash(100 * now.s6_change, "{:.1f}"), steady ? "below" : "not below", 100 * c_.s6_tolerance,
-                   steady ? ": quasi-equilibrium, vibration stops" : "");
+                   number_or_dash(100 * now.s6_change, "{:.1f}"), flat ? "below" : "not below", 100 * c_.s6_tolerance,
+                   by == SteadyBy::Ordered ? fmt::format(" at S6 >= {:g}: quasi-equilibrium, vibration stops", kOrderedMeanS6)
+                   : by == SteadyBy::TwoDoublings
+                       ? ": the second doubling in a row, quasi-equilibrium, vibration stops"
+                   : flat ? fmt::format(": one flat doubling below S6 {:g} may be an induction period, vibration goes on",
+                                        kOrderedMeanS6)
+                          : std::string());
       if (steady) {
         r_.vibration_stop = "steady";
         return;
@@ -483,8 +493,9 @@ class Protocol {
     }
     r_.vibration_stop = c_.until_steady ? "cap" : "durations";
     if (c_.until_steady && s_.rank() == 0)
-      fmt::print("[vibrate rule      ] vibrate.max_duration = {} s reached before S6 changed by less than {:.0f} % over a doubling\n",
-                 c_.max_duration, 100 * c_.s6_tolerance);
+      fmt::print("[vibrate rule      ] vibrate.max_duration = {} s reached before quasi-equilibrium (S6 changing by less "
+                 "than {:.0f} % over a doubling at S6 >= {:g}, or over two doublings in a row)\n",
+                 c_.max_duration, 100 * c_.s6_tolerance, kOrderedMeanS6);
   }
 
   const RunConfig& c_;

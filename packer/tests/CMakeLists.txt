@@ -23,7 +23,7 @@ add_dependencies(packer_run_test structure thermal)  # the end-to-end tests call
 # The vibration stopping rule through LIGGGHTS on a 400-grain bed (1 rank; measured below a
 # minute): a DEM test of its own, not tied to the small-config fixture.
 add_executable(packer_steady_test run_steady_test.cpp)
-target_link_libraries(packer_steady_test PRIVATE gk_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(packer_steady_test PRIVATE gk_packer_run gk_io nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(packer_steady_test packer)
 gtest_discover_tests(packer_steady_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)

@@ -1,6 +1,6 @@
 // The vibration stopping rule end to end through LIGGGHTS (1 rank, ~400 grains, well under a
 // minute): snapshots at first_duration x 2^k, each with the structure stage's S6 in X.run.json,
-// and the run ends exactly where the rule says (first change below s6_tolerance, or the cap).
+// and the run ends exactly where the rule says (s6_quasi_equilibrium, or the cap).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +14,7 @@
 
 #include "dem_test_util.hpp"
 #include "gk/packing.hpp"
+#include "gk/run_order.hpp"
 
 namespace {
 
@@ -71,28 +72,29 @@ std::string run_and_check_rule(const std::string& name, double tol) {
   if (vib.size() < 2 || vib.size() > 4) return "";
   for (size_t k = 0; k < vib.size(); ++k) EXPECT_EQ(vib[k]["label"], labels[k]);  // geometric durations
   EXPECT_TRUE(vib[0]["S6_change"].is_null());  // nothing before the first vibrated snapshot
-  for (size_t k = 1; k < vib.size(); ++k) {
-    const double a = vib[k - 1]["mean_S6"], b = vib[k]["mean_S6"];
-    const double change = vib[k]["S6_change"];
-    EXPECT_DOUBLE_EQ(change, std::abs(b - a) / a);
-    if (k + 1 < vib.size()) {
-      EXPECT_GE(change, tol) << vib[k]["label"];  // the run went on: not steady yet
+  std::vector<double> series;
+  for (size_t k = 0; k < vib.size(); ++k) {
+    series.push_back(vib[k]["mean_S6"]);
+    if (k > 0) {
+      const double a = vib[k - 1]["mean_S6"], b = vib[k]["mean_S6"];
+      EXPECT_DOUBLE_EQ(vib[k]["S6_change"].get<double>(), std::abs(b - a) / a);
     }
+    if (k + 1 < vib.size())  // the run went on: not steady yet by the rule
+      EXPECT_EQ(gk::s6_quasi_equilibrium(series, tol), gk::SteadyBy::NotYet) << vib[k]["label"];
   }
   const std::string stop = j["vibration"]["stop"];
-  const double last_change = vib.back()["S6_change"];
   if (stop == "steady") {
-    EXPECT_LT(last_change, tol);
+    EXPECT_NE(gk::s6_quasi_equilibrium(series, tol), gk::SteadyBy::NotYet);
   } else {
     EXPECT_EQ(stop, "cap");
     EXPECT_EQ(vib.size(), 4u);  // ran to max_duration
-    EXPECT_GE(last_change, tol);
+    EXPECT_EQ(gk::s6_quasi_equilibrium(series, tol), gk::SteadyBy::NotYet);
   }
   EXPECT_EQ(gk::read_packing(out).snapshots.size(), j["snapshots"].size());
   return stop;
 }
 
-TEST(PackerSteadyRule, StopsAtTheFirstDoublingWithAnS6ChangeBelowTheToleranceOrAtTheCap) {
+TEST(PackerSteadyRule, StopsWhereTheQuasiEquilibriumRuleSaysOrAtTheCap) {
   run_and_check_rule("gk_packer_steady", 0.3);
 }
 

@@ -30,4 +30,17 @@ double relative_change(double before, double now);
 // snapshots a doubling of the vibration time apart. Never true for NaN.
 bool s6_steady(double before, double now, double tolerance);
 
+// Mean S6 of a bed that has ordered: half of its range 0 .. 12 (the paper's "ordered" grains
+// have S6 >= 8; a random bed has ~0.6 compressed, ~1 after 1 s of vibration).
+constexpr double kOrderedMeanS6 = 6.0;
+
+// The quasi-equilibrium rule (issue 23) on the mean S6 after first_duration x 2^k s of vibration,
+// k = 0 .. n (`series`, n >= 1): the bed is steady at the last entry when its last doubling
+// changed S6 by less than `tolerance` (s6_steady) and either the bed has ordered (S6 >=
+// kOrderedMeanS6) or the doubling before was below the tolerance too. One flat doubling of a
+// random bed is an induction period, not a plateau: periodic D40 beds went +4.5 % and +3.0 %
+// from 1 to 2 s, then +33 % and +30 % from 2 to 4 s.
+enum class SteadyBy { NotYet, Ordered, TwoDoublings };
+SteadyBy s6_quasi_equilibrium(const std::vector<double>& series, double tolerance);
+
 }  // namespace gk
