@@ -286,10 +286,11 @@ D40_MAPS := $(foreach s,$(SNAPS_$(call MAP_CASE,D40_H60)),$(PAPER)/$(call MAP_CA
 # (A dry run before the DEM knows no snapshots: no map then, rather than a map of snapshot "s".)
 LAST_MAPS := $(foreach g,$(GEOMS),$(if $(SNAPS_$(call MAP_CASE,$(g))),\
   $(PAPER)/$(call MAP_CASE,$(g))/s$(lastword $(SNAPS_$(call MAP_CASE,$(g))))/map.csv))
-FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png \
+FIGURES := $(addprefix $(FIG)/,fig7a_alpha_pressure.png fig5_phi_s6_vibration.png fig5b_s6_per_seed.png \
   fig7_keff_phi_s6.png fig6_fig8_maps_D40.png fig9_scatter.png fig11_artificial.png fig4_validation.png)
 $(FIG)/fig7a_alpha_pressure.png: $(PAPER)/tables/alpha.tsv
 $(FIG)/fig5_phi_s6_vibration.png: $(PAPER)/tables/vibration_seeds.tsv
+$(FIG)/fig5b_s6_per_seed.png: $(PAPER)/tables/vibration.tsv
 $(FIG)/fig7_keff_phi_s6.png: $(PAPER)/tables/vibration_seeds.tsv
 $(FIG)/fig6_fig8_maps_D40.png: $(D40_MAPS)
 $(FIG)/fig6_fig8_maps_D40.png: PLOT_VARS = d40='$(call MAP_CASE,D40_H60)'; snaps='$(SNAPS_$(call MAP_CASE,D40_H60))'

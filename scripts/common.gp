@@ -13,4 +13,5 @@ geoms = "D30_H75 D40_H60 D50_H25"
 sel(c, p) = (strcol('case') eq c && abs(column('pressure_Pa') - p) <= 1e-6 * p)
 # rows(file, case, pressure): the header and the rows of one case at one pressure, as a data
 # source (lines drawn through rows that a NaN-returning `using` skips are broken in gnuplot 5.4)
-rows(f, c, p) = sprintf("< awk -F'\\t' -v g='%s' -v p=%.10g 'NR == 1 { for (i = 1; i <= NF; i++) k[$i] = i; print; next } $k[\"case\"] == g && $k[\"pressure_Pa\"] + 0 == p' '%s'", c, p, f)
+# (a "#" line before the header, as gkpipe writes its command, is passed through)
+rows(f, c, p) = sprintf("< awk -F'\\t' -v g='%s' -v p=%.10g '/^#/ { print; next } !h { h = 1; for (i = 1; i <= NF; i++) k[$i] = i; print; next } $k[\"case\"] == g && $k[\"pressure_Pa\"] + 0 == p' '%s'", c, p, f)
