@@ -61,18 +61,6 @@ double arc_length_inside(const Polygon& face, double rho) {
   return rho * inside;
 }
 
-double tube_solid_length(double r, double d, double rho) {
-  if (rho >= r) return 0;
-  return std::min(std::sqrt(r * r - rho * rho), d);
-}
-
-double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho) {
-  const double s_i = tube_solid_length(t.r_i, t.d_i, rho), s_j = tube_solid_length(t.r_j, t.d_j, rho);
-  const double gas = (t.d_i - s_i) + (t.d_j - s_j), solid = s_i + s_j;
-  if (k_g <= 0) return gas > 1e-12 * t.length() ? 0.0 : k_s / solid;
-  return 1 / (solid / k_s + gas / k_g);
-}
-
 std::vector<double> quadrature_pieces(const Polygon* face, double lo, double hi,
                                       const std::vector<double>& extra_breaks, double grade_from) {
   if (!(hi > lo)) return {};

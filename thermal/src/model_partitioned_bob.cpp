@@ -59,37 +59,53 @@ class PartitionedBobModel : public ConductanceModel {
   std::vector<double> conductances(const std::vector<ContactUnit>& units, double pressure, ModelStats& stats,
                                    const UnitProperties* props) const override {
     std::vector<double> g(units.size(), 0.0);
-    std::vector<char> used(faces_.size(), 0);
-    double sum_alpha = 0;
+    // Each face's arc lengths are cached for the one unit that owns it (the first to claim it;
+    // a lattice or packing has one unit per face, and any other claimant computes them afresh).
+    std::vector<int> face_of(units.size());
+    std::vector<char> used(faces_.size(), 0), owner(units.size(), 0);
+    for (size_t u = 0; u < units.size(); ++u) {
+      face_of[u] = find_face(units[u]);
+      if (face_of[u] >= 0 && !used[size_t(face_of[u])]) used[size_t(face_of[u])] = owner[u] = 1;
+    }
+    std::vector<double> alpha(units.size(), 0.0);  // summed in order after the loop: the same bits every run
     size_t without_face = 0;
+    bool failed = false;
+    // Units are independent (each writes its g and its own face's cache): two cores halve the
+    // face integrals, the model's cost (issue 19).
+#pragma omp parallel for reduction(+ : without_face) reduction(|| : failed) schedule(dynamic, 256) if (units.size() > 2000)
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
-      const int f = find_face(c);
+      const int f = face_of[u];
       if (f < 0) {
         ++without_face;  // no shared face: its gas belongs to other pairs
         continue;
       }
       const FaceGeometry& fg = faces_[size_t(f)];
-      used[size_t(f)] = 1;
       const double r_cont = neck_radius(c);
       const double k_s = props ? props->k_s[u] : cfg_.material.k_s;
       const double k_g = vacuum_ ? 0.0
                                  : unit_gas_conductivity(cfg_, gamma_, c, r_cont, pressure, props ? props->k_g[u] : cfg_.k_gas(),
                                                          props ? props->temperature[u] : cfg_.temperature);
-      if (!vacuum_) sum_alpha += k_s / k_g;
+      if (!vacuum_) alpha[u] = k_s / k_g;
       // A plate unit is half of the pair of the grain and its mirror image (the plate is the
       // face plane, at the unit's temperature): twice that pair's conductance.
       const double c_share = c.is_wall() ? solid_share_[size_t(c.i)]
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
       const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
-      const double h = pair_conductance(fg, relaxed(fg.sides, c, r_cont), arc_cache_[size_t(f)], k_s, k_g, c_share,
-                                        r_unit, c.is_contact(), r_cont, gap_unit);
+      std::vector<float> scratch;
+      const double h = pair_conductance(fg, relaxed(fg.sides, c, r_cont), owner[u] ? arc_cache_[size_t(f)] : scratch,
+                                        k_s, k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
       g[u] = c.is_wall() ? 2 * h : h;
-      if (!(g[u] >= 0) || !std::isfinite(g[u]))
-        throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
-                                 std::to_string(c.i) + "-" + std::to_string(c.j));
+      if (!(g[u] >= 0) || !std::isfinite(g[u])) failed = true;
     }
+    double sum_alpha = 0;
+    for (double a : alpha) sum_alpha += a;
+    if (failed)
+      for (size_t u = 0; u < units.size(); ++u)
+        if (!(g[u] >= 0) || !std::isfinite(g[u]))
+          throw std::runtime_error("partitioned-bob: conductance " + std::to_string(g[u]) + " of unit " +
+                                   std::to_string(units[u].i) + "-" + std::to_string(units[u].j));
     double area = 0, area_unused = 0;
     for (size_t k = 0; k < faces_.size(); ++k) {
       area += faces_[k].area;

@@ -5,6 +5,7 @@
 // Lengths in m, conductivities in W/mK.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -42,11 +43,20 @@ struct TubeSides {
 
 // Solid length of one side's tube at distance rho from the axis: sqrt(r^2 - rho^2), at most d
 // (past d the tube is in the neck: solid throughout); 0 beyond r (eq. P2).
-double tube_solid_length(double r, double d, double rho);
+// (inline: the face integrals call it at every node, per pressure)
+inline double tube_solid_length(double r, double d, double rho) {
+  if (rho >= r) return 0;
+  return std::min(std::sqrt(r * r - rho * rho), d);
+}
 
 // Conductance per area of the tube at rho, 1 / sum over sides [s/k_s + (d - s)/k_g] (eq. P3);
 // in a vacuum (k_g = 0) only tubes through the neck conduct.
-double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho);
+inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho) {
+  const double s_i = tube_solid_length(t.r_i, t.d_i, rho), s_j = tube_solid_length(t.r_j, t.d_j, rho);
+  const double gas = (t.d_i - s_i) + (t.d_j - s_j), solid = s_i + s_j;
+  if (k_g <= 0) return gas > 1e-12 * t.length() ? 0.0 : k_s / solid;
+  return 1 / (solid / k_s + gas / k_g);
+}
 
 // Integral over rho in [lo, hi] of g(rho) w(rho) with w = L(rho) of `face` (or 2 pi rho when
 // face is null: a disc), Gauss-Legendre on pieces split at every kink of L, at `extra_breaks`
