@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   for (size_t k = 0; k < units.size(); ++k) {
     const auto& u = units[k];
     const bool c = u.is_contact();
-    const double r_cont = c ? (cfg.contact_radius == "lens"
+    const double r_cont = c ? (cfg.contact_radius == gk::ContactRadius::Lens
                                    ? (wall ? gk::bob::plane_lens_contact_radius(r, u.overlap)
                                            : gk::bob::lens_contact_radius(r, r, u.overlap))
                                    : gk::bob::hertz_contact_radius(r_ij, u.overlap))

@@ -430,7 +430,7 @@ void nonlinear_case(int repeats) {
       gk::ReducedNetwork net = gk::build_reduced_network(rad->nodes, units, g);
       std::vector<double> rhs;
       gk::assemble(net, units, g, gk::PlateTemperatures{700, 1000}, rhs);
-      auto solver = gk::make_linear_solver("amg", net.unknowns(), 0, hot_cfg.amg_tolerance);
+      auto solver = gk::make_linear_solver(gk::SolverKind::Amg, net.unknowns(), 0, hot_cfg.amg_tolerance);
       solver->analyse(net.matrix);
       solver->factorize(net.matrix);
       (void)solver->solve(rhs);

@@ -115,3 +115,9 @@ gtest_discover_tests(thermal_nonlinear_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR
 add_executable(thermal_radiation_test thermal_radiation_test.cpp)
 target_link_libraries(thermal_radiation_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
 gtest_discover_tests(thermal_radiation_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# Issue 21: one registry per option family; --help, the config and the docs read it.
+add_executable(config_registry_test config_registry_test.cpp)
+target_link_libraries(config_registry_test PRIVATE gk_thermal GTest::gtest_main)
+add_dependencies(config_registry_test thermal)
+gtest_discover_tests(config_registry_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

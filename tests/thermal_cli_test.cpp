@@ -168,7 +168,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"temperature in Celsius", [] { return good_packing("k5") + " --set gas.temperature=-20"; }, "temperatures are absolute, in K"},
       {"k_s in mW/mK", [] { return good_packing("k6") + " --set material.k_s=1380"; }, ""},
       {"unknown material", [] { return good_packing("k7") + " --set material.name=unobtainium"; }, "unknown material 'unobtainium'"},
-      {"unknown model", [] { return good_packing("k8") + " --set model.name=maxwell"; }, "model.name: unknown model 'maxwell'"},
+      {"unknown model", [] { return good_packing("k8") + " --set model.name=maxwell"; }, "model.name: unknown value 'maxwell' (fix: use modified-bob, liggghts-contact or partitioned-bob)"},
       {"bad override", [] { return good_packing("k9") + " --set pressure"; }, "expected section.key=value"},
       {"hertz without DEM modulus", [] {
          return good_packing("nodem", [](gk::Snapshot& s) { s.dem = {}; }); }, "dem/youngs_modulus"},
@@ -177,11 +177,11 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"negative sweep pressure", [] { return good_packing("k11") + " --pressures 10,-1"; }, "pressures must be positive"},
       // the published resistor-network codes' conventions: each option, and each combination
       // that makes no sense
-      {"unknown boundary", [] { return good_packing("b1") + " --set boundary.kind=walls"; }, "boundary.kind: unknown boundary 'walls' (fix: use plates or grain-layers)"},
+      {"unknown boundary", [] { return good_packing("b1") + " --set boundary.kind=walls"; }, "boundary.kind: unknown value 'walls' (fix: use plates or grain-layers)"},
       {"unknown boundary key", [] { return good_packing("b2") + " --set boundary.layer=1"; }, "boundary.layer: unknown key"},
       {"layers leave no unknown", [thin] { return thin() + " --set boundary.kind=grain-layers"; }, "boundary.kind: grain-layers hold all 8 grains (4 bottom, 4 top): no grain is left unknown"},
-      {"unknown contact radius", [] { return good_packing("b3") + " --set model.contact_radius=circle"; }, "model.contact_radius: must be overlap, hertz-rescaled or lens"},
-      {"unknown chi rule", [] { return good_packing("b4") + " --set model.chi=magic"; }, "model.chi: unknown rule 'magic'"},
+      {"unknown contact radius", [] { return good_packing("b3") + " --set model.contact_radius=circle"; }, "model.contact_radius: unknown value 'circle' (fix: use hertz-rescaled, overlap or lens)"},
+      {"unknown chi rule", [] { return good_packing("b4") + " --set model.chi=magic"; }, "model.chi: unknown value 'magic' (fix: use paper, fem or a number in (0, 2])"},
       {"chi out of range", [] { return good_packing("b5") + " --set model.chi=-0.7"; }, "model.chi: a constant chi must lie in (0, 2]"},
       {"chi of the wrong type", [] { return good_packing("b6") + " --set model.chi=true"; }, "model.chi: has the wrong type"},
       {"constant chi without cylinders", [] { return good_packing("b7") + " --set model.chi=0.71 --set model.cylinders=off"; }, "model.chi: a constant chi sets the cylinders' radius, but model.cylinders = off"},

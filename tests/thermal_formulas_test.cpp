@@ -215,7 +215,7 @@ TEST(Config, ComparisonConventionsAndTheirBadCombinations) {
   const auto c = gk::load_thermal_config("", {"boundary.kind=grain-layers", "model.contact_radius=lens",
                                               "gas.name=vacuum", "model.chi=0.71"}, dir);
   EXPECT_EQ(c.boundary, gk::BoundaryKind::GrainLayers);
-  EXPECT_EQ(c.contact_radius, "lens");
+  EXPECT_EQ(c.contact_radius, gk::ContactRadius::Lens);
   EXPECT_TRUE(c.gas.is_vacuum());
   EXPECT_EQ(c.k_gas(), 0.0);
   EXPECT_EQ(gk::load_thermal_config("", {}, dir).boundary, gk::BoundaryKind::Plates);

@@ -21,6 +21,7 @@ add_library(gk_thermal
   src/thermal_tensor_output.cpp
   src/chi_provider.cpp
   src/composite_bounds.cpp
+  src/thermal_options.cpp
   src/view_factors.cpp)
 target_include_directories(gk_thermal PUBLIC include)
 target_compile_definitions(gk_thermal PRIVATE GK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"

@@ -10,41 +10,59 @@ namespace gk {
 namespace {
 
 using Factory = std::unique_ptr<ConductanceModel> (*)(const ThermalConfig&, const Snapshot&, const std::string&);
+using Validate = void (*)(const ThermalConfig&, const std::string& file);
 
-// The registry: a model is one file and one line here.
-const std::array<std::pair<const char*, Factory>, 3> kModels = {{
-    {"modified-bob", make_modified_bob_model},
-    {"liggghts-contact", [](const ThermalConfig& c, const Snapshot&, const std::string&) { return make_liggghts_contact_model(c); }},
-    {"partitioned-bob", make_partitioned_bob_model},
+struct ModelRow {
+  Choice<ModelKind> choice;
+  Factory make;
+  Validate validate;  // the model's checks of the keys it owns
+};
+
+// The registry: a model is one file and one row here.
+const std::array<ModelRow, 3> kModels = {{
+    {{"modified-bob", ModelKind::ModifiedBob, "the paper's modified Batchelor & O'Brien unit with cylinders"},
+     make_modified_bob_model, validate_modified_bob_config},
+    {{"liggghts-contact", ModelKind::LiggghtsContact, "solid contacts only, as LIGGGHTS heat/gran/conduction"},
+     [](const ThermalConfig& c, const Snapshot&, const std::string&) { return make_liggghts_contact_model(c); },
+     [](const ThermalConfig& c, const std::string& file) { refuse_cylinder_keys(c, file, "contacts only"); }},
+    {{"partitioned-bob", ModelKind::PartitionedBob, "flux tubes over each radical face, calibrated by FEM units"},
+     make_partitioned_bob_model, validate_partitioned_bob_config},
 }};
+
+const ModelRow& row(ModelKind kind) {
+  for (const ModelRow& m : kModels)
+    if (m.choice.value == kind) return m;
+  return kModels.front();
+}
 
 }  // namespace
 
-bool is_conductance_model(const std::string& name) {
-  for (const auto& m : kModels)
-    if (name == m.first) return true;
-  return false;
-}
-
-std::string conductance_model_names() {
-  std::string out;
-  for (size_t k = 0; k < kModels.size(); ++k)
-    out += (k == 0 ? "" : k + 1 == kModels.size() ? " or " : ", ") + std::string(kModels[k].first);
-  return out;
+const Choices<ModelKind>& model_choices() {
+  static const Choices<ModelKind> c = choices_of<ModelKind>("model.name", kModels);
+  return c;
 }
 
 std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cfg,
                                                          const Snapshot& snapshot,
                                                          const std::string& packing_file) {
-  for (const auto& m : kModels)
-    if (cfg.model == m.first) return m.second(cfg, snapshot, packing_file);
-  throw InputError(cfg.source, "model.name", "unknown model '" + cfg.model + "'", "use " + conductance_model_names());
+  return row(cfg.model).make(cfg, snapshot, packing_file);
+}
+
+void validate_model_config(const ThermalConfig& cfg, const std::string& file) { row(cfg.model).validate(cfg, file); }
+
+void refuse_cylinder_keys(const ThermalConfig& cfg, const std::string& file, const std::string& why) {
+  const std::string model = model_choices().name(cfg.model);
+  if (cfg.chi.kind != ChiRule::Kind::Paper)
+    throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + model + " has none",
+                     "drop model.chi or use model.name = modified-bob");
+  if (cfg.cylinders != Cylinders::Auto)
+    throw InputError(file, "model.cylinders", model + " has no cylinders (" + why + ")", "drop model.cylinders");
 }
 
 HertzRescaling hertz_rescaling(const ThermalConfig& cfg, const Snapshot& snapshot, const std::string& packing_file) {
   HertzRescaling r;
   r.geometric = snapshot.dem.overlaps == "geometric" && !(snapshot.dem.youngs_modulus > 0);
-  if (cfg.contact_radius == "hertz-rescaled" && !r.geometric) {
+  if (cfg.contact_radius == ContactRadius::HertzRescaled && !r.geometric) {
     if (!(snapshot.dem.youngs_modulus > 0))
       throw InputError(packing_file, "dem/youngs_modulus",
                        "unknown DEM modulus, needed by contact_radius = hertz-rescaled",

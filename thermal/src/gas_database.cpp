@@ -9,19 +9,26 @@
 #include <set>
 
 #include "gk/error.hpp"
+#include "gk/thermal_options.hpp"
 
 namespace gk {
 
 namespace {
 
-// Keys each correlation needs, beyond the common ones.
-const std::map<std::string, std::set<std::string>> kCorrelationKeys = {
-    {"power", {"coeff", "exponent"}},          // k_g = coeff T^exponent, T in K
-    {"polynomial_celsius", {"coeffs"}},        // k_g = sum_i coeffs[i] t^i, t in degrees C
-    {"constant", {"conductivity"}},            // k_g = conductivity
+// Keys each correlation (gas_correlation_choices) needs, beyond the common ones.
+const std::map<GasCorrelation, std::set<std::string>> kCorrelationKeys = {
+    {GasCorrelation::Power, {"coeff", "exponent"}},
+    {GasCorrelation::PolynomialCelsius, {"coeffs"}},
+    {GasCorrelation::Constant, {"conductivity"}},
 };
 const std::set<std::string> kCommonKeys = {"description", "correlation", "molecular_diameter", "molar_mass",
                                            "t_min_K", "t_max_K"};
+
+std::string joined(const std::set<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
 
 double number_at(const toml::table& e, const std::string& key, const std::string& file, const std::string& field) {
   const auto v = e[key].value<double>();
@@ -40,25 +47,25 @@ double positive_at(const toml::table& e, const std::string& key, const std::stri
 Gas parse_gas(const std::string& name, const toml::table& e, const std::string& file) {
   Gas g;
   g.name = name;
+  const Choices<GasCorrelation>& correlations = gas_correlation_choices();
   const auto corr = e["correlation"].value<std::string>();
-  if (!corr) throw InputError(file, name + ".correlation", "missing or not a string", "use power, polynomial_celsius or constant");
-  g.correlation = *corr;
-  auto known = kCorrelationKeys.find(g.correlation);
-  if (known == kCorrelationKeys.end())
-    throw InputError(file, name + ".correlation", "unknown correlation '" + g.correlation + "'",
-                     "use power, polynomial_celsius or constant");
+  if (!corr) throw InputError(file, name + ".correlation", "missing or not a string", "use " + correlations.family().listed());
+  const Choice<GasCorrelation>* row = correlations.find(*corr);
+  if (!row)
+    throw InputError(file, name + ".correlation", "unknown correlation '" + *corr + "'", "use " + correlations.family().listed());
+  g.correlation = row->value;
+  const auto known = kCorrelationKeys.find(g.correlation);
   for (auto&& [k, v] : e) {
     (void)v;
     const std::string key(k.str());
     if (!kCommonKeys.count(key) && !known->second.count(key))
-      throw InputError(file, name + "." + key, "unknown key for correlation '" + g.correlation + "'",
-                       "keys: description, correlation, molecular_diameter, molar_mass, t_min_K, t_max_K and, for "
-                       "power: coeff, exponent; polynomial_celsius: coeffs; constant: conductivity");
+      throw InputError(file, name + "." + key, "unknown key for correlation '" + *corr + "'",
+                       "keys: " + joined(kCommonKeys) + " and " + joined(known->second));
   }
-  if (g.correlation == "power") {
+  if (g.correlation == GasCorrelation::Power) {
     g.coeff = positive_at(e, "coeff", file, name + ".coeff", "W/mK at 1 K");
     g.exponent = number_at(e, "exponent", file, name + ".exponent");
-  } else if (g.correlation == "polynomial_celsius") {
+  } else if (g.correlation == GasCorrelation::PolynomialCelsius) {
     const toml::array* arr = e["coeffs"].as_array();
     if (!arr || arr->empty()) throw InputError(file, name + ".coeffs", "missing or empty", "give a list of numbers");
     for (size_t i = 0; i < arr->size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
@@ -75,11 +76,34 @@ std::unique_ptr<LinearSolver> make_amg_solver(double tolerance) {
   return std::unique_ptr<LinearSolver>(create(tolerance));
 }
 
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name, size_t unknowns,
-                                                 size_t amg_above, double tolerance) {
-  if (name == "pcg") return make_pcg_solver(tolerance);
-  if (name == "cholmod" || (name == "auto" && unknowns <= amg_above)) return make_cholmod_solver();
-  return make_amg_solver(tolerance);
+namespace {
+
+struct SolverRow {
+  Choice<SolverKind> choice;
+  std::unique_ptr<LinearSolver> (*make)(double tolerance);  // null for auto
+};
+
+// The registry: a solver is one file and one row here.
+const std::array<SolverRow, 4> kSolvers = {{
+    {{"auto", SolverKind::Auto, "cholmod up to solver.auto_amg_above unknowns, amg above"}, nullptr},
+    {{"cholmod", SolverKind::Cholmod, "CHOLMOD supernodal Cholesky (direct)"},
+     [](double) { return make_cholmod_solver(); }},
+    {{"amg", SolverKind::Amg, "CG preconditioned by hypre BoomerAMG, to solver.tolerance"}, make_amg_solver},
+    {{"pcg", SolverKind::Pcg, "CG preconditioned by incomplete Cholesky (DIC), to solver.tolerance"}, make_pcg_solver},
+}};
+
+}  // namespace
+
+const Choices<SolverKind>& solver_choices() {
+  static const Choices<SolverKind> c = choices_of<SolverKind>("solver.name", kSolvers);
+  return c;
+}
+
+std::unique_ptr<LinearSolver> make_linear_solver(SolverKind kind, size_t unknowns, size_t amg_above, double tolerance) {
+  if (kind == SolverKind::Auto) kind = unknowns <= amg_above ? SolverKind::Cholmod : SolverKind::Amg;
+  for (const SolverRow& r : kSolvers)
+    if (r.choice.value == kind) return r.make(tolerance);
+  throw std::logic_error("make_linear_solver: a solver without a row");
 }
 
 }  // namespace gk

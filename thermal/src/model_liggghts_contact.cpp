@@ -13,7 +13,7 @@ namespace {
 class LiggghtsContactModel : public ConductanceModel {
  public:
   explicit LiggghtsContactModel(double k_s) : k_s_(k_s) {}
-  std::string name() const override { return "liggghts-contact"; }
+  std::string name() const override { return model_choices().name(ModelKind::LiggghtsContact); }
   double gap_reach(double) const override { return 0; }  // gaps do not conduct: contacts only
 
   std::vector<double> conductances(const std::vector<ContactUnit>& units, double, ModelStats& stats,

@@ -15,10 +15,11 @@ namespace {
 class ModifiedBobModel : public ConductanceModel {
  public:
   ModifiedBobModel(const ThermalConfig& cfg, double contact_radius_factor, bool geometric_overlaps)
-      : cfg_(cfg), factor_(contact_radius_factor), geometric_(geometric_overlaps), vacuum_(cfg.gas.is_vacuum()), chi_(make_chi_provider(cfg)),
+      : cfg_(cfg), factor_(contact_radius_factor), geometric_(geometric_overlaps), vacuum_(cfg.gas.is_vacuum()),
+        lens_(cfg.contact_radius == ContactRadius::Lens), chi_(make_chi_provider(cfg)),
         gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {}
 
-  std::string name() const override { return "modified-bob"; }
+  std::string name() const override { return model_choices().name(ModelKind::ModifiedBob); }
   // In a vacuum gaps carry nothing: only touching and overlapping pairs need to be found.
   double gap_reach(double configured_cutoff) const override { return vacuum_ ? 0.0 : configured_cutoff; }
 
@@ -33,7 +34,7 @@ class ModifiedBobModel : public ConductanceModel {
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       const double k_s = props ? props->k_s[u] : k_s_config;
-      const double r_cont = unit_contact_radius(c, cfg_.contact_radius == "lens", factor_);
+      const double r_cont = unit_contact_radius(c, lens_, factor_);
       double resistance, alpha;
       if (vacuum_) {
         g[u] = 0;  // a gap carries nothing
@@ -69,16 +70,16 @@ class ModifiedBobModel : public ConductanceModel {
     stats.mean_chi = !n_cyl ? 0 : cfg_.chi.kind == ChiRule::Kind::Constant ? cfg_.chi.constant : sum_chi / n_cyl;
     stats.units_with_cylinders = n_cyl;
     stats.contact_radius_factor = factor_;
-    stats.note = "cylinders=" + cfg_.cylinders + ", chi=" + cfg_.chi.describe() +
+    stats.note = std::string("cylinders=") + cylinder_choices().name(cfg_.cylinders) + ", chi=" + cfg_.chi.describe() +
                  (vacuum_ ? ", vacuum" : cfg_.smoluchowski ? ", smoluchowski on" : ", smoluchowski off") +
-                 ", contact_radius=" + cfg_.contact_radius + (geometric_ ? " (geometric overlaps: factor 1)" : "");
+                 ", contact_radius=" + contact_radius_choices().name(cfg_.contact_radius) + (geometric_ ? " (geometric overlaps: factor 1)" : "");
     return g;
   }
 
  private:
   bool use_cylinders(double alpha) const {
-    if (cfg_.cylinders == "on") return true;
-    if (cfg_.cylinders == "off") return false;
+    if (cfg_.cylinders == Cylinders::On) return true;
+    if (cfg_.cylinders == Cylinders::Off) return false;
     // auto: a constant chi is a request for cylinders; with eq. 2-5 the paper prefers the
     // original BOB above alpha = 1e4 (always so in a vacuum, alpha infinite).
     if (cfg_.chi.kind == ChiRule::Kind::Constant) return true;
@@ -89,6 +90,7 @@ class ModifiedBobModel : public ConductanceModel {
   double factor_;
   bool geometric_;  // hertz-rescaled on geometric overlaps (a lattice): factor 1
   bool vacuum_;
+  bool lens_;  // contact_radius = lens
   std::unique_ptr<ChiProvider> chi_;
   double gamma_;
 };
@@ -99,7 +101,21 @@ std::unique_ptr<ConductanceModel> make_modified_bob_model(const ThermalConfig& c
                                                           const Snapshot& snapshot,
                                                           const std::string& packing_file) {
   const HertzRescaling rescaling = hertz_rescaling(cfg, snapshot, packing_file);
-  return std::make_unique<ModifiedBobModel>(cfg, rescaling.factor, cfg.contact_radius == "hertz-rescaled" && rescaling.geometric);
+  return std::make_unique<ModifiedBobModel>(cfg, rescaling.factor, cfg.contact_radius == ContactRadius::HertzRescaled && rescaling.geometric);
+}
+
+void validate_modified_bob_config(const ThermalConfig& c, const std::string& file) {
+  const bool constant_chi = c.chi.kind == ChiRule::Kind::Constant;
+  if (c.gas.is_vacuum() && c.cylinders == Cylinders::On && !constant_chi)
+    throw InputError(file, "model.chi", "chi = 1.3121 alpha^-0.19 (eq. 2-5) is 0 in a vacuum (alpha infinite), "
+                     "so cylinders = on would block every contact",
+                     "give a constant, e.g. model.chi = 0.71, or model.cylinders = auto");
+  if (constant_chi && c.cylinders == Cylinders::Off)
+    throw InputError(file, "model.chi", "a constant chi sets the cylinders' radius, but model.cylinders = off",
+                     "drop model.chi or set model.cylinders = auto or on");
+  if (c.chi.kind == ChiRule::Kind::Fem && c.chi_table.empty())
+    throw InputError(file, "model.chi_table", "model.chi = \"fem\" needs the table of `thermal chi-table`",
+                     "set model.chi_table = \"FILE.h5\" (make chi writes runs/chi/chi_table.h5)");
 }
 
 }  // namespace gk

@@ -49,7 +49,7 @@ class PartitionedBobModel : public ConductanceModel {
     unit_excess_gap_ = tabulate_unit_excess(false);
   }
 
-  std::string name() const override { return "partitioned-bob"; }
+  std::string name() const override { return model_choices().name(ModelKind::PartitionedBob); }
   // Every pair with a face is a unit: look as far as radical neighbours reach (in a vacuum
   // only touching pairs conduct).
   double gap_reach(double configured_cutoff) const override {
@@ -118,7 +118,7 @@ class PartitionedBobModel : public ConductanceModel {
   // The neck radius a of a contacting unit: as modified-bob takes it, except that geometric
   // overlaps (a lattice) give the lens, the geometry itself, whatever contact_radius says.
   double neck_radius(const ContactUnit& c) const {
-    return unit_contact_radius(c, cfg_.contact_radius == "lens" || rescaling_.geometric, rescaling_.factor);
+    return unit_contact_radius(c, cfg_.contact_radius == ContactRadius::Lens || rescaling_.geometric, rescaling_.factor);
   }
 
   // The face's tubes with the two spheres moved apart along the line of centres until their
@@ -319,6 +319,10 @@ class PartitionedBobModel : public ConductanceModel {
 std::unique_ptr<ConductanceModel> make_partitioned_bob_model(const ThermalConfig& cfg, const Snapshot& snapshot,
                                                              const std::string& packing_file) {
   return std::make_unique<PartitionedBobModel>(cfg, snapshot, hertz_rescaling(cfg, snapshot, packing_file));
+}
+
+void validate_partitioned_bob_config(const ThermalConfig& cfg, const std::string& file) {
+  refuse_cylinder_keys(cfg, file, "its grains' bulk is in its flux tubes");
 }
 
 }  // namespace gk

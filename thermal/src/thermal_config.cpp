@@ -26,18 +26,24 @@ std::string default_database_dir() { return GK_CONFIG_DIR; }
 
 double Gas::conductivity(double t) const {
   if (is_vacuum()) return 0.0;
-  if (correlation == "power") return bob::power_law_conductivity(coeff, exponent, t);
-  if (correlation == "polynomial_celsius")
-    return bob::polynomial_celsius_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), t);
-  return coeff;  // constant
+  switch (correlation) {
+    case GasCorrelation::Power: return bob::power_law_conductivity(coeff, exponent, t);
+    case GasCorrelation::PolynomialCelsius:
+      return bob::polynomial_celsius_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), t);
+    case GasCorrelation::Constant: break;
+  }
+  return coeff;
 }
 
 double Gas::mean_conductivity(double a, double b) const {
   if (is_vacuum()) return 0.0;
-  if (correlation == "power") return bob::power_law_mean_conductivity(coeff, exponent, a, b);
-  if (correlation == "polynomial_celsius")
-    return bob::polynomial_celsius_mean_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), a, b);
-  return coeff;  // constant
+  switch (correlation) {
+    case GasCorrelation::Power: return bob::power_law_mean_conductivity(coeff, exponent, a, b);
+    case GasCorrelation::PolynomialCelsius:
+      return bob::polynomial_celsius_mean_conductivity(coeffs.data(), static_cast<int>(coeffs.size()), a, b);
+    case GasCorrelation::Constant: break;
+  }
+  return coeff;
 }
 
 double Material::k_s_mean(double a, double b) const { return k_s_law ? k_s_law->mean_over(a, b) : k_s; }
@@ -131,6 +137,14 @@ T get(const toml::table& t, const std::string& section, const std::string& key, 
   throw InputError(file, section + "." + key, "has the wrong type", "see configs/thermal/default.toml for the key's type and unit");
 }
 
+// A named value of one family: the key is the family's ("model.cylinders").
+template <class E>
+E choice(const toml::table& t, const Choices<E>& c, E dflt, const std::string& file) {
+  const std::string key = c.key(), section = key.substr(0, key.find('.')), name = key.substr(key.find('.') + 1);
+  if (!t[section][name]) return dflt;
+  return c.parse(get<std::string>(t, section, name, "", file), file);
+}
+
 toml::table parse_file(const std::string& path) {
   try {
     return toml::parse_file(path);
@@ -181,16 +195,10 @@ Gas load_gas(const toml::table& cfg, const std::string& file, const std::string&
   if (name == Gas::kVacuumName) {  // not a gas of the database: nothing to look up
     Gas g;
     g.name = name;
-    g.correlation = "constant";
+    g.correlation = GasCorrelation::Constant;
     return g;
   }
   return read_gas(db + "/gases.toml", name, file);
-}
-
-BoundaryKind parse_boundary_kind(const std::string& file, const std::string& word) {
-  if (word == "plates") return BoundaryKind::Plates;
-  if (word == "grain-layers") return BoundaryKind::GrainLayers;
-  throw InputError(file, "boundary.kind", "unknown boundary '" + word + "'", "use plates or grain-layers");
 }
 
 ChiRule load_chi_rule(const toml::table& t, const std::string& file) {
@@ -232,24 +240,12 @@ void load_operating_conditions(const toml::table& t, const std::string& file, Th
     require_positive(*c.hot_temperature, file, "boundary.hot_temperature", "K", "temperatures are absolute, in K");
     require_positive(*c.cold_temperature, file, "boundary.cold_temperature", "K", "temperatures are absolute, in K");
   }
-  const std::string adiabatic = get<std::string>(t, "boundary", "adiabatic", "none", file);
-  if (adiabatic == "none") c.adiabatic = AdiabaticPlate::None;
-  else if (adiabatic == "bottom") c.adiabatic = AdiabaticPlate::Bottom;
-  else if (adiabatic == "top") c.adiabatic = AdiabaticPlate::Top;
-  else throw InputError(file, "boundary.adiabatic", "unknown plate '" + adiabatic + "'", "use none, bottom or top");
+  c.adiabatic = choice(t, adiabatic_choices(), c.adiabatic, file);
   c.plate_emissivity = get<double>(t, "boundary", "plate_emissivity", c.plate_emissivity, file);
   check_emissivity(c.plate_emissivity, file, "boundary.plate_emissivity");
 
-  const std::string properties = get<std::string>(t, "model", "properties", "constant", file);
-  if (properties == "constant") c.properties = Properties::Constant;
-  else if (properties == "temperature") c.properties = Properties::Temperature;
-  else throw InputError(file, "model.properties", "unknown rule '" + properties + "'",
-                        "use constant (k_s, k_g at gas.temperature) or temperature (each unit at its own)");
-
-  const std::string radiation = get<std::string>(t, "radiation", "model", "none", file);
-  if (radiation == "none") c.radiation.model = RadiationConfig::Model::None;
-  else if (radiation == "view-factor") c.radiation.model = RadiationConfig::Model::ViewFactor;
-  else throw InputError(file, "radiation.model", "unknown model '" + radiation + "'", "use none or view-factor");
+  c.properties = choice(t, properties_choices(), c.properties, file);
+  c.radiation.model = choice(t, radiation_choices(), c.radiation.model, file);
   if (t["radiation"]["rays"]) {
     c.radiation.rays = get<long>(t, "radiation", "rays", 0, file);
     if (c.radiation.rays < 1)
@@ -269,11 +265,7 @@ void load_operating_conditions(const toml::table& t, const std::string& file, Th
   if (!std::isfinite(c.power_density) || c.power_density < 0)
     throw InputError(file, "source.power_density", "must be a number >= 0 (W/m^3 of grain volume)",
                      "heat sinks are not modelled; 0 means no source");
-  const std::string per_grain = get<std::string>(t, "source", "per_grain", "none", file);
-  if (per_grain != "none" && per_grain != "packing")
-    throw InputError(file, "source.per_grain", "unknown source '" + per_grain + "'",
-                     "use none or packing (the snapshot's power dataset, W per grain)");
-  c.power_from_packing = per_grain == "packing";
+  c.power_from_packing = choice(t, power_source_choices(), PowerSource::None, file) == PowerSource::Packing;
   c.nonlinear_tolerance = get<double>(t, "solver", "nonlinear_tolerance", c.nonlinear_tolerance, file);
   if (!(c.nonlinear_tolerance > 0 && c.nonlinear_tolerance < 1e-2))
     throw InputError(file, "solver.nonlinear_tolerance", "must lie in (0, 1e-2) (largest temperature change / span)",
@@ -281,10 +273,7 @@ void load_operating_conditions(const toml::table& t, const std::string& file, Th
   c.max_iterations = get<long>(t, "solver", "max_iterations", c.max_iterations, file);
   if (c.max_iterations < 1 || c.max_iterations > 100000)
     throw InputError(file, "solver.max_iterations", "must lie in [1, 100000]", "the default is 200");
-  const std::string guess = get<std::string>(t, "solver", "initial_guess", "linear", file);
-  if (guess != "linear" && guess != "uniform")
-    throw InputError(file, "solver.initial_guess", "unknown guess '" + guess + "'", "use linear (in height) or uniform");
-  c.initial_guess_uniform = guess == "uniform";
+  c.initial_guess = choice(t, initial_guess_choices(), c.initial_guess, file);
   c.sweep_temperatures = number_list(t, "sweep", "temperatures", file, "K", "e.g. temperatures = [300, 600, 900]");
 }
 
@@ -341,7 +330,6 @@ void check_operating_combinations(const ThermalConfig& c, const std::string& fil
 
 // Combinations of valid values that make no sense together.
 void check_combinations(const ThermalConfig& c, const std::string& file) {
-  const bool constant_chi = c.chi.kind == ChiRule::Kind::Constant;
   if (c.gas.is_vacuum()) {
     if (c.fixed_gas_conductivity)
       throw InputError(file, "gas.conductivity", "a vacuum has no gas conductivity",
@@ -349,26 +337,9 @@ void check_combinations(const ThermalConfig& c, const std::string& file) {
     if (!c.sweep_pressures.empty())
       throw InputError(file, "sweep.pressures", "a vacuum has no gas pressure to sweep",
                        "drop sweep.pressures or choose a gas");
-    if (c.model == "modified-bob" && c.cylinders == "on" && !constant_chi)
-      throw InputError(file, "model.chi", "chi = 1.3121 alpha^-0.19 (eq. 2-5) is 0 in a vacuum (alpha infinite), "
-                       "so cylinders = on would block every contact",
-                       "give a constant, e.g. model.chi = 0.71, or model.cylinders = auto");
   }
-  if (c.chi.kind != ChiRule::Kind::Paper && c.model != "modified-bob")
-    throw InputError(file, "model.chi", "sets the cylinders of modified-bob; model " + c.model + " has none",
-                     "drop model.chi or use model.name = modified-bob");
-  if (c.model == "partitioned-bob") {
-    if (c.cylinders != "auto")
-      throw InputError(file, "model.cylinders", "partitioned-bob has no cylinders (its grains' bulk is in its flux tubes)",
-                       "drop model.cylinders");
-  }
-  if (constant_chi && c.cylinders == "off")
-    throw InputError(file, "model.chi", "a constant chi sets the cylinders' radius, but model.cylinders = off",
-                     "drop model.chi or set model.cylinders = auto or on");
+  validate_model_config(c, file);
   check_operating_combinations(c, file);
-  if (c.chi.kind == ChiRule::Kind::Fem && c.chi_table.empty())
-    throw InputError(file, "model.chi_table", "model.chi = \"fem\" needs the table of `thermal chi-table`",
-                     "set model.chi_table = \"FILE.h5\" (make chi writes runs/chi/chi_table.h5)");
 }
 
 }  // namespace
@@ -389,9 +360,8 @@ std::string ChiRule::describe() const {
 ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>& word,
                        const std::optional<double>& number) {
   ChiRule r;
-  if (word && *word == "paper") return r;
-  if (word && *word == "fem") {
-    r.kind = ChiRule::Kind::Fem;
+  if (word) {
+    r.kind = chi_choices().parse(*word, file);
     return r;
   }
   if (number) {
@@ -403,12 +373,7 @@ ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>
     r.constant = *number;
     return r;
   }
-  throw InputError(file, "model.chi", word ? "unknown rule '" + *word + "'" : "has the wrong type",
-                   "use \"paper\" (eq. 2-5), \"fem\" (model.chi_table from thermal chi-table) or a number, e.g. 0.71");
-}
-
-std::string boundary_name(BoundaryKind kind) {
-  return kind == BoundaryKind::GrainLayers ? "grain-layers" : "plates";
+  throw InputError(file, "model.chi", "has the wrong type", "use " + chi_choices().family().listed() + ", e.g. 0.71");
 }
 
 ThermalConfig load_thermal_config(const std::string& path, const std::vector<std::string>& overrides,
@@ -427,17 +392,17 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
   c.pressure = get<double>(t, "gas", "pressure", c.pressure, file);
   c.temperature = get<double>(t, "gas", "temperature", c.temperature, file);
   if (t["gas"]["conductivity"]) c.fixed_gas_conductivity = get<double>(t, "gas", "conductivity", 0.0, file);
-  c.model = get<std::string>(t, "model", "name", c.model, file);
-  c.cylinders = get<std::string>(t, "model", "cylinders", c.cylinders, file);
+  c.model = choice(t, model_choices(), c.model, file);
+  c.cylinders = choice(t, cylinder_choices(), c.cylinders, file);
   c.original_bob_above_alpha = get<double>(t, "model", "original_bob_above_alpha", c.original_bob_above_alpha, file);
   c.smoluchowski = get<bool>(t, "model", "smoluchowski", c.smoluchowski, file);
-  c.contact_radius = get<std::string>(t, "model", "contact_radius", c.contact_radius, file);
+  c.contact_radius = choice(t, contact_radius_choices(), c.contact_radius, file);
   c.gap_cutoff = get<double>(t, "model", "gap_cutoff", c.gap_cutoff, file);
   c.chi = load_chi_rule(t, file);
-  c.boundary = parse_boundary_kind(file, get<std::string>(t, "boundary", "kind", "plates", file));
+  c.boundary = choice(t, boundary_choices(), c.boundary, file);
   c.chi_table = get<std::string>(t, "model", "chi_table", c.chi_table, file);
   c.unit_table = get<std::string>(t, "model", "unit_table", db + "/unit_table.h5", file);
-  c.solver = get<std::string>(t, "solver", "name", c.solver, file);
+  c.solver = choice(t, solver_choices(), c.solver, file);
   c.amg_tolerance = get<double>(t, "solver", "tolerance", c.amg_tolerance, file);
   c.auto_amg_above = get<long>(t, "solver", "auto_amg_above", c.auto_amg_above, file);
   c.write_units = get<bool>(t, "output", "units", c.write_units, file);
@@ -481,16 +446,8 @@ ThermalConfig load_thermal_config(const std::string& path, const std::vector<std
     throw InputError(file, "gas.temperature", "the gas correlation gives a non-positive or infinite k_g here", "check the gas entry's coefficients in gases.toml or give gas.conductivity");
   require_positive(c.original_bob_above_alpha, file, "model.original_bob_above_alpha", "alpha");
   if (c.auto_amg_above <= 0) throw InputError(file, "solver.auto_amg_above", "must be a positive number of unknowns", "the default is 50000");
-  if (!is_conductance_model(c.model))
-    throw InputError(file, "model.name", "unknown model '" + c.model + "'", "use " + conductance_model_names());
-  if (c.cylinders != "auto" && c.cylinders != "on" && c.cylinders != "off")
-    throw InputError(file, "model.cylinders", "must be auto, on or off", "auto switches them off above original_bob_above_alpha");
-  if (c.contact_radius != "overlap" && c.contact_radius != "hertz-rescaled" && c.contact_radius != "lens")
-    throw InputError(file, "model.contact_radius", "must be overlap, hertz-rescaled or lens", "hertz-rescaled is the default");
   if (!(c.gap_cutoff >= 0) || c.gap_cutoff > 10)
     throw InputError(file, "model.gap_cutoff", "must lie in [0, 10] (units of r_ij)", "the paper's is 0.5");
-  if (c.solver != "auto" && c.solver != "cholmod" && c.solver != "amg" && c.solver != "pcg")
-    throw InputError(file, "solver.name", "must be cholmod, amg, pcg or auto", "auto picks cholmod up to solver.auto_amg_above unknowns");
   require_positive(c.amg_tolerance, file, "solver.tolerance", "relative residual");
   check_combinations(c, file);
 

@@ -15,6 +15,7 @@
 #include "gk/error.hpp"
 #include "gk/fem_commands.hpp"
 #include "gk/path_guard.hpp"
+#include "gk/thermal_options.hpp"
 #include "gk/thermal_output.hpp"
 #include "gk/thermal_solve.hpp"
 #include "gk/thermal_tensor.hpp"
@@ -41,6 +42,13 @@ int forward_to_fem(int argc, char** argv) {
   return 2;
 }
 
+// The config keys whose values are names, from their tables (gk/thermal_options.hpp).
+std::string named_values_help() {
+  std::string s = "Config keys with named values (--set KEY=VALUE):\n";
+  for (const gk::ChoiceFamily& f : gk::thermal_choice_families()) s += fmt::format("  {:<22} {}\n", f.key, f.help());
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +58,7 @@ int main(int argc, char** argv) {
   return gk::guarded_main([&]() -> int {
     CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
     app.require_subcommand(1);
+    app.footer(named_values_help());
     auto* solve = app.add_subcommand("solve", "solve the steady network of one packing snapshot");
     auto* tensor = app.add_subcommand(
         "tensor",
@@ -65,7 +74,8 @@ int main(int argc, char** argv) {
       c->add_option("--config", config, "thermal config TOML (default: built-in defaults)");
       c->add_option("--set", sets, "override, e.g. --set gas.pressure=1e3 (repeatable)");
       c->add_option("--snapshot", snapshot, "snapshot index or label (default: last)");
-      c->add_option("--solver", solver, "cholmod | amg | pcg | auto")->check(CLI::IsMember({"cholmod", "amg", "pcg", "auto"}));
+      c->add_option("--solver", solver, gk::solver_choices().family().help())
+          ->check(CLI::IsMember(gk::solver_choices().family().names));
       c->add_option("--database", database, "directory with materials.toml and gases.toml");
       c->add_option("--json", json_path, "also write the one-line JSON summary here");
       c->add_flag("--allow-overlap", allow_overlap,

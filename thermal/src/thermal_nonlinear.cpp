@@ -135,7 +135,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
   const double z0 = s.container.z_bottom, height = s.container.height();
   for (size_t i = 0; i < n; ++i) {
     const double f = std::clamp((s.position[i][2] - z0) / height, 0.0, 1.0);
-    temperature[i] = c.initial_guess_uniform ? 0.5 * (plates.bottom + plates.top)
+    temperature[i] = c.initial_guess == InitialGuess::Uniform ? 0.5 * (plates.bottom + plates.top)
                                              : plates.bottom + f * (plates.top - plates.bottom);
   }
   for (size_t i = 0; i < n; ++i)

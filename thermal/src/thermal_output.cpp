@@ -94,7 +94,7 @@ void write_solve(hid_t file, const ThermalProblem& p, const SolveResult& r, size
   h5::set_attr(g.id(), "heat_balance", r.heat_balance);
   h5::set_attr(g.id(), "residual", r.residual);
   h5::set_attr(g.id(), "k_gas", p.config().k_gas());
-  h5::set_attr(g.id(), "boundary", boundary_name(p.config().boundary));
+  h5::set_attr(g.id(), "boundary", boundary_choices().name(p.config().boundary));
   h5::set_attr(g.id(), "length", r.length);
   h5::set_attr(g.id(), "chi_mean", r.model.mean_chi);
   h5::set_attr(g.id(), "units_with_cylinders", static_cast<int64_t>(r.model.units_with_cylinders));
@@ -218,8 +218,8 @@ std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>
   j["grains"] = p.snapshot().size();
   j["material"] = p.config().material.name;
   j["gas"] = p.config().gas.name;
-  j["model"] = p.config().model;
-  j["boundary"] = boundary_name(p.config().boundary);
+  j["model"] = model_choices().name(p.config().model);
+  j["boundary"] = boundary_choices().name(p.config().boundary);
   if (p.config().boundary == BoundaryKind::GrainLayers)
     j["held_grains"] = {{"bottom", p.layers().bottom}, {"top", p.layers().top}};
   j["git_revision"] = git_revision();
@@ -249,7 +249,7 @@ std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>
 std::string summary_table(const ThermalProblem& p, const std::vector<SolveResult>& results) {
   const auto& c = p.config();
   std::string s = fmt::format("{} grains, {} in {} at {:g} K, model {} ({})\n", p.snapshot().size(),
-                              c.material.name, c.gas.name, c.temperature, c.model,
+                              c.material.name, c.gas.name, c.temperature, model_choices().name(c.model),
                               results.empty() ? "" : results.front().model.note);
   if (!results.empty()) {
     const auto& r = results.front();

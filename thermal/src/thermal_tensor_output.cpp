@@ -51,7 +51,7 @@ void write_tensor_group(hid_t file, const Snapshot& s, const ThermalConfig& cfg,
   h5::set_attr(t.id(), "asymmetry", r.asymmetry);
   h5::set_attr(t.id(), "anisotropy", r.anisotropy);
   h5::set_attr(t.id(), "solver", r.solver);
-  h5::set_attr(t.id(), "model", cfg.model);
+  h5::set_attr(t.id(), "model", std::string(model_choices().name(cfg.model)));
   h5::set_attr(t.id(), "model_note", r.model.note);
   h5::set_attr(t.id(), "bonds", static_cast<int64_t>(r.bonds));
   h5::set_attr(t.id(), "excluded_grains", static_cast<int64_t>(r.excluded_grains));
@@ -143,7 +143,7 @@ std::string tensor_json(const ThermalProblem& p, const std::vector<TensorResult>
   j["grains"] = p.snapshot().size();
   j["material"] = p.config().material.name;
   j["gas"] = p.config().gas.name;
-  j["model"] = p.config().model;
+  j["model"] = model_choices().name(p.config().model);
   j["git_revision"] = git_revision();
   for (const TensorResult& r : results) {
     nlohmann::json t;
@@ -238,7 +238,7 @@ std::string tensor_table(const ThermalProblem& p, const std::vector<TensorResult
   const auto& c = p.config();
   const TensorResult& first = results.front();
   std::string s = fmt::format("{} grains in {}, {} in {} at {:g} K, model {} ({})\n", p.snapshot().size(),
-                              p.snapshot().container.describe(), c.material.name, c.gas.name, c.temperature, c.model,
+                              p.snapshot().container.describe(), c.material.name, c.gas.name, c.temperature, model_choices().name(c.model),
                               first.model.note);
   const bool lateral = first.cell == TensorCell::LaterallyPeriodic;
   s += fmt::format("{} bonds ({} pair contacts, {} pair gaps{}); excluded {} grains in {} finite clusters\n",

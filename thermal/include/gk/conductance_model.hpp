@@ -1,6 +1,6 @@
 #pragma once
 // Physics: conductance of each unit from its geometry and the materials. Models are chosen
-// by name (one model per file, registered in conductance_model.cpp).
+// by model.name (one model per file, one row in conductance_model.cpp).
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,9 +44,11 @@ class ConductanceModel {
 std::unique_ptr<ConductanceModel> make_conductance_model(const ThermalConfig& cfg,
                                                          const Snapshot& snapshot,
                                                          const std::string& packing_file);
-// The registered model names (the one list: conductance_model.cpp).
-bool is_conductance_model(const std::string& name);
-std::string conductance_model_names();  // "a, b or c"
+// The model's own checks of the config (its row in conductance_model.cpp): keys it owns, and
+// keys of other models it has no use for.
+void validate_model_config(const ThermalConfig& cfg, const std::string& file);
+// For a model without cylinders: refuses model.chi and model.cylinders, saying `why`.
+void refuse_cylinder_keys(const ThermalConfig& cfg, const std::string& file, const std::string& why);
 
 // contact_radius = hertz-rescaled: the factor (E*_DEM / E*_real)^(1/3) on the dumped overlap's
 // Hertz radius; 1 otherwise and for geometric overlaps (a generated lattice without a recorded
@@ -77,5 +79,7 @@ std::unique_ptr<ConductanceModel> make_liggghts_contact_model(const ThermalConfi
 std::unique_ptr<ConductanceModel> make_partitioned_bob_model(const ThermalConfig& cfg,
                                                              const Snapshot& snapshot,
                                                              const std::string& packing_file);
+void validate_modified_bob_config(const ThermalConfig& cfg, const std::string& file);
+void validate_partitioned_bob_config(const ThermalConfig& cfg, const std::string& file);
 
 }  // namespace gk

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gk/network.hpp"
+#include "gk/thermal_options.hpp"
 
 namespace gk {
 
@@ -69,8 +70,8 @@ std::unique_ptr<LinearSolver> make_amg_solver(double tolerance);
 // Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC, Eisenstat's
 // trick), to a true relative residual `tolerance`; throws when it cannot get there.
 std::unique_ptr<LinearSolver> make_pcg_solver(double tolerance);
-// "cholmod" | "amg" | "pcg" | "auto" (amg when the network has more than `amg_above` unknowns).
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name, size_t unknowns,
-                                                 size_t amg_above, double tolerance);
+// A solver of solver_choices() (gk/thermal_options.hpp); auto is amg when the network has more
+// than `amg_above` unknowns, else cholmod.
+std::unique_ptr<LinearSolver> make_linear_solver(SolverKind kind, size_t unknowns, size_t amg_above, double tolerance);
 
 }  // namespace gk

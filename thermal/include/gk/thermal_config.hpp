@@ -7,6 +7,7 @@
 
 #include "gk/materials.hpp"
 #include "gk/overlap.hpp"
+#include "gk/thermal_options.hpp"
 
 namespace gk {
 
@@ -25,7 +26,7 @@ struct Material {
 
 struct Gas {
   std::string name;
-  std::string correlation;            // "power" | "polynomial_celsius" | "constant"
+  GasCorrelation correlation = GasCorrelation::Constant;
   double coeff = 0, exponent = 0;     // power (coeff), constant (coeff = k_g)
   std::vector<double> coeffs;         // polynomial_celsius
   double molecular_diameter = 0;      // m
@@ -42,9 +43,9 @@ struct Gas {
 
 // model.chi: how the cylinders' radius ratio chi = r_eff / min(r_i, r_j) is chosen. The value
 // as configured; the per-unit chi comes from the ChiProvider it names (gk/chi_provider.hpp).
-// Add a rule by one enumerator, one branch in parse_chi_rule and one provider.
+// Add a rule by one enumerator, one row in chi_choices and one provider.
 struct ChiRule {
-  enum class Kind { Paper, Constant, Fem };
+  using Kind = ChiKind;
   Kind kind = Kind::Paper;
   double constant = 0;               // Kind::Constant
   std::string describe() const;      // "paper (eq. 2-5)" | "0.71" | "fem"
@@ -53,23 +54,9 @@ struct ChiRule {
 ChiRule parse_chi_rule(const std::string& file, const std::optional<std::string>& word,
                        const std::optional<double>& number);
 
-// [boundary] kind: where the temperatures are imposed.
-enum class BoundaryKind {
-  Plates,       // the container's top and bottom plates (the paper)
-  GrainLayers,  // the lowest and highest grain layers themselves (published resistor-network codes)
-};
-std::string boundary_name(BoundaryKind kind);
-
-// [boundary] adiabatic: a plate that takes no heat (with a heat source, the other holds the bed).
-enum class AdiabaticPlate { None, Bottom, Top };
-
-// [model] properties: k_s and k_g at one temperature (gas.temperature, today's linear solve), or
-// each unit at its own temperatures (the material's k_s(T) law, the gas correlation).
-enum class Properties { Constant, Temperature };
-
 // [radiation]: grey diffuse exchange between grains and plates (docs/thermal-model.md, "Radiation").
 struct RadiationConfig {
-  enum class Model { None, ViewFactor };
+  using Model = RadiationModel;
   Model model = Model::None;
   long rays = 0;                     // per grain; 0: the view-factor default
   int64_t seed = 1;
@@ -84,17 +71,17 @@ struct ThermalConfig {
   double pressure = 1e5;       // Pa
   double temperature = 293.15; // K
   std::optional<double> fixed_gas_conductivity;  // W/mK, replaces the correlation
-  std::string model = "modified-bob";            // | "liggghts-contact" | "partitioned-bob"
-  std::string cylinders = "auto";                // auto | on | off
+  ModelKind model = ModelKind::ModifiedBob;      // model.name
+  Cylinders cylinders = Cylinders::Auto;
   double original_bob_above_alpha = 1e4;         // cylinders=auto switches them off above
   bool smoluchowski = true;
-  std::string contact_radius = "hertz-rescaled"; // | "overlap" | "lens"
+  ContactRadius contact_radius = ContactRadius::HertzRescaled;
   ChiRule chi;                                   // model.chi
   BoundaryKind boundary = BoundaryKind::Plates;  // boundary.kind
   double gap_cutoff = 0.5;                       // epsilon in h_cutoff = eps r_ij
   std::string chi_table;                         // chi-table HDF5 file, for chi = fem
   std::string unit_table;                        // FEM units for partitioned-bob (default: the database's)
-  std::string solver = "auto";                   // cholmod | amg | pcg | auto
+  SolverKind solver = SolverKind::Auto;          // solver.name
   double amg_tolerance = 1e-12;                  // relative residual
   long auto_amg_above = 50000;                   // unknowns: auto picks amg above this
   std::vector<double> sweep_pressures;           // empty = single solve at `pressure`
@@ -109,7 +96,7 @@ struct ThermalConfig {
   bool power_from_packing = false;               // source.per_grain = "packing": the snapshot's power (W)
   double nonlinear_tolerance = 1e-9;             // solver.nonlinear_tolerance: max |dT| / temperature span
   long max_iterations = 200;                     // solver.max_iterations (nonlinear)
-  bool initial_guess_uniform = false;            // solver.initial_guess: linear (in height) | uniform
+  InitialGuess initial_guess = InitialGuess::Linear;
   bool write_units = false;
   std::string snapshot = "-1";
   OverlapLimit overlap;      // packing.max_overlap, packing.allow_overlap
