@@ -121,3 +121,9 @@ add_executable(config_registry_test config_registry_test.cpp)
 target_link_libraries(config_registry_test PRIVATE gk_thermal GTest::gtest_main)
 add_dependencies(config_registry_test thermal)
 gtest_discover_tests(config_registry_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+# Issue 21: the one TOML reader (io) and packer run --set.
+add_executable(toml_reader_test toml_reader_test.cpp)
+target_link_libraries(toml_reader_test PRIVATE gk_packer_run GTest::gtest_main)
+add_dependencies(toml_reader_test packer)
+gtest_discover_tests(toml_reader_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

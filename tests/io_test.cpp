@@ -372,14 +372,14 @@ TEST(Materials, BadEntriesAreNamed) {
   };
   for (const Case& c : std::vector<Case>{
            {"[a]\nk_s = 1.0\ncolour = 2\n", "a.colour: unknown key"},
-           {"[a]\nk_s = \"high\"\n", "a.k_s: is not a number"},
+           {"[a]\nk_s = \"high\"\n", "a.k_s: must be a number"},
            {"[a]\ndensity = -2500.0\n", "a.density: must be a positive number (kg/m^3)"},
            {"[a]\nk_s = 1380.0e3\n", "a.k_s: above any solid's conductivity"},
            {"[a]\nyoungs_modulus = 72.0\n", "a.youngs_modulus: below any solid's modulus"},
            {"[a]\npoisson_ratio = 0.5\n", "a.poisson_ratio: must lie in [0, 0.5)"},
-           {"[a]\nfriction = nan\n", "a.friction: must lie in [0, 10]"},
+           {"[a]\nfriction = nan\n", "a.friction: must be a finite number, got nan"},
            {"a = 3\n", "a: is not a material table"},
-           {"[a\n", "cannot read materials"},
+           {"[a\n", "line 1: "},
        }) {
     const std::string path = write_text("materials.toml", c.text);
     const std::string what = error_of(path);

@@ -158,20 +158,20 @@ TEST(GasDatabase, TheShippedFileReadsAndGivesTableOne) {
 
 TEST(GasDatabase, EveryMistakeInAnEntryIsNamed) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {edited("coeff =", "coef ="), "helium.coef: unknown key for correlation 'power'"},
+      {edited("coeff =", "coef ="), "helium.coef: unknown key (fix: known keys of [helium]: "},
       {edited("\"power\"", "\"powerlaw\""), "helium.correlation: unknown correlation 'powerlaw'"},
-      {edited("molar_mass = 4.0\n", ""), "helium.molar_mass: missing"},
+      {edited("molar_mass = 4.0\n", ""), "helium.molar_mass: is missing"},
       {edited("coeff = 3.366e-3", "coeff = -3.366e-3"), "helium.coeff: must be a positive number"},
-      {edited("molar_mass = 4.0", "molar_mass = \"4\""), "helium.molar_mass: is not a finite number"},
+      {edited("molar_mass = 4.0", "molar_mass = \"4\""), "helium.molar_mass: must be a number"},
       {edited("molecular_diameter = 2.15e-10", "molecular_diameter = 2.15"), "larger than any gas molecule"},
-      {edited("t_min_K = 50.0\n", ""), "helium.t_min_K: missing"},
+      {edited("t_min_K = 50.0\n", ""), "helium.t_min_K: is missing"},
       {edited("t_max_K = 1500.0", "t_max_K = 40.0"), "helium.t_max_K: must exceed t_min_K"},
-      {std::string(kHelium) + "[argon]\ncorrelation = \"constant\"\n", "argon.conductivity: missing"},
+      {std::string(kHelium) + "[argon]\ncorrelation = \"constant\"\n", "argon.conductivity: is missing"},
       {std::string(kHelium) + "[air]\ncorrelation = \"polynomial_celsius\"\ncoeffs = [-0.02]\nmolecular_diameter = 3.66e-10\n"
                               "molar_mass = 28.96\nt_min_K = 200.0\nt_max_K = 700.0\n",
        "air: the correlation gives k_g = -0.02 W/mK at 200 K"},
       {"helium = 3\n", "helium: is not a gas table"},
-      {"[helium\n", "cannot read gases"},
+      {"[helium\n", "line 1: "},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

@@ -173,7 +173,7 @@ TEST(ThermalCli, BadInputsGiveNamedErrorsAndNoOutput) {
       {"hertz without DEM modulus", [] {
          return good_packing("nodem", [](gk::Snapshot& s) { s.dem = {}; }); }, "dem/youngs_modulus"},
       {"output over input", [] { const auto p = good_packing("same"); return p + " --out " + p; }, "is the same file as the packing"},
-      {"missing config file", [] { return good_packing("k10") + " --config " + dir() + "/none.toml"; }, "config file does not exist"},
+      {"missing config file", [] { return good_packing("k10") + " --config " + dir() + "/none.toml"; }, "file does not exist"},
       {"negative sweep pressure", [] { return good_packing("k11") + " --pressures 10,-1"; }, "pressures must be positive"},
       // the published resistor-network codes' conventions: each option, and each combination
       // that makes no sense

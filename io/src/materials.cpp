@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <toml++/toml.h>
+#include <set>
 
 #include "gk/error.hpp"
+#include "gk/toml_reader.hpp"
 
 namespace gk {
 
@@ -210,6 +211,17 @@ std::string string_of(const toml::node& value, const std::string& file, const st
 }
 
 // The k_s law and emissivity keys of one entry, gathered while reading and checked together.
+constexpr const char* kLawKeys[] = {"k_s_polynomial", "k_s_range", "k_s_table", "k_s_source", "emissivity",
+                                    "emissivity_source"};
+
+// Every key an entry may hold.
+std::set<std::string> entry_keys() {
+  std::set<std::string> keys(std::begin(kLawKeys), std::end(kLawKeys));
+  keys.insert("description");
+  for (const Key& k : kKeys) keys.insert(k.name);
+  return keys;
+}
+
 struct LawKeys {
   const toml::node *polynomial = nullptr, *range = nullptr, *table = nullptr, *source = nullptr;
   const toml::node *emissivity = nullptr, *emissivity_source = nullptr;
@@ -285,14 +297,8 @@ void read_law(const LawKeys& keys, const std::string& path, MaterialRecord& r) {
 }  // namespace
 
 MaterialDatabase read_material_database(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, "line " + std::to_string(e.source().begin.line),
-                     std::string("cannot read materials: ") + std::string(e.description()),
-                     "point to configs/materials.toml or fix its TOML syntax");
-  }
+  const TomlReader reader = TomlReader::from_file(path);
+  const toml::table& t = reader.table();
   MaterialDatabase db;
   db.path = path;
   std::vector<std::pair<toml::source_index, MaterialRecord>> by_line;  // toml++ keeps keys sorted
@@ -302,25 +308,13 @@ MaterialDatabase read_material_database(const std::string& path) {
     if (!entry) throw InputError(path, n, "is not a material table", "write [" + n + "] followed by its properties");
     MaterialRecord r;
     r.name = n;
+    reader.check_keys(n, entry_keys(), "");
     LawKeys law_keys;
-    for (auto&& [key, value] : *entry) {
-      const std::string k(key.str());
-      if (k == "description") {
-        r.description = value.value<std::string>().value_or("");
-        continue;
-      }
-      if (law_keys.take(k, value)) continue;
-      const Key* known = nullptr;
-      for (const Key& c : kKeys)
-        if (k == c.name) known = &c;
-      if (!known)
-        throw InputError(path, n + "." + k, "unknown key",
-                         "use description, k_s, molar_mass, youngs_modulus, poisson_ratio, density, restitution, friction, "
-                         "k_s_polynomial, k_s_range, k_s_table, k_s_source, emissivity, emissivity_source");
-      const auto v = value.value<double>();
-      if (!v) throw InputError(path, n + "." + k, "is not a number", "write a plain number, e.g. k_s = 1.4");
-      check_material_value(path, n + "." + k, k, *v);
-      r.*(known->field) = *v;
+    for (auto&& [key, value] : *entry) law_keys.take(std::string(key.str()), value);
+    r.description = reader.text(n, "description", "");
+    for (const Key& k : kKeys) {
+      r.*(k.field) = reader.optional_number(n, k.name);
+      if (r.*(k.field)) check_material_value(path, n + "." + k.name, k.name, *(r.*(k.field)));
     }
     read_law(law_keys, path, r);
     by_line.emplace_back(node.source().begin.line, std::move(r));

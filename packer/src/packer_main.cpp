@@ -57,13 +57,14 @@ void print_summary(const std::string& path, const gk::PackingFile& f) {
 
 // `packer run`: every rank reads and checks the config (so a bad one fails before LIGGGHTS
 // starts), all ranks drive LIGGGHTS, rank 0 writes.
-int run_dem(const std::string& config_path, const std::string& out, int64_t seed_override) {
+int run_dem(const std::string& config_path, const std::vector<std::string>& sets, const std::string& out,
+            int64_t seed_override) {
   const gk::RunOutputPaths paths = gk::run_output_paths(out);
   gk::check_output_paths({{"config", config_path}}, {{"--out", paths.packing},
                                                      {"XDMF beside --out", gk::xdmf_path_for(paths.packing)},
                                                      {"LIGGGHTS script beside --out", paths.script},
                                                      {"run sidecar beside --out", paths.sidecar}});
-  gk::RunConfig cfg = gk::load_run_config(config_path);
+  gk::RunConfig cfg = gk::load_run_config(config_path, sets);
   // --seed replaces [run] seed (the studies run one config with several seeds); the override
   // is appended to the recorded config text, so the provenance says which seed made the file.
   if (seed_override >= 0) {
@@ -210,10 +211,12 @@ int main(int argc, char** argv) {
     // --- run
     auto* run = app.add_subcommand("run", "DEM packing through LIGGGHTS: insert, settle, compress, vibrate");
     std::string run_config, run_out;
+    std::vector<std::string> run_sets;
     int64_t run_seed = -1;
     run->add_option("config", run_config, "protocol config (TOML), e.g. configs/packer/small.toml")->required();
     run->add_option("--seed", run_seed, "random seed, replacing [run] seed of the config (whole number in [0, 1e9])")
         ->check(CLI::Range(int64_t{0}, int64_t{1000000000}));
+    run->add_option("--set", run_sets, "override, e.g. --set compress.target_pressure=1e5 (repeatable)");
     run->add_option("--out", run_out, "output packing (.h5); X.in, X.run.json and X.liggghts/ are written beside it")
         ->required();
 
@@ -236,7 +239,7 @@ int main(int argc, char** argv) {
     heat->add_option("--max-steps", ha.options.max_steps, "give up after this many steps");
 
     if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
-    if (*run) return run_dem(run_config, run_out, run_seed);
+    if (*run) return run_dem(run_config, run_sets, run_out, run_seed);
     if (*heat) return heat_reference(ha);
     const std::string cmd = gk::command_line(argc, argv);
     const gk::DemInfo dem{material, youngs, poisson};

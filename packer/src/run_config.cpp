@@ -2,8 +2,6 @@
 
 #include <fmt/core.h>
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +12,7 @@
 
 #include "gk/error.hpp"
 #include "gk/materials.hpp"
+#include "gk/toml_reader.hpp"
 
 namespace gk {
 namespace {
@@ -34,75 +33,15 @@ const std::map<std::string, std::set<std::string>> kSchema = {
                  "s6_tolerance"}},
 };
 
-class Reader {
- public:
-  Reader(const toml::table& t, std::string file) : t_(t), file_(std::move(file)) {}
-
-  void check_keys() const {
-    for (const auto& [k, v] : t_) {
-      const std::string key(k.str());
-      auto it = kSchema.find(key);
-      if (it == kSchema.end())
-        throw InputError(file_, key, "unknown table", "use one of [run] [container] [grains] [dem] [settle] [compress] [vibrate]");
-      if (!v.is_table()) throw InputError(file_, key, "must be a table");
-      for (const auto& [k2, v2] : *v.as_table()) {
-        (void)v2;
-        if (!it->second.count(std::string(k2.str())))
-          throw InputError(file_, key + "." + std::string(k2.str()), "unknown key", "check the spelling against configs/packer/README or packer/README.md");
-      }
-    }
-  }
-  bool has(const std::string& table, const std::string& key) const {
-    return static_cast<bool>(t_[table][key]);
-  }
-  double number(const std::string& table, const std::string& key, double fallback) const {
-    auto n = t_[table][key];
-    if (!n) return fallback;
-    if (auto v = n.value<double>()) return *v;
-    throw InputError(file_, table + "." + key, "must be a number");
-  }
-  std::string text(const std::string& table, const std::string& key, const std::string& fallback) const {
-    auto n = t_[table][key];
-    if (!n) return fallback;
-    if (auto v = n.value<std::string>()) return *v;
-    throw InputError(file_, table + "." + key, "must be a string");
-  }
-  std::vector<double> numbers(const std::string& table, const std::string& key) const {
-    std::vector<double> out;
-    auto n = t_[table][key];
-    if (!n) return out;
-    const toml::array* a = n.as_array();
-    if (!a) throw InputError(file_, table + "." + key, "must be an array of numbers");
-    for (const auto& e : *a) {
-      auto v = e.value<double>();
-      if (!v) throw InputError(file_, table + "." + key, "must be an array of numbers");
-      out.push_back(*v);
-    }
-    return out;
-  }
-  bool flag(const std::string& table, const std::string& key, bool fallback) const {
-    auto n = t_[table][key];
-    if (!n) return fallback;
-    if (auto v = n.value<bool>()) return *v;
-    throw InputError(file_, table + "." + key, "must be true or false");
-  }
-  bool is_string(const std::string& table, const std::string& key) const {
-    return t_[table][key].is_string();
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  const toml::table& t_;
-  std::string file_;
-};
+// The packer config's reader: the shared one (gk/toml_reader.hpp).
+using Reader = TomlReader;
 
 void require_positive(const std::string& file, const std::string& field, double v, const std::string& fix = "") {
-  if (!(v > 0) || !std::isfinite(v)) throw InputError(file, field, "must be a positive number, got " + std::to_string(v), fix);
+  check_range(file, field, v, Range::positive(""), fix);
 }
 
 void require_range(const std::string& file, const std::string& field, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi))
-    throw InputError(file, field, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+  check_range(file, field, v, Range{lo, hi});
 }
 
 }  // namespace
@@ -138,10 +77,8 @@ Stage parse_stage(const std::string& file, const std::string& s) {
 
 void read_grains(const Reader& r, RunConfig& c) {
   const std::string& f = r.file();
-  const double count = r.number("grains", "count", 0);
-  if (!(count >= 1) || count != std::floor(count) || count > 1e7)
-    throw InputError(f, "grains.count", "must be a whole number of grains between 1 and 1e7");
-  c.count = static_cast<int>(count);
+  if (!r.has("grains", "count")) throw InputError(f, "grains.count", "is missing", "give count = NUMBER of grains");
+  c.count = static_cast<int>(r.integer("grains", "count", 0, 1, 10'000'000));
   if (r.has("grains", "radius") == r.has("grains", "radii"))
     throw InputError(f, "grains.radius", "give either radius (mono-disperse) or radii + number_fractions");
   if (r.has("grains", "radius")) {
@@ -207,7 +144,7 @@ void read_dem(const Reader& r, RunConfig& c) {
   const std::string& f = r.file();
   c.soft_modulus = r.number("dem", "soft_youngs_modulus", c.soft_modulus);
   require_positive(f, "dem.soft_youngs_modulus", c.soft_modulus);
-  if (r.is_string("dem", "stiff_youngs_modulus")) {
+  if (r.table()["dem"]["stiff_youngs_modulus"].is_string()) {
     if (r.text("dem", "stiff_youngs_modulus", "") != "real")
       throw InputError(f, "dem.stiff_youngs_modulus", "must be a number (Pa) or \"real\"");
     c.stiff_modulus = c.material.youngs_modulus;
@@ -356,27 +293,18 @@ double estimated_max_overlap(const RunConfig& c, double pressure, double E) {
   return delta / d;
 }
 
-RunConfig parse_run_config(const std::string& text, const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << e.description() << " at line " << e.source().begin.line;
-    throw InputError(path, "", "TOML syntax: " + m.str());
-  }
-  Reader r(t, path);
-  r.check_keys();
+RunConfig parse_run_config(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  Reader r = TomlReader::from_text(text, path);
+  for (const std::string& o : overrides) r.set(o);
+  r.check_schema(kSchema, "see packer/README.md for the keys");
   RunConfig c;
   c.file = path;
   c.text = text;
-  const double seed = r.number("run", "seed", 1);
-  if (!(seed >= 0) || seed != std::floor(seed) || seed > 1e9) throw InputError(path, "run.seed", "must be a whole number in [0, 1e9]");
-  c.seed = static_cast<int64_t>(seed);
+  // --set replaces keys of the file; the recorded text says so (the provenance names every value).
+  for (const std::string& o : overrides) c.text += "\n# packer run --set " + o + "\n";
+  c.seed = r.integer("run", "seed", 1, 0, 1'000'000'000);
   c.stop_after = parse_stage(path, r.text("run", "stop_after", "vibrate"));
-  const double px = r.number("run", "processors_x", 0);
-  if (px < 0 || px != std::floor(px)) throw InputError(path, "run.processors_x", "must be 0 (automatic) or a whole number");
-  c.ranks_x = static_cast<int>(px);
+  c.ranks_x = static_cast<int>(r.integer("run", "processors_x", 0, 0, 100'000, "0 (automatic) or a whole number of ranks"));
   namespace fs = std::filesystem;
   std::string mat_file = r.text("run", "materials", "../materials.toml");
   if (fs::path(mat_file).is_relative()) mat_file = (fs::path(path).parent_path() / mat_file).lexically_normal().string();
@@ -388,12 +316,12 @@ RunConfig parse_run_config(const std::string& text, const std::string& path) {
   return c;
 }
 
-RunConfig load_run_config(const std::string& path) {
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the config", "check the path");
   std::stringstream s;
   s << in.rdbuf();
-  return parse_run_config(s.str(), path);
+  return parse_run_config(s.str(), path, overrides);
 }
 
 }  // namespace gk

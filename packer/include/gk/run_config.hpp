@@ -76,9 +76,10 @@ struct RunConfig {
   double period() const { return 1.0 / frequency; }
 };
 
-// Reads and validates; throws gk::InputError naming file, field and fix.
-RunConfig load_run_config(const std::string& path);
-RunConfig parse_run_config(const std::string& text, const std::string& path);
+// Reads and validates; throws gk::InputError naming file, field and fix. `overrides`:
+// "section.key=value" (packer run --set), applied before the checks.
+RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {});
+RunConfig parse_run_config(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Rayleigh time of the smallest grain for modulus E (LIGGGHTS' formula).
 double rayleigh_time(const RunConfig& c, double youngs_modulus);
