@@ -14,6 +14,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "gk/error.hpp"
@@ -799,18 +801,18 @@ in .globals).)");
         }),
         doc);
   };
-  grain_field("volume", &gk::GrainStructure::volume, "Radical cell volume per grain, m^3 (NaN: unbounded or hidden).");
-  grain_field("phi_V", &gk::GrainStructure::phi_v, "Local packing fraction (4/3 pi r^3) / V per grain.");
-  grain_field("S6", &gk::GrainStructure::s6, "Ordered bonds per grain (d6 above the threshold).");
-  grain_field("q6", &gk::GrainStructure::q6, "Bond-orientational order q6 per grain.");
-  grain_field("faces", &gk::GrainStructure::faces, "Cell faces per grain (Voronoi neighbours and walls).");
-  grain_field("contacts", &gk::GrainStructure::contacts, "Overlapping neighbours per grain.");
-  grain_field("gap_neighbours", &gk::GrainStructure::gap_neighbours,
-              "Neighbours with 0 < h <= gap_epsilon r_ij per grain.");
-  grain_field("cell_flags", &gk::GrainStructure::cell_flags, "CellFlag bits per grain (0: a clean cell).");
-  grain_flag("interior", &gk::GrainStructure::interior, "Per grain: used in the means (clean cell, away from walls).");
-  grain_flag("near_wall", &gk::GrainStructure::near_wall,
-             "Per grain: centre within wall_exclusion diameters of a wall.");
+  for (const gk::StructureField& f : gk::kStructureFields)  // the grains' radius lives in the Snapshot
+    std::visit(
+        [&](const auto& c) {
+          using C = std::decay_t<decltype(c)>;
+          if constexpr (std::is_same_v<C, gk::ByteColumn>) {
+            if (c.max == 1) grain_flag(f.name, c.member, f.description);
+            else grain_field(f.name, c.member, f.description);
+          } else if constexpr (!std::is_same_v<C, gk::GrainRadius>) {
+            grain_field(f.name, c, f.description);
+          }
+        },
+        f.column);
   const auto globals = [](const gk::StructureResult& r) {
     py::dict d("grains"_a = r.globals.grains);
     for (const auto& [k, v] : gk::structure_global_values(r.globals)) d[k] = v;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <type_traits>
+#include <variant>
 
 #include "gk/atomic_file.hpp"
 #include "gk/error.hpp"
@@ -32,6 +34,31 @@ std::vector<std::pair<const char*, double*>> option_fields(StructureOptions& o) 
 }
 
 constexpr const char* kFix = "give the output of `structure analyse`, or analyse again";
+
+// Calls visit(values) with field f's vector: the grains' radius or its GrainStructure member.
+template <class Radius, class Grains, class Visit>
+void with_values(const StructureField& f, Radius& radius, Grains& g, Visit&& visit) {
+  std::visit(
+      [&](const auto& c) {
+        using C = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<C, GrainRadius>) visit(radius);
+        else if constexpr (std::is_same_v<C, ByteColumn>) visit(g.*(c.member));
+        else visit(g.*c);
+      },
+      f.column);
+}
+
+// XDMF lists floats, then counts, then bytes (the order of every structure file so far).
+struct XdmfType {
+  int group;
+  const char* number_type;
+  int precision;
+};
+XdmfType xdmf_type(const StructureField& f) {
+  if (std::holds_alternative<CountColumn>(f.column)) return {1, "Int", 4};
+  if (std::holds_alternative<ByteColumn>(f.column)) return {2, "UChar", 1};
+  return {0, "Float", 8};
+}
 
 std::string require_string(hid_t loc, const std::string& file, const std::string& name) {
   auto v = h5::get_string(loc, name);
@@ -69,9 +96,10 @@ void validate_structure(const StructureFile& sf) {
     if (g.interior[i] && !(std::isfinite(g.volume[i]) && std::isfinite(g.phi_v[i])))
       bad("/grains/volume", "an interior grain has no cell volume" + grain);
     if (std::isinf(g.q6[i]) || g.q6[i] < 0 || g.q6[i] > 1) bad("/grains/q6", "must lie in [0, 1], or be NaN" + grain);
-    for (const auto& [k, v] : {std::pair{"faces", g.faces[i]}, {"S6", g.s6[i]}, {"contacts", g.contacts[i]},
-                               {"gap_neighbours", g.gap_neighbours[i]}})
-      if (v < 0 || v > 100000) bad(std::string("/grains/") + k, "must be a count in [0, 100000]" + grain);
+    for (const StructureField& f : kStructureFields)
+      if (const auto* c = std::get_if<CountColumn>(&f.column))
+        if (const int32_t v = (g.*(*c))[i]; v < 0 || v > 100000)
+          bad(std::string("/grains/") + f.name, "must be a count in [0, 100000]" + grain);
   }
 }
 
@@ -146,26 +174,16 @@ void write_structure(const std::string& path, const Snapshot& s, const Structure
     h5::write(gi, "id", s.id);
     h5::write(gi, "position", flatten(s.position), 3);
     h5::write_unit(gi, "position", "m");
-    h5::write(gi, "radius", s.radius);
-    h5::write_unit(gi, "radius", "m");
-    h5::write(gi, "volume", g.volume);
-    h5::write_unit(gi, "volume", "m^3");
-    h5::write(gi, "phi_V", g.phi_v);
-    h5::write(gi, "faces", g.faces);
-    h5::write(gi, "cell_flags", g.cell_flags);
-    h5::write(gi, "near_wall", g.near_wall);
-    h5::write(gi, "interior", g.interior);
-    h5::write(gi, "S6", g.s6);
-    h5::write(gi, "q6", g.q6);
-    h5::write(gi, "contacts", g.contacts);
-    h5::write(gi, "gap_neighbours", g.gap_neighbours);
+    for (const StructureField& fd : kStructureFields) {
+      with_values(fd, s.radius, g, [&](const auto& v) { h5::write(gi, fd.name, v); });
+      if (*fd.unit) h5::write_unit(gi, fd.name, fd.unit);
+    }
   }
   XdmfGrid grid{s.label.empty() ? "structure" : s.label, s.size(), "/grains/position", s.sim_time, {}};
-  for (const char* name : {"radius", "volume", "phi_V", "q6"}) grid.fields.push_back({name, std::string("/grains/") + name});
-  for (const char* name : {"faces", "S6", "contacts", "gap_neighbours"})
-    grid.fields.push_back({name, std::string("/grains/") + name, 1, "Int", 4});
-  for (const char* name : {"cell_flags", "near_wall", "interior"})
-    grid.fields.push_back({name, std::string("/grains/") + name, 1, "UChar", 1});
+  for (int group : {0, 1, 2})
+    for (const StructureField& fd : kStructureFields)
+      if (const XdmfType t = xdmf_type(fd); t.group == group)
+        grid.fields.push_back({fd.name, std::string("/grains/") + fd.name, 1, t.number_type, t.precision});
   out.commit();  // the data first: an XDMF never points at a missing file
   write_xdmf(xdmf_path_for(path), file_name_of(path), {grid});
 }
@@ -208,24 +226,25 @@ StructureFile read_structure(const std::string& path) {
   sf.id = h5::read_int64(gi, "id");
   const size_t n = sf.id.size();
   const auto pos = h5::read_rows(gi, "position", n, 3);
-  sf.radius = h5::read_rows(gi, "radius", n, 0);
   sf.position.resize(n);
   for (size_t i = 0; i < n; ++i) sf.position[i] = {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
   GrainStructure& g = sf.result.grains;
-  g.volume = h5::read_doubles(gi, "volume");
-  g.phi_v = h5::read_doubles(gi, "phi_V");
-  g.faces = h5::read_int32(gi, "faces");
-  g.cell_flags = read_flags(gi, path, "cell_flags", 255);
-  g.near_wall = read_flags(gi, path, "near_wall", 1);
-  g.interior = read_flags(gi, path, "interior", 1);
-  g.s6 = h5::read_int32(gi, "S6");
-  g.q6 = h5::read_doubles(gi, "q6");
-  g.contacts = h5::read_int32(gi, "contacts");
-  g.gap_neighbours = h5::read_int32(gi, "gap_neighbours");
-  for (size_t len : {g.volume.size(), g.phi_v.size(), g.faces.size(), g.cell_flags.size(),
-                     g.near_wall.size(), g.interior.size(), g.s6.size(), g.q6.size(),
-                     g.contacts.size(), g.gap_neighbours.size()})
-    if (len != n) throw InputError(path, "/grains", "a per-grain field has the wrong length", kFix);
+  for (const StructureField& fd : kStructureFields) {
+    std::visit(
+        [&](const auto& c) {
+          using C = std::decay_t<decltype(c)>;
+          if constexpr (std::is_same_v<C, GrainRadius>) sf.radius = h5::read_rows(gi, fd.name, n, 0);
+          else if constexpr (std::is_same_v<C, FloatColumn>) g.*c = h5::read_rows(gi, fd.name, n, 0);
+          else if constexpr (std::is_same_v<C, CountColumn>) g.*c = h5::read_int32(gi, fd.name);
+          else g.*(c.member) = read_flags(gi, path, fd.name, c.max);
+        },
+        fd.column);
+    with_values(fd, sf.radius, g, [&](const auto& v) {
+      if (v.size() != n)
+        throw InputError(path, std::string("/grains/") + fd.name,
+                         fmt::format("holds {} values for {} grains (one per grain)", v.size(), n), kFix);
+    });
+  }
   validate_structure(sf);
   return sf;
 }
@@ -243,24 +262,16 @@ Snapshot structure_snapshot(const StructureFile& f, const std::string& packing) 
 }
 
 std::vector<std::string> structure_field_names() {
-  return {"phi_V", "volume", "S6", "q6", "faces", "contacts", "gap_neighbours",
-          "interior", "near_wall", "cell_flags", "radius"};
+  std::vector<std::string> names;
+  for (const StructureField& fd : kStructureFields) names.push_back(fd.name);
+  return names;
 }
 
 std::vector<double> structure_field(const StructureFile& f, const std::string& name) {
-  const GrainStructure& g = f.result.grains;
-  if (name == "phi_V") return g.phi_v;
-  if (name == "volume") return g.volume;
-  if (name == "S6") return as_doubles(g.s6);
-  if (name == "q6") return g.q6;
-  if (name == "faces") return as_doubles(g.faces);
-  if (name == "contacts") return as_doubles(g.contacts);
-  if (name == "gap_neighbours") return as_doubles(g.gap_neighbours);
-  if (name == "interior") return as_doubles(g.interior);
-  if (name == "near_wall") return as_doubles(g.near_wall);
-  if (name == "cell_flags") return as_doubles(g.cell_flags);
-  if (name == "radius") return f.radius;
-  return {};
+  std::vector<double> out;
+  for (const StructureField& fd : kStructureFields)
+    if (name == fd.name) with_values(fd, f.radius, f.result.grains, [&](const auto& v) { out = as_doubles(v); });
+  return out;
 }
 
 std::string structure_summary_text(const StructureResult& r) {

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(structure_test structure_test.cpp thermal_structure_test.cpp cli_test.cpp)
+add_executable(structure_test structure_test.cpp thermal_structure_test.cpp cli_test.cpp structure_fields_test.cpp)
 target_link_libraries(structure_test PRIVATE gk_structure gk_packer Boost::headers
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(structure_test PRIVATE GK_STRUCTURE_BIN="$<TARGET_FILE:structure>")

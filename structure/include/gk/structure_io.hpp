@@ -1,6 +1,7 @@
 #pragma once
 // STRUCTURE.h5: per-grain structure fields next to copies of the grains (for ParaView via XDMF).
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "gk/packing.hpp"
@@ -31,8 +32,39 @@ StructureFile read_structure(const std::string& path);
 // overrides the recorded path. Throws InputError when the grains do not match.
 Snapshot structure_snapshot(const StructureFile& f, const std::string& packing = "");
 
-// A per-grain field by name (phi_V, volume, S6, q6, faces, contacts, gap_neighbours,
-// interior, near_wall, cell_flags, radius); empty when unknown.
+// Where a per-grain field's values live: the grains' own radius, or a GrainStructure member.
+struct GrainRadius {};
+using FloatColumn = std::vector<double> GrainStructure::*;
+using CountColumn = std::vector<int32_t> GrainStructure::*;  // every Int32 field is a count
+struct ByteColumn {
+  std::vector<uint8_t> GrainStructure::*member;
+  int max;  // 1: a yes/no flag; 255: a bit set
+};
+struct StructureField {
+  const char* name;  // /grains/<name>, the XDMF attribute, `structure map --field`, Python
+  const char* unit;  // the dataset's "unit" attribute; "" when dimensionless
+  std::variant<GrainRadius, FloatColumn, CountColumn, ByteColumn> column;
+  const char* description;
+};
+// The per-grain fields of STRUCTURE.h5 in file order: the one list the writer, the reader, the
+// XDMF file, `structure map --field` and the Python module follow.
+inline const StructureField kStructureFields[] = {
+    {"radius", "m", GrainRadius{}, "Grain radius, m."},
+    {"volume", "m^3", &GrainStructure::volume, "Radical cell volume per grain, m^3 (NaN: unbounded or hidden)."},
+    {"phi_V", "", &GrainStructure::phi_v, "Local packing fraction (4/3 pi r^3) / V per grain."},
+    {"faces", "", &GrainStructure::faces, "Cell faces per grain (Voronoi neighbours and walls)."},
+    {"cell_flags", "", ByteColumn{&GrainStructure::cell_flags, 255}, "CellFlag bits per grain (0: a clean cell)."},
+    {"near_wall", "", ByteColumn{&GrainStructure::near_wall, 1},
+     "Per grain: centre within wall_exclusion diameters of a wall."},
+    {"interior", "", ByteColumn{&GrainStructure::interior, 1},
+     "Per grain: used in the means (clean cell, away from walls)."},
+    {"S6", "", &GrainStructure::s6, "Ordered bonds per grain (d6 above the threshold)."},
+    {"q6", "", &GrainStructure::q6, "Bond-orientational order q6 per grain."},
+    {"contacts", "", &GrainStructure::contacts, "Overlapping neighbours per grain."},
+    {"gap_neighbours", "", &GrainStructure::gap_neighbours, "Neighbours with 0 < h <= gap_epsilon r_ij per grain."},
+};
+
+// A per-grain field of kStructureFields by name, as doubles; empty when unknown.
 std::vector<double> structure_field(const StructureFile& f, const std::string& name);
 std::vector<std::string> structure_field_names();
 
