@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "gk/atomic_file.hpp"
@@ -33,23 +34,54 @@ std::pair<std::string, std::string> split_assignment(const std::string& s, const
   return {s.substr(0, eq), s.substr(eq + 1)};
 }
 
-const std::vector<std::string>& table_columns() {
-  static const std::vector<std::string> c{
-      "case", "label", "vibration_s", "load_Pa", "grains", "phi_container", "mean_phi_V", "mean_S6",
-      "ordered_fraction", "mean_coordination", "radius_factor", "pressure_Pa", "alpha_mean",
-      "chi_mean", "k_eff_flux", "k_eff_gradient", "heat_balance", "pair_contacts",
-      "excluded_grains", "kzz_volume_mean", "kzz_volume_mean_interior", "mean_theta_z",
-      "pearson_S6_kzz", "pearson_S6_theta_z", "pearson_phiV_kzz", "pearson_S6_Hflow",
-      "pearson_S6_kzz_lo", "pearson_S6_kzz_hi", "pearson_S6_theta_z_lo", "pearson_S6_theta_z_hi",
-      "pearson_phiV_kzz_lo", "pearson_phiV_kzz_hi", "pearson_S6_Hflow_lo", "pearson_S6_Hflow_hi"};
+const std::vector<TableColumn>& table_columns() {
+  const auto snapshot = [](const char* key) { return ColumnSource{kSnapshotSummary, key}; };
+  const auto structure = [](const char* key) { return ColumnSource{kStructureSummary, key}; };
+  const auto scaled = [](const char* key) { return ColumnSource{kScaledSummary, key}; };
+  const auto solve = [](const char* key) { return ColumnSource{kThermalSummary, key, true}; };
+  const auto tensor = [](const char* key) { return ColumnSource{kTensorSummary, key, true}; };
+  const auto same = [](const char* name, ColumnSource (*from)(const char*)) { return TableColumn{name, {from(name)}}; };
+  static const std::vector<TableColumn> c{
+      {"case", {}},
+      {"label", {snapshot("label"), scaled("source_label")}},  // a scaled packing names its source snapshot
+      {"vibration_s", {snapshot("vibration_s")}},
+      {"load_Pa", {snapshot("load_Pa")}},
+      {"grains", {{kThermalSummary, "grains"}}},
+      {"phi_container", {scaled("phi_container"), snapshot("phi_container")}},
+      same("mean_phi_V", structure),
+      same("mean_S6", structure),
+      same("ordered_fraction", structure),
+      same("mean_coordination", structure),
+      {"radius_factor", {scaled("factor")}, "1"},
+      {"pressure_Pa", {solve("pressure")}},
+      same("alpha_mean", solve),
+      same("chi_mean", solve),
+      same("k_eff_flux", solve),
+      same("k_eff_gradient", solve),
+      same("heat_balance", solve),
+      same("pair_contacts", solve),
+      same("excluded_grains", solve),
+      same("kzz_volume_mean", tensor),
+      same("kzz_volume_mean_interior", tensor),
+      same("mean_theta_z", tensor),
+      same("pearson_S6_kzz", tensor),
+      same("pearson_S6_theta_z", tensor),
+      same("pearson_phiV_kzz", tensor),
+      same("pearson_S6_Hflow", tensor),
+      same("pearson_S6_kzz_lo", tensor),
+      same("pearson_S6_kzz_hi", tensor),
+      same("pearson_S6_theta_z_lo", tensor),
+      same("pearson_S6_theta_z_hi", tensor),
+      same("pearson_phiV_kzz_lo", tensor),
+      same("pearson_phiV_kzz_hi", tensor),
+      same("pearson_S6_Hflow_lo", tensor),
+      same("pearson_S6_Hflow_hi", tensor)};
   return c;
 }
 
 namespace {
 
-std::string num(const nlohmann::json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return "nan";
-  const auto& v = j[key];
+std::string num(const nlohmann::json& v) {
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
   if (v.is_number()) return fmt::format("{:.12g}", v.get<double>());
   if (v.is_string()) return v.get<std::string>();
@@ -62,43 +94,48 @@ nlohmann::json optional_json(const fs::path& p) {
 
 double as_double(const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); }
 
+// Entry k of a summary's "solves" array; an empty object when it has none.
+const nlohmann::json& solve_entry(const nlohmann::json& summary, size_t k) {
+  static const nlohmann::json none = nlohmann::json::object();
+  const auto it = summary.find("solves");
+  return it != summary.end() && it->is_array() && k < it->size() ? (*it)[k] : none;
+}
+
 }  // namespace
 
 std::vector<std::vector<std::string>> table_rows(const std::string& case_name, const std::string& dir) {
   const fs::path d(dir);
-  const nlohmann::json th = read_json_file((d / "thermal.json").string());
-  const nlohmann::json sn = optional_json(d / "snapshot.json");
-  const nlohmann::json st = optional_json(d / "structure.json");
-  const nlohmann::json te = optional_json(d / "tensor.json");
-  const nlohmann::json sc = optional_json(d / "scaled.json");
+  std::map<std::string, nlohmann::json> summary;
+  for (const char* f : kCaseSummaries)
+    summary[f] = f == kThermalSummary ? read_json_file((d / f).string()) : optional_json(d / f);
+  const nlohmann::json& th = summary[kThermalSummary];
   if (!th.contains("solves") || !th["solves"].is_array() || th["solves"].empty())
-    throw InputError((d / "thermal.json").string(), "solves", "no solves in the thermal summary");
+    throw InputError((d / kThermalSummary).string(), "solves", "no solves in the thermal summary");
   std::vector<std::vector<std::string>> rows;
   for (size_t k = 0; k < th["solves"].size(); ++k) {
-    const auto& s = th["solves"][k];
-    nlohmann::json t = nlohmann::json::object();
-    if (te.contains("solves") && k < te["solves"].size()) {
-      t = te["solves"][k];
-      const double pt = as_double(t["gas_pressure"]), ps = as_double(s["pressure"]);
+    const nlohmann::json& t = solve_entry(summary[kTensorSummary], k);
+    if (!t.empty()) {  // a tensor solve must be of the same pressure
+      const auto value = [](const nlohmann::json& j, const char* key) {
+        return j.is_object() && j.contains(key) ? as_double(j[key]) : NAN;
+      };
+      const double pt = value(t, "gas_pressure"), ps = value(th["solves"][k], "pressure");
       if (!(std::abs(pt - ps) <= 1e-9 * std::abs(ps)))
-        throw InputError((d / "tensor.json").string(), fmt::format("solves[{}].gas_pressure", k),
-                         fmt::format("{} Pa does not match thermal.json ({} Pa)", pt, ps),
+        throw InputError((d / kTensorSummary).string(), fmt::format("solves[{}].gas_pressure", k),
+                         fmt::format("{} Pa does not match {} ({} Pa)", pt, kThermalSummary, ps),
                          "re-run structure correlate on this thermal result");
     }
-    std::string label = num(sn, "label");
-    if (label == "nan") label = num(sc, "source_label");
-    rows.push_back({case_name, label, num(sn, "vibration_s"), num(sn, "load_Pa"),
-                    num(th, "grains"), sc.contains("phi_container") ? num(sc, "phi_container") : num(sn, "phi_container"),
-                    num(st, "mean_phi_V"), num(st, "mean_S6"), num(st, "ordered_fraction"),
-                    num(st, "mean_coordination"), sc.contains("factor") ? num(sc, "factor") : "1",
-                    num(s, "pressure"), num(s, "alpha_mean"), num(s, "chi_mean"), num(s, "k_eff_flux"),
-                    num(s, "k_eff_gradient"), num(s, "heat_balance"), num(s, "pair_contacts"),
-                    num(s, "excluded_grains"), num(t, "kzz_volume_mean"), num(t, "kzz_volume_mean_interior"),
-                    num(t, "mean_theta_z"), num(t, "pearson_S6_kzz"), num(t, "pearson_S6_theta_z"),
-                    num(t, "pearson_phiV_kzz"), num(t, "pearson_S6_Hflow"), num(t, "pearson_S6_kzz_lo"),
-                    num(t, "pearson_S6_kzz_hi"), num(t, "pearson_S6_theta_z_lo"), num(t, "pearson_S6_theta_z_hi"),
-                    num(t, "pearson_phiV_kzz_lo"), num(t, "pearson_phiV_kzz_hi"), num(t, "pearson_S6_Hflow_lo"),
-                    num(t, "pearson_S6_Hflow_hi")});
+    std::vector<std::string>& row = rows.emplace_back();
+    for (const TableColumn& c : table_columns()) {
+      std::string v = c.sources.empty() ? case_name : c.otherwise;
+      for (const ColumnSource& s : c.sources) {
+        const nlohmann::json& j = s.per_solve ? solve_entry(summary[s.file], k) : summary[s.file];
+        if (const auto it = j.find(s.key); it != j.end() && !it->is_null()) {
+          v = num(*it);
+          break;
+        }
+      }
+      row.push_back(std::move(v));
+    }
   }
   return rows;
 }
@@ -110,7 +147,7 @@ std::vector<NamedPath> case_summaries(const std::vector<std::string>& specs, con
   std::vector<NamedPath> in;
   for (const std::string& spec : specs) {
     const fs::path d(split_assignment(spec, option).second);
-    for (const char* f : {"thermal.json", "snapshot.json", "structure.json", "tensor.json", "scaled.json"})
+    for (const char* f : kCaseSummaries)
       in.push_back({option + " " + spec + " summary", (d / f).string()});
   }
   return in;
@@ -123,7 +160,7 @@ int write_table(const std::vector<std::string>& rows, const std::string& out, co
   std::ostringstream o;
   o << "# " << cmdline << "\n";
   const auto& cols = table_columns();
-  for (size_t i = 0; i < cols.size(); ++i) o << (i ? "\t" : "") << cols[i];
+  for (size_t i = 0; i < cols.size(); ++i) o << (i ? "\t" : "") << cols[i].name;
   o << "\n";
   size_t n = 0;
   for (const std::string& r : rows) {
@@ -141,8 +178,8 @@ int write_table(const std::vector<std::string>& rows, const std::string& out, co
 
 nlohmann::json regression_case(const std::string& dir) {
   const fs::path d(dir);
-  const nlohmann::json th = read_json_file((d / "thermal.json").string());
-  const nlohmann::json st = read_json_file((d / "structure.json").string());
+  const nlohmann::json th = read_json_file((d / kThermalSummary).string());
+  const nlohmann::json st = read_json_file((d / kStructureSummary).string());
   nlohmann::json c;
   c["grains"] = th.at("grains");
   c["mean_phi_V"] = st.at("mean_phi_V");

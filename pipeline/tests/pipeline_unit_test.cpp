@@ -7,6 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -233,4 +237,93 @@ TEST(ScaleRadii, CliScalesRadiiAndPackingFraction) {
                                      " > /dev/null 2>&1").c_str())), 2);
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
+}
+
+namespace {
+
+// A case directory whose every summary key a column reads holds "FILE:KEY" (pressures 100 Pa,
+// which the tensor's must match), two solves.
+fs::path table_case(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("gk_table_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::map<std::string, nlohmann::json> j;
+  for (const char* f : gk::kCaseSummaries) j[f] = {{"solves", {nlohmann::json::object(), nlohmann::json::object()}}};
+  for (const auto& c : gk::table_columns())
+    for (const auto& s : c.sources) {
+      const std::string v = std::string(s.file) + ":" + s.key;
+      for (auto& e : j[s.file]["solves"]) if (s.per_solve) e[s.key] = v;
+      if (!s.per_solve) j[s.file][s.key] = v;
+    }
+  for (auto& e : j[gk::kThermalSummary]["solves"]) e["pressure"] = 100.0;
+  for (auto& e : j[gk::kTensorSummary]["solves"]) e["gas_pressure"] = 100.0;
+  for (const auto& [f, v] : j) std::ofstream(d / f) << v.dump();
+  return d;
+}
+
+std::vector<std::string> tsv_line(const std::string& text, size_t index) {
+  std::vector<std::string> lines, cells;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("#", 0) != 0) lines.push_back(l);
+  std::istringstream row(lines.at(index));
+  for (std::string c; std::getline(row, c, '\t');) cells.push_back(c);
+  return cells;
+}
+
+}  // namespace
+
+// Every column of the study table from the one list: the header is its names and each value is
+// its first source's (file, key), never a neighbour's (issue 21: 34 values were matched by position).
+TEST(PipelineTable, EveryColumnFromItsNamedSource) {
+  const fs::path d = table_case("all");
+  const std::string out = (fs::path(::testing::TempDir()) / "gk_table_all.tsv").string();
+  ASSERT_EQ(gk::write_table({"c1=" + d.string()}, out, "test"), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto& cols = gk::table_columns();
+  const auto header = tsv_line(text, 0);
+  ASSERT_EQ(header.size(), cols.size());
+  std::set<std::string> names;
+  for (size_t i = 0; i < cols.size(); ++i) {
+    EXPECT_EQ(header[i], cols[i].name);
+    EXPECT_TRUE(names.insert(cols[i].name).second) << cols[i].name << " twice";
+    for (const auto& s : cols[i].sources)
+      EXPECT_NE(std::find(std::begin(gk::kCaseSummaries), std::end(gk::kCaseSummaries), std::string(s.file)),
+                std::end(gk::kCaseSummaries))
+          << s.file;
+  }
+  for (size_t row : {1, 2}) {
+    const auto cells = tsv_line(text, row);
+    ASSERT_EQ(cells.size(), cols.size());
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const auto& c = cols[i];
+      const std::string want = c.sources.empty() ? "c1"
+                               : std::string(c.name) == "pressure_Pa"
+                                   ? "100"
+                                   : std::string(c.sources[0].file) + ":" + c.sources[0].key;
+      EXPECT_EQ(cells[i], want) << c.name;
+    }
+  }
+}
+
+// Without its first source a column takes the next, and without any its fallback.
+TEST(PipelineTable, LaterSourcesAndFallbacks) {
+  const fs::path d = table_case("fallback");
+  fs::remove(d / gk::kSnapshotSummary);
+  const auto& cols = gk::table_columns();
+  auto column = [&](const std::vector<std::string>& row, const std::string& name) {
+    for (size_t i = 0; i < cols.size(); ++i)
+      if (name == cols[i].name) return row.at(i);
+    ADD_FAILURE() << "no column " << name;
+    return std::string();
+  };
+  auto rows = gk::table_rows("c", d.string());
+  EXPECT_EQ(column(rows[0], "label"), "scaled.json:source_label");
+  EXPECT_EQ(column(rows[0], "phi_container"), "scaled.json:phi_container");
+  EXPECT_EQ(column(rows[0], "vibration_s"), "nan");
+  fs::remove(d / gk::kScaledSummary);
+  rows = gk::table_rows("c", d.string());
+  EXPECT_EQ(column(rows[0], "label"), "nan");
+  EXPECT_EQ(column(rows[0], "radius_factor"), "1");
 }

@@ -10,10 +10,29 @@ namespace gk {
 // Reads a JSON file; throws InputError naming the file when missing or malformed.
 nlohmann::json read_json_file(const std::string& path);
 
-// Columns of the study table, in order.
-const std::vector<std::string>& table_columns();
-// Rows of one case directory (one per thermal solve). DIR holds thermal.json and, when present,
-// snapshot.json, structure.json, tensor.json, scaled.json.
+// The stage summaries of a case directory: thermal.json is required, the others optional.
+inline constexpr const char* kThermalSummary = "thermal.json";
+inline constexpr const char* kSnapshotSummary = "snapshot.json";
+inline constexpr const char* kStructureSummary = "structure.json";
+inline constexpr const char* kTensorSummary = "tensor.json";
+inline constexpr const char* kScaledSummary = "scaled.json";
+inline constexpr const char* kCaseSummaries[] = {kThermalSummary, kSnapshotSummary, kStructureSummary, kTensorSummary,
+                                                 kScaledSummary};
+
+// `key` of the summary `file`; per_solve: of the row's entry in its "solves" array.
+struct ColumnSource {
+  const char* file;
+  const char* key;
+  bool per_solve = false;
+};
+struct TableColumn {
+  const char* name;                  // TSV header
+  std::vector<ColumnSource> sources; // the first that holds the key (not null) gives the value; none: the case name
+  const char* otherwise = "nan";     // when no source holds it
+};
+// Columns of the study table, in order: the one list the header and every row follow.
+const std::vector<TableColumn>& table_columns();
+// Rows of one case directory (one per thermal solve), one value per table_columns() entry.
 std::vector<std::vector<std::string>> table_rows(const std::string& case_name, const std::string& dir);
 // `rows` are CASE=DIR; writes a TSV (header comment with the command line) atomically.
 int write_table(const std::vector<std::string>& rows, const std::string& out, const std::string& cmdline);
