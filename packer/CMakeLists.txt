@@ -12,7 +12,9 @@ target_include_directories(gk_packer_run PUBLIC include PRIVATE ${LIGGGHTS_INCLU
 target_link_libraries(gk_packer_run PUBLIC gk_io MPI::MPI_CXX PRIVATE gk_structure ${LIGGGHTS_LIBRARY} tomlplusplus::tomlplusplus
                       fmt::fmt nlohmann_json::nlohmann_json)
 
-add_executable(packer src/packer_main.cpp)
+# One file per subcommand, src/cmd_<id>.cpp (picked up here by name), listed in packer_main.cpp.
+file(GLOB GK_PACKER_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_*.cpp)
+add_executable(packer src/packer_main.cpp src/packer_cli.cpp ${GK_PACKER_COMMAND_SOURCES})
 target_include_directories(packer PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(packer PRIVATE gk_packer gk_packer_run fmt::fmt)
 

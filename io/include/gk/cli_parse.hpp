@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace gk {
 
@@ -51,6 +54,30 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
     return 2;
   }
   return std::nullopt;
+}
+
+// A stage's subcommands, one file each (cmd_<id>.cpp): `add` adds the options to `sub` and
+// returns what runs the command once the line has parsed (argc/argv as typed, for provenance).
+// A null `add` lists a command that runs elsewhere (thermal's FEM commands) in --help only.
+using CommandRun = std::function<int(int argc, char** argv)>;
+struct Subcommand {
+  const char* name;
+  const char* description;
+  CommandRun (*add)(CLI::App& sub);
+};
+
+// Registers `commands` in order (exactly one required), parses and runs the one given.
+inline int run_subcommands(CLI::App& app, const std::vector<Subcommand>& commands, int argc, char** argv) {
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, CommandRun>> added;
+  for (const Subcommand& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    added.emplace_back(sub, c.add ? c.add(*sub) : nullptr);
+  }
+  if (auto code = parse_command_line(app, argc, argv)) return *code;
+  for (const auto& [sub, run] : added)
+    if (*sub && run) return run(argc, argv);
+  return 2;  // unreachable: require_subcommand(1), and listed-only commands never get here
 }
 
 }  // namespace gk
