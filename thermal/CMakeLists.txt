@@ -41,7 +41,9 @@ add_dependencies(gk_thermal gk_amg)  # every program with gk_thermal may load it
 # FEM commands: thermal/fem (gk_fem, thermal-fem). The light thermal sees only their list.
 add_subdirectory(fem)
 
-add_executable(thermal src/thermal_main.cpp)
+# One file per subcommand, src/cmd_<id>.cpp (picked up here by name), listed in thermal_main.cpp.
+file(GLOB GK_THERMAL_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_*.cpp)
+add_executable(thermal src/thermal_main.cpp src/thermal_cli.cpp ${GK_THERMAL_COMMAND_SOURCES})
 target_include_directories(thermal PRIVATE ${CLI11_INCLUDE_DIR} fem/include)
 # Start-up (issue 21): LAPACK, BLAS and OpenBLAS first in the library search order. OpenBLAS
 # binds ~14000 symbols to itself at load and each lookup walks the search order, where it would

@@ -8,7 +8,6 @@
 // this main registers every line of that list and needs no change.
 #include <CLI/CLI.hpp>
 
-#include <utility>
 #include <vector>
 
 #include "fem_cli.hpp"
@@ -19,16 +18,11 @@ int main(int argc, char** argv) {
   return gk::guarded_main([&]() -> int {
     CLI::App app{"thermal-fem: finite-element contact units and the chi table of thermal (also run as thermal unit, "
                  "thermal chi-table)"};
-    app.require_subcommand(1);
-    std::vector<std::pair<CLI::App*, gk::fem::cli::Run>> commands;
-#define GK_FEM_REGISTER(id, name, description) \
-  commands.emplace_back(app.add_subcommand(name, description), nullptr); \
-  commands.back().second = gk::fem::cli::add_##id(*commands.back().first);
-    GK_FEM_COMMANDS(GK_FEM_REGISTER)
+    const std::vector<gk::Subcommand> commands{
+#define GK_FEM_REGISTER(id, name, description) {name, description, gk::fem::cli::add_##id},
+        GK_FEM_COMMANDS(GK_FEM_REGISTER)
 #undef GK_FEM_REGISTER
-    if (auto code = gk::parse_command_line(app, argc, argv)) return *code;
-    for (const auto& [sub, run] : commands)
-      if (*sub) return run(argc, argv);
-    return 2;  // unreachable: require_subcommand(1)
+    };
+    return gk::run_subcommands(app, commands, argc, argv);
   });
 }
