@@ -14,7 +14,7 @@ DEBS := cmake g++ make pkg-config git \
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev \
   liggghts libliggghts-dev gnuplot-nox \
   libgmsh-dev libgetfem-dev python3 \
-  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-h5py
+  python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-matplotlib python3-h5py
 
 BIN := $(BUILD)
 PACKER := $(BIN)/packer/packer

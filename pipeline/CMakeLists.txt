@@ -49,12 +49,12 @@ if(GK_BUILD_TESTS)
   set_tests_properties(pipeline_report PROPERTIES TIMEOUT 120)
   # The verdict rules and statistics of scripts/claims.py against hand values.
   add_test(NAME pipeline_claims
-           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/claims_test.py
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/claims_test.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_claims PROPERTIES TIMEOUT 60)
   # The wall-effect table of make paper-periodic (scripts/wall_effect.py) against hand values.
   add_test(NAME pipeline_wall_effect
-           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/wall_effect_test.py
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/wall_effect_test.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_wall_effect PROPERTIES TIMEOUT 60)
 endif()

@@ -169,7 +169,7 @@ PAPER_SNAP_OUT := $(foreach d,$(PAPER_SNAP_DIRS),$(call SNAP_OUTPUTS,$(d)))
 $(eval $(call TABLE_RULE,$(PAPER)/tables/vibration.tsv,$(foreach c,$(PAPER_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(PAPER_SNAP_OUT)))
 # Means and spreads over seeds per geometry and snapshot (the figures plot these).
 $(PAPER)/tables/vibration_seeds.tsv: $(PAPER)/tables/vibration.tsv scripts/seed_means.py
-	python3 scripts/seed_means.py $< $@
+	/usr/bin/python3 scripts/seed_means.py $< $@
 	@$(PROV) $@ $<
 
 # k_eff of the D40 packings with chi from our FEM table beside the paper's fit (issue 11): the
@@ -202,7 +202,7 @@ WALL_DIRS := $(foreach c,$(WALL_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s
 PERIODIC_DIRS := $(foreach c,$(PERIODIC_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
 $(eval $(call TABLE_RULE,$(PAPER)/tables/wall_beds.tsv,$(foreach c,$(WALL_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(foreach d,$(WALL_DIRS),$(call SNAP_OUTPUTS,$(d)))))
 $(PAPER)/tables/wall_effect.tsv: $(PAPER)/tables/wall_beds.tsv $(addsuffix /conductivity.json,$(PERIODIC_DIRS)) scripts/wall_effect.py scripts/claims.py
-	python3 scripts/wall_effect.py $(PAPER)/tables/wall_beds.tsv $@ $(PAPER)/tables/wall_effect.md $(PERIODIC_DIRS)
+	/usr/bin/python3 scripts/wall_effect.py $(PAPER)/tables/wall_beds.tsv $@ $(PAPER)/tables/wall_effect.md $(PERIODIC_DIRS)
 	@$(PROV) $@ $(PAPER)/tables/wall_beds.tsv $(addsuffix /conductivity.json,$(PERIODIC_DIRS))
 $(FIG)/fig_wall_effect.png: $(PAPER)/tables/wall_effect.tsv scripts/fig_wall_effect.gp scripts/plot.sh scripts/common.gp
 	PLOT_RUN="make paper-periodic PAPER_SCALE=$(PAPER_SCALE): D40 cylinder seeds $(subst $() ,+,$(call seeds_of,D40_H60)), periodic P40 seeds $(subst $() ,+,$(call seeds_of,P40_H60)); git $$(git rev-parse --short HEAD 2>/dev/null)" \

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """chi_compare.py CHI_D40.tsv OUT.md: k_eff of the D40 packings with chi by the paper's fit (eq. 2-5)
 and by our FEM table (model.chi = "fem"), per snapshot and pressure, as a markdown section.
 

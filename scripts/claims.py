@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """claims.py VIBRATION.tsv TABLE.md CLAIMS.md: the vibration-study table and verdicts of the report.
 
 Statistics of the report live here (tested by pipeline/tests/claims_test.py and
@@ -13,13 +13,17 @@ pipeline/tests/report_test.sh), not in awk. Rules:
   no if any part is no, else not computed if any part is, else yes.
 - Effects carry their size: the k_eff change with vibration in % (mean and sample standard
   deviation over seeds when a geometry has several: cases named GEOM_seedN).
-Only the Python 3 standard library is used.
+Pearson coefficients are numpy's and the bootstrap scipy's (Debian python3-numpy, python3-scipy), not
+written here.
 """
 import math
 import os
-import random
 import re
 import sys
+import warnings
+
+import numpy as np
+from scipy import stats
 
 GEOMS = ["D30_H75", "D40_H60", "D50_H25"]
 PRESSURES = [10.0, 100.0, 1000.0, 10000.0, 100000.0]
@@ -99,43 +103,25 @@ def mean_sd(vs):
 
 
 def pearson(x, y):
-    """Pearson coefficient of paired lists; NaN for fewer than 3 pairs or a constant list."""
-    pairs = [(a, b) for a, b in zip(x, y) if finite(a, b)]
-    n = len(pairs)
-    if n < 3:
+    """Pearson coefficient (numpy.corrcoef) of the finite pairs; NaN for fewer than 3 pairs or a constant list."""
+    pairs = np.array([(a, b) for a, b in zip(x, y) if finite(a, b)], dtype=float).reshape(-1, 2)
+    if len(pairs) < 3 or np.ptp(pairs[:, 0]) == 0 or np.ptp(pairs[:, 1]) == 0:
         return math.nan
-    mx = sum(a for a, _ in pairs) / n
-    my = sum(b for _, b in pairs) / n
-    sxx = sum((a - mx) ** 2 for a, _ in pairs)
-    syy = sum((b - my) ** 2 for _, b in pairs)
-    sxy = sum((a - mx) * (b - my) for a, b in pairs)
-    if sxx <= 1e-300 or syy <= 1e-300:
-        return math.nan
-    return sxy / math.sqrt(sxx * syy)
-
-
-def quantile(sorted_vs, q):
-    """Quantile q of sorted values, linear between order statistics (as gk::sorted_quantile)."""
-    if not sorted_vs:
-        return math.nan
-    h = q * (len(sorted_vs) - 1)
-    lo = int(math.floor(h))
-    hi = min(lo + 1, len(sorted_vs) - 1)
-    return sorted_vs[lo] + (h - lo) * (sorted_vs[hi] - sorted_vs[lo])
+    return float(np.corrcoef(pairs[:, 0], pairs[:, 1])[0, 1])
 
 
 def bootstrap(stat, n, resamples=2000, seed=20261215, level=0.95):
-    """Percentile interval of stat(indices) over resamples of range(n) with replacement."""
-    rng = random.Random(seed)
-    vals = []
-    for _ in range(resamples):
-        v = stat([rng.randrange(n) for _ in range(n)])
-        if math.isfinite(v):
-            vals.append(v)
+    """Percentile interval of stat(indices) over resamples of range(n) with replacement
+    (scipy.stats.bootstrap, numpy's generator from `seed`). As in gk::bootstrap_pearson, a
+    resample whose stat is undefined is dropped, and more than half dropped gives no interval."""
+    with warnings.catch_warnings():  # scipy warns of the NaN resamples dropped here
+        warnings.simplefilter("ignore")
+        res = stats.bootstrap((np.arange(n),), lambda idx: stat(idx.tolist()), n_resamples=resamples,
+                              method="percentile", vectorized=False, random_state=np.random.default_rng(seed))
+    vals = res.bootstrap_distribution[np.isfinite(res.bootstrap_distribution)]
     if 2 * len(vals) < resamples:
         return (math.nan, math.nan)
-    vals.sort()
-    return (quantile(vals, (1 - level) / 2), quantile(vals, (1 + level) / 2))
+    return tuple(float(q) for q in np.quantile(vals, [(1 - level) / 2, (1 + level) / 2]))
 
 
 def read_tsv(path):

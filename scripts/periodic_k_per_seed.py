@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """periodic_k_per_seed.py BEDS.tsv PAPER_DIR SEED... > OUT.md
 
 The bulk tensor of every laterally periodic seed (PAPER_DIR/P40_H60_seedN) at its first

@@ -47,7 +47,7 @@ if [ "$scale" = small ]; then
 fi
 echo
 # Statistics and verdicts of the vibration study: scripts/claims.py (tested, intervals, NaN = not computed).
-python3 "$(dirname "$0")/claims.py" "$t/vibration.tsv" "$tmp.vtable" "$tmp.vclaims" || exit 2
+/usr/bin/python3 "$(dirname "$0")/claims.py" "$t/vibration.tsv" "$tmp.vtable" "$tmp.vclaims" || exit 2
 awk -F'\t' -v vtable="$tmp.vtable" -v vclaims="$tmp.vclaims" "$read_tsv"'
 BEGIN {
   load(ARGV[1], "V"); load(ARGV[2], "A"); load(ARGV[3], "R"); load(ARGV[4], "L"); ARGV[1] = ""; ARGV[2] = ""; ARGV[3] = ""; ARGV[4] = ""
@@ -112,7 +112,7 @@ echo "|---|---|---|"
 awk -F'\t' '!/^#/ && $1 != "case" && ($4 == 0.60 || $4 == 0.64) {printf "| %s | %s | %.4f |\n", $1, $4, $5}' "$t/zehner_schlunder.tsv"
 if [ -f "$t/chi_d40.tsv" ]; then
   echo
-  python3 "$(dirname "$0")/chi_compare.py" "$t/chi_d40.tsv" "$tmp.chi" || exit 2
+  /usr/bin/python3 "$(dirname "$0")/chi_compare.py" "$t/chi_d40.tsv" "$tmp.chi" || exit 2
   cat "$tmp.chi"
 fi
 if [ -n "$chi_fit" ]; then

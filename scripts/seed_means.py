@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """seed_means.py VIBRATION.tsv OUT.tsv: means and sample standard deviations over seeds.
 
 One row per (geometry, snapshot label, pressure) of the vibration study, from the rows of its

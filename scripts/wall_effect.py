@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """wall_effect.py BEDS.tsv OUT.tsv OUT.md PERIODIC_SNAPSHOT_DIR...
 
 The wall effect of the D40 study: cylinders (D40_H60_seedN) against laterally periodic beds of

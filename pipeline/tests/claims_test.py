@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Unit tests of scripts/claims.py: every verdict rule and statistic against hand values."""
 import math
 import os
@@ -45,7 +45,6 @@ class Statistics(unittest.TestCase):
         self.assertAlmostEqual(sd, 11.9 / math.sqrt(2))  # |a - b| / sqrt(2) for two values
         self.assertTrue(math.isnan(C.mean_sd([1.0])[1]))
         self.assertTrue(math.isnan(C.mean_sd([1.0, NAN])[0]))
-        self.assertAlmostEqual(C.quantile([1, 2, 3, 4], 0.25), 1.75)
         self.assertAlmostEqual(C.pearson([1, 2, 3, 4, 5], [2, 1, 4, 3, 5]), 0.8)
         self.assertTrue(math.isnan(C.pearson([1, 2, 3], [2, 2, 2])))
         lo, hi = C.seed_interval([1.0, 3.0])  # mean 2, sd sqrt(2), t(0.975, 1) = 12.706
@@ -66,6 +65,25 @@ class Statistics(unittest.TestCase):
         lo, hi = C.bootstrap(lambda idx: C.pearson([xs[i] for i in idx], [ys[i] for i in idx]), len(xs), resamples=500)
         self.assertLess(lo, 0.0)
         self.assertGreater(hi, 0.0)
+
+
+class LibraryStatistics(unittest.TestCase):
+    """Pearson and the bootstrap are numpy's and scipy's, not re-implemented (issue 21)."""
+
+    def test_pearson_and_bootstrap_are_the_libraries(self):
+        import numpy as np
+        from scipy import stats
+        x = [math.sin(1.3 * i) + 0.1 * i for i in range(40)]
+        y = [math.cos(0.7 * i) + 0.05 * i * i for i in range(40)]
+        self.assertAlmostEqual(C.pearson(x, y), stats.pearsonr(x, y)[0], places=13)
+
+        def stat(idx):
+            return C.pearson([x[i] for i in idx], [y[i] for i in idx])
+        lo, hi = C.bootstrap(stat, len(x), resamples=300, seed=7)
+        ref = stats.bootstrap((np.arange(len(x)),), lambda i: stat(i.tolist()), n_resamples=300, method="percentile",
+                              vectorized=False, random_state=np.random.default_rng(7)).confidence_interval
+        self.assertAlmostEqual(lo, ref.low, places=13)
+        self.assertAlmostEqual(hi, ref.high, places=13)
 
 
 def row(case, label, t, s6, frac, p=1e5, phi=0.62, k=0.1):

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Unit tests of scripts/wall_effect.py: the wall-effect interval and the K facts against hand
 values, and the whole script on a synthetic study (two cylinder and two periodic seeds)."""
 import json
