@@ -1,0 +1,117 @@
+// Radical cells pinned to the bits of the volumes, faces and flags they had when the walled and
+// the periodic routes were made one path (issue 21): a digest per domain kind, so a change of a
+// single site, of the site order or of the summation order fails here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "gk/packing.hpp"
+#include "gk/radical_faces.hpp"
+
+namespace {
+
+// FNV-1a over the bytes of every value.
+struct Digest {
+  uint64_t h = 1469598103934665603ull;
+  void add(const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  void add(double x) { add(&x, sizeof x); }  // NaN is hashed by its bits: a NaN volume stays pinned
+  void add(uint64_t x) { add(&x, sizeof x); }
+};
+
+uint64_t digest(const gk::PowerCells& c) {
+  Digest d;
+  for (size_t i = 0; i < c.volume.size(); ++i) {
+    d.add(c.volume[i]);
+    d.add(uint64_t(c.faces[i]));
+    d.add(uint64_t(c.flags[i]));
+  }
+  for (const gk::CellFace& f : c.face_list) {
+    d.add(uint64_t(f.grain) << 32 | f.other);
+    d.add(uint64_t(f.other_copy) << 1 | uint64_t(f.other_wall));
+    d.add(f.area);
+    for (int k = 0; k < 3; ++k) d.add(f.grain_centre[k]), d.add(f.other_centre[k]);
+    d.add(uint64_t(f.n_vertices));
+  }
+  for (const gk::Vec3& v : c.face_vertices)
+    for (double x : v) d.add(x);
+  return d.h;
+}
+
+// A reproducible stream in [0, 1) (no std distribution: their algorithms are the library's).
+struct Stream {
+  uint64_t s;
+  double next() {
+    s += 0x9e3779b97f4a7c15ull;
+    uint64_t z = s;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+};
+
+// A simple-cubic lattice of spacing a in `d`'s bounds, moved by up to 0.2 a, radii 0.4 a or
+// 0.45 a at random; a cylinder keeps the sites inside its mantle.
+gk::Snapshot grains(const gk::Domain& d, double a, uint64_t seed) {
+  gk::Snapshot s;
+  s.container = d;
+  Stream rng{seed};
+  const gk::Vec3 lo = d.lower(), hi = d.upper();
+  for (double z = lo[2] + 0.5 * a; z < hi[2]; z += a)
+    for (double y = lo[1] + 0.5 * a; y < hi[1]; y += a)
+      for (double x = lo[0] + 0.5 * a; x < hi[0]; x += a) {
+        gk::Vec3 p = {x, y, z};
+        for (double& c : p) c += 0.4 * a * (rng.next() - 0.5);
+        const double r = rng.next() < 0.5 ? 0.4 * a : 0.45 * a;
+        if (d.is_cylinder() && d.lateral_clearance(p) < 0.3 * a) continue;
+        s.position.push_back(p);
+        s.radius.push_back(r);
+        s.id.push_back(int64_t(s.size()));
+      }
+  return s;
+}
+
+std::string hex(uint64_t h) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+void expect_pinned(const gk::Snapshot& s, uint64_t volumes_only, uint64_t with_faces) {
+  EXPECT_EQ(hex(digest(gk::snapshot_radical_cells(s, 3.0, false))), hex(volumes_only));
+  EXPECT_EQ(hex(digest(gk::snapshot_radical_cells(s, 3.0, true))), hex(with_faces));
+}
+
+const double kA = 2e-3;  // lattice spacing, m
+
+TEST(RadicalCellsPinned, WalledBox) {
+  expect_pinned(grains(gk::Domain::box(0, 8 * kA, 0, 7 * kA, 0, 9 * kA), kA, 1), 0xfcf2a1d5e41288e5ull, 0x6a6a159e2f4e7198ull);
+}
+
+TEST(RadicalCellsPinned, Cylinder) {
+  expect_pinned(grains(gk::Domain::cylinder(0.001, -0.002, 5 * kA, 0, 8 * kA), kA, 2), 0x20e1449dfccc3226ull, 0x26b2a7704129ece2ull);
+}
+
+TEST(RadicalCellsPinned, LaterallyPeriodicBox) {
+  expect_pinned(grains(gk::Domain::laterally_periodic_box(-kA, 7 * kA, 0, 6 * kA, 0, 8 * kA), kA, 3), 0xc8eed50df911c025ull, 0x5b477ead1ffedea7ull);
+}
+
+TEST(RadicalCellsPinned, PeriodicBox) {
+  expect_pinned(grains(gk::Domain::periodic_box(0, 7 * kA, 0, 7 * kA, -kA, 6 * kA), kA, 4), 0x6ff0a806f16ab72aull, 0x1599622f3e5547e0ull);
+}
+
+// The stored regression packings (walled boxes), as the structure and thermal stages read them.
+TEST(RadicalCellsPinned, RegressionPackings) {
+  const std::string data = GK_SOURCE_DIR "/data/regression/";
+  expect_pinned(gk::read_snapshot(data + "fcc_lattice.h5"), 0xec7257fc33fbef2full, 0x228b45ba8a9de488ull);
+  expect_pinned(gk::read_snapshot(data + "pebbles_cut.h5"), 0xb23a2aac4c734b39ull, 0xc61bc4a4bfefab50ull);
+  expect_pinned(gk::read_snapshot(data + "packer_small.h5"), 0x54674cf8c114c537ull, 0xf97ff783c4f46cfeull);
+}
+
+}  // namespace
