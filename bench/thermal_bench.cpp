@@ -49,7 +49,7 @@ struct Row {
 
 gk::Snapshot d40() {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
   return s;
 }
@@ -69,7 +69,7 @@ gk::Snapshot tiled(int tx, int ty, int tz) {
           s.radius.push_back(base.radius[g]);
           s.id.push_back(static_cast<int64_t>(s.id.size() + 1));
         }
-  s.container = gk::Container::box(-0.0125, -0.0125 + tx * w, -0.0125, -0.0125 + ty * w, 0, tz * h);
+  s.container = gk::Domain::box(-0.0125, -0.0125 + tx * w, -0.0125, -0.0125 + ty * w, 0, tz * h);
   s.dem = {"Li4SiO4", 90e9, 0.24};  // stored at the real modulus: contact radii as dumped
   return s;
 }

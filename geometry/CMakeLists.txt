@@ -1,11 +1,10 @@
 # Geometry shared by the stages (below structure and thermal): radical (power) cells and the
-# faces two grains share, from CGAL's regular triangulation, walled or periodic.
+# faces two grains share, from CGAL's regular triangulation, for any Domain.
 find_package(CGAL REQUIRED)
 
 # CGAL is header-heavy: it lives in these translation units behind a plain interface.
 add_library(gk_geometry STATIC
-  src/voronoi_cgal.cpp src/voronoi_periodic_cgal.cpp src/voronoi_periodic.cpp src/wall_images.cpp
-  src/radical_faces.cpp)
+  src/voronoi_cgal.cpp src/voronoi_periodic_cgal.cpp src/radical_cells.cpp)
 target_include_directories(gk_geometry PUBLIC include)
 target_link_libraries(gk_geometry PUBLIC gk_io PRIVATE CGAL::CGAL)
 set_target_properties(gk_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)

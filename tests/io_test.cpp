@@ -226,7 +226,7 @@ TEST(Import, LiggghtsDumpOfFiveThousandGrains) {
   EXPECT_TRUE(s.material.empty());  // one type only
   EXPECT_DOUBLE_EQ(s.radius[0], 0.00115);
   EXPECT_EQ(s.id[0], 1494);
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   gk::validate(s, "dump", "");
   // 5000 (4/3)pi(1.15 mm)^3 / (pi (20 mm)^2 41.09 mm) = 0.61689
   EXPECT_NEAR(gk::container_packing_fraction(s), 0.61689, 1e-4);
@@ -235,7 +235,7 @@ TEST(Import, LiggghtsDumpOfFiveThousandGrains) {
 TEST(Import, PlainTableOfTwentyThousandGrains) {
   auto s = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
   EXPECT_EQ(s.size(), 20000u);
-  s.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  s.container = gk::Domain::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
   gk::validate(s, "box", "");
   EXPECT_NEAR(gk::container_packing_fraction(s), 0.616, 0.002);
 }

@@ -87,12 +87,12 @@ TEST(Checks, SolutionsThatCannotBeRightAreRefused) {
   good.gradient = 150;  // K/m, top hot: temperature rises upwards
   good.k_eff_flux = 0.5;
   good.k_eff_gradient = 0.52;
-  const gk::Container top_hot = gk::Container::box(0, 1, 0, 1, 0, 1);
-  gk::Container bottom_hot = top_hot;
+  const gk::Domain top_hot = gk::Domain::box(0, 1, 0, 1, 0, 1);
+  gk::Domain bottom_hot = top_hot;
   bottom_hot.hot_plate = "bottom";
   bottom_hot.cold_plate = "top";
   EXPECT_EQ(refusal([&] { gk::check_solution(good, top_hot, 1e-12, "p.h5"); }), "");
-  auto with = [&](const std::function<void(gk::SolveResult&)>& edit, const gk::Container& c) {
+  auto with = [&](const std::function<void(gk::SolveResult&)>& edit, const gk::Domain& c) {
     gk::SolveResult r = good;
     edit(r);
     return refusal([&] { gk::check_solution(r, c, 1e-12, "p.h5"); });

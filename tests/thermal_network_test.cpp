@@ -112,10 +112,10 @@ TEST(Network, GradientDefinitionOnLongColumn) {
 
 TEST(Network, HeatBalanceOnRealPackings) {
   auto dump = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  dump.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  dump.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   dump.dem = {"glass", 5e6, 0.24};
   auto box = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
-  box.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  box.container = gk::Domain::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
   for (const auto* s : {&dump, &box}) {
     gk::ThermalProblem prob(*s, config({"material.name=glass", "gas.name=air"}), "real");
     auto r = prob.solve({1e5}).front();
@@ -139,7 +139,7 @@ TEST(Network, HeatBalanceOnRealPackings) {
 
 TEST(Network, MirrorSymmetry) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   auto m = s;  // mirror z and swap the hot plate: the same physical problem
   for (auto& p : m.position) p[2] = s.container.z_top - p[2];
   m.container.hot_plate = "bottom";
@@ -191,7 +191,7 @@ TEST(Network, GrainsLinkedToOnePlateTakeItsTemperature) {
 // Overlaps beyond the shared limit are refused by name unless the run raises or lifts it.
 TEST(Network, OverlapsBeyondTheLimitAreRefusedNamingTheGrains) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
   try {
     gk::ThermalProblem(s, gk::load_thermal_config("", {}, gk::default_database_dir()), "d40.h5");
@@ -219,7 +219,7 @@ TEST(Network, OverlapsBeyondTheLimitAreRefusedNamingTheGrains) {
 
 TEST(Network, SweepEqualsSeparateSolves) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
   const auto cfg = gk::load_thermal_config("", {kSoftDemOverlap}, gk::default_database_dir());  // hertz-rescaled
   const std::vector<double> ps = {10, 1e3, 1e5};
@@ -243,7 +243,7 @@ TEST(Network, SweepEqualsSeparateSolves) {
 // 1e3x weaker than contacts: alpha ~ 500) and at 1e5 Pa; and for the contact-only model.
 TEST(Network, CholmodAmgAndPcgAgree) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
   for (const std::string model : {"modified-bob", "liggghts-contact"}) {
     auto a = gk::ThermalProblem(s, config({"solver.name=cholmod", "model.name=" + model}), "c").solve({10, 1e5});
@@ -480,7 +480,7 @@ TEST(Network, GrainLayersRefuseBedsWithNothingToSolve) {
 // k_eff = 0.076275, five digits). Same 53375 contacts (coordination 5.3375 in their file).
 TEST(Network, Ffsn105BedMatchesThePublishedVacuumResult) {
   auto box = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
-  box.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  box.container = gk::Domain::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
   std::vector<std::string> sets = kPublishedConventions;
   sets.insert(sets.end(), {"boundary.kind=grain-layers", "material.name=Li4SiO4", "material.k_s=2.5533444207"});
   auto r = gk::ThermalProblem(box, config(sets), "FFSN1_05").solve({1e5}).front();
@@ -493,7 +493,7 @@ TEST(Network, GrainLayersMirrorSymmetry) {
   // Mirroring z swaps the two layers (the selection rule is symmetric); with the hot side swapped
   // too it is the same problem: the same heat, L and temperatures.
   auto s = gk::read_xyzr("data/external/box_1mm_pebbles_FFSN1_05.dat");
-  s.container = gk::Container::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
+  s.container = gk::Domain::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
   auto m = s;
   for (auto& p : m.position) p[2] = s.container.z_top - p[2];
   m.container.hot_plate = "bottom";
@@ -540,7 +540,7 @@ TEST(Geometry, ContactUnitSearchFindsExactlyTheBruteForceUnits) {
   // Poly-disperse random centres (radii 0.4-1.6 mm, some overlapping): every pair within the
   // cutoff, found by brute force, must be a unit, in (i, j) order, and nothing else.
   gk::Snapshot s;
-  s.container = gk::Container::box(0, 0.02, 0, 0.02, 0, 0.02);
+  s.container = gk::Domain::box(0, 0.02, 0, 0.02, 0, 0.02);
   uint64_t state = 12345;
   auto uniform = [&] {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
@@ -587,7 +587,7 @@ TEST(Geometry, GapCutoffIsEpsilonTimesEffectiveRadius) {
     s.position = {{0.01, 0.01, 0.01}, {0.01 + r1 + r2 + gap, 0.01, 0.01}};
     s.radius = {r1, r2};
     s.id = {1, 2};
-    s.container = gk::Container::box(0, 0.03, 0, 0.03, 0, 0.03);
+    s.container = gk::Domain::box(0, 0.03, 0, 0.03, 0, 0.03);
     const auto units = gk::find_contact_units(s, 0.5);
     EXPECT_EQ(gk::count_units(units).pair_gap, factor < 1 ? 1u : 0u);
     EXPECT_EQ(gk::count_units(units).wall_gap + gk::count_units(units).wall_contact, 0u);  // plates 7-8 mm away

@@ -34,7 +34,7 @@ constexpr double kTemperatureTolerance = 1e-3;  // K, plates 1 K apart
 // --material glass --youngs-modulus 5e6 --poisson 0.24` reads it.
 gk::Snapshot d40_glass() {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").back();
-  s.container = gk::Container::cylinder(0, 0, 0.020, 0, 0.0410900972);
+  s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   s.dem = {"glass", 5e6, 0.24};
   return s;
 }

@@ -1,7 +1,7 @@
-// Times the two routes of periodic radical cells in a periodic cube, CGAL's periodic
-// triangulation (P3RT3) and explicit images in the plain triangulation, against the walled
-// radical_cells on the same grains: jittered FCC, then as many uniformly random centres, for
-// every size asked. The ratio P3RT3 / images is what PeriodicRoute::Auto's choice rests on.
+// Times radical cells in a periodic cube, by explicit periodic copies (radical_cells) and by
+// CGAL's periodic triangulation (P3RT3, the cross-check), against the same grains between walls:
+// jittered FCC, then as many uniformly random centres, for every size asked. The ratio
+// P3RT3 / images is why radical_cells takes explicit copies.
 // Not a test: run `build/bench/structure/periodic_cells_bench [cells per side ...]` (default
 // 14 19 24 29: 10 976 to 97 556 grains).
 #include <chrono>
@@ -34,7 +34,7 @@ gk::Snapshot periodic_fcc(int n) {
                                 (k + b[2] + .25) * a + u(rng)});
           s.radius.push_back(r);
         }
-  s.container = gk::Container::box(0, n * a, 0, n * a, 0, n * a);
+  s.container = gk::Domain::periodic_box(0, n * a, 0, n * a, 0, n * a);
   return s;
 }
 
@@ -60,16 +60,11 @@ std::pair<double, double> timed(F f) {
 // One row: the three timings, the ratio, and how far each periodic route's cells are from
 // tiling the box.
 double run(const char* set, const gk::Snapshot& s) {
-  const gk::Container& c = s.container;
-  gk::PeriodicBox box;
-  box.hi = {c.x_max, c.y_max, c.z_top};
-  const auto walls = timed([&] { return gk::radical_cells(s); });
-  const auto p3 = timed([&] {
-    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Periodic);
-  });
-  const auto images = timed([&] {
-    return gk::periodic_radical_cells(s.position, s.radius, box, 3.0, gk::PeriodicRoute::Images);
-  });
+  const gk::Domain& c = s.container;
+  const gk::Domain walled = gk::Domain::box(c.x_min, c.x_max, c.y_min, c.y_max, c.z_bottom, c.z_top);
+  const auto walls = timed([&] { return gk::radical_cells(walled, s.position, s.radius); });
+  const auto p3 = timed([&] { return gk::periodic_cube_radical_cells(c, s.position, s.radius); });
+  const auto images = timed([&] { return gk::radical_cells(c, s.position, s.radius); });
   const double ratio = p3.first / images.first;
   std::printf("%8zu %-8s %8.2f %8.2f %8.2f %8.2f %10.1e %10.1e\n", s.size(), set, walls.first, p3.first,
               images.first, ratio, p3.second / c.volume() - 1, images.second / c.volume() - 1);
@@ -98,7 +93,7 @@ int main(int argc, char** argv) {
   getloadavg(load_end, 1);
   std::printf("load average %.2f at the end\n", load_end[0]);
   std::printf("P3RT3 / images between %.2f and %.2f: %s\n", ratio_min, ratio_max,
-              ratio_min > 1 ? "images faster for every size (what PeriodicRoute::Auto takes)"
-                            : "P3RT3 faster for some size: revisit PeriodicRoute::Auto");
+              ratio_min > 1 ? "images faster for every size (radical_cells takes them)"
+                            : "P3RT3 faster for some size: revisit radical_cells");
   return 0;
 }

@@ -1,5 +1,5 @@
 // Power cells in a periodic cube from CGAL's Periodic_3_regular_triangulation_3 (CGAL 5.5 takes
-// cubic domains only; voronoi_periodic.cpp sends other boxes to explicit images).
+// cubic domains only): the cross-check of radical_cells' explicit periodic copies.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Periodic_3_regular_triangulation_3.h>
 #include <CGAL/Periodic_3_regular_triangulation_traits_3.h>
@@ -10,6 +10,8 @@
 #include <limits>
 
 #include "gk/voronoi_periodic.hpp"
+
+#include "gk/error.hpp"
 #include "power_face.hpp"
 
 namespace gk {
@@ -134,6 +136,27 @@ std::optional<PowerCells> periodic_cube_power_cells(const std::vector<Vec3>& cen
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & kCellHidden) out.volume[i] = std::numeric_limits<double>::quiet_NaN();
   return out;
+}
+
+PowerCells periodic_cube_radical_cells(const Domain& d, const std::vector<Vec3>& position,
+                                       const std::vector<double>& radius) {
+  const Vec3 lo = d.lower(), len = d.lengths();
+  if (!(d.periodic(0) && d.periodic(1) && d.periodic(2) && len[0] == len[1] && len[1] == len[2] && len[0] > 0))
+    throw InputError("", "container", "CGAL's periodic triangulation takes fully periodic cubes only",
+                     "use radical_cells (explicit copies)");
+  if (position.size() != radius.size() || position.empty())
+    throw InputError("", "radius", "needs one radius per position and at least one grain");
+  std::vector<Vec3> in_cube(position.size());  // CGAL's domain is [0, side)^3
+  std::vector<double> weight(radius.size());
+  for (size_t i = 0; i < position.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis)
+      in_cube[i][axis] = wrap_coordinate(wrap_coordinate(position[i][axis], lo[axis], len[axis]) - lo[axis], 0, len[axis]);
+    weight[i] = radius[i] * radius[i];
+  }
+  if (auto cells = periodic_cube_power_cells(in_cube, weight, len[0])) return *cells;
+  throw InputError("", "position",
+                   "CGAL's periodic triangulation needs more grains for this box, or a weight spread below side^2/64",
+                   "use radical_cells (explicit copies)");
 }
 
 }  // namespace gk

@@ -84,6 +84,11 @@ double Domain::wall_clearance(const Vec3& p) const {
   return has_plates() ? std::min({p[2] - z_bottom, z_top - p[2], lateral}) : lateral;
 }
 
+bool Domain::contains(const Vec3& x, double tolerance) const {
+  if (has_plates() && (x[2] < z_bottom - tolerance || x[2] > z_top + tolerance)) return false;
+  return lateral_clearance(x) >= -tolerance;
+}
+
 double Domain::lateral_circumradius() const {
   return is_cylinder() ? radius : 0.5 * std::hypot(x_max - x_min, y_max - y_min);
 }

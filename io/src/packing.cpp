@@ -102,7 +102,7 @@ void validate_domain(const Domain& c, const std::string& file, const std::string
 
 void validate(const Snapshot& s, const std::string& file, const std::string& where) {
   const auto field = [&](const std::string& f) { return field_in(where, f); };
-  const Container& c = s.container;
+  const Domain& c = s.container;
   auto finite = [](double v) { return std::isfinite(v); };
   validate_domain(c, file, where);
 
@@ -212,7 +212,7 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   }
 
   h5::Handle c = h5::create_group(g.id(), "container");
-  const Container& k = s.container;
+  const Domain& k = s.container;
   h5::set_attr(c.id(), "kind", k.kind_name());
   h5::set_attr(c.id(), "axis", "z");
   if (k.is_cylinder()) {

@@ -177,7 +177,7 @@ HeatReference run_heat_reference(const Snapshot& s, const HeatReferenceOptions& 
   validate_options(o);
   if (s.size() == 0) throw InputError("heat-reference", "snapshot", "has no grains");
   HeatReference r;
-  const Container& c = s.container;
+  const Domain& c = s.container;
   const double k = o.conductivity;
 
   const Network net = liggghts_network(s, k);

@@ -170,9 +170,9 @@ Snapshot make_lattice(const LatticeSpec& spec) {
   // Half the neighbour gap beyond the outer grains: an SC box is then exactly n cells wide.
   const double margin = r + 0.5 * spec.gap;
   if (spec.cylinder)
-    s.container = Container::cylinder(0, 0, spec.cylinder_radius, 0, z_top);
+    s.container = Domain::cylinder(0, 0, spec.cylinder_radius, 0, z_top);
   else
-    s.container = Container::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
+    s.container = Domain::box(0, hi[0] - lo[0] + 2 * margin, 0, hi[1] - lo[1] + 2 * margin, 0, z_top);
   s.radius.assign(s.position.size(), r);
   s.dem.overlaps = "geometric";  // set by --gap / --plate-gap, not by a DEM
   number_grains(s);

@@ -17,7 +17,7 @@ void facet(std::ofstream& out, double x0, double y0, double x1, double y1, doubl
 
 }  // namespace
 
-void write_plate_stl(const std::string& path, const Container& c, double margin) {
+void write_plate_stl(const std::string& path, const Domain& c, double margin) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
   out.precision(12);
@@ -40,7 +40,7 @@ void write_plate_stl(const std::string& path, const Container& c, double margin)
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
 }
 
-void write_single_triangle_plate_stl(const std::string& path, const Container& c, double z, double margin) {
+void write_single_triangle_plate_stl(const std::string& path, const Domain& c, double z, double margin) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
   out.precision(17);  // the plate plane must be the packing's to the last bit
@@ -52,7 +52,7 @@ void write_single_triangle_plate_stl(const std::string& path, const Container& c
   if (!out) throw std::runtime_error("cannot write plate mesh " + path);
 }
 
-double plate_triangle_circumradius(const Container& c, double margin) {
+double plate_triangle_circumradius(const Domain& c, double margin) {
   return 2 * (c.lateral_circumradius() + margin);  // an equilateral triangle's incircle has half its circumradius
 }
 

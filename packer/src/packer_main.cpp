@@ -307,8 +307,8 @@ int main(int argc, char** argv) {
                                  "drop --z-bottom/--z-top");
           for (gk::Vec3& p : s.position) p = s.container.wrap(p);  // dumps may hold atoms just outside the box
         } else {
-          s.container = *o_cyl ? gk::Container::cylinder(center[0], center[1], cyl_r, b, t)
-                               : gk::Container::box(box[0], box[1], box[2], box[3], b, t);
+          s.container = *o_cyl ? gk::Domain::cylinder(center[0], center[1], cyl_r, b, t)
+                               : gk::Domain::box(box[0], box[1], box[2], box[3], b, t);
         }
         s.dem = dem;
         gk::check_overlaps(s, overlap, in_file);

@@ -6,7 +6,7 @@
 namespace gk {
 
 double interior_packing_fraction(const Snapshot& s, double margin) {
-  const Container& c = s.container;
+  const Domain& c = s.container;
   double solid = 0;
   for (size_t i = 0; i < s.size(); ++i) {
     const Vec3& p = s.position[i];

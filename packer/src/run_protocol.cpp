@@ -491,7 +491,7 @@ class Protocol {
   std::string dir_;
   MPI_Comm comm_;
   LiggghtsSession s_;
-  Container container_;
+  Domain container_;
   RunResult r_;
   std::deque<StageTime> times_;
   double ke_scale_ = 1, soft_dt_ = 0, stiff_dt_ = 0, dt_ = 0, modulus_ = 0;

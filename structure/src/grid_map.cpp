@@ -13,7 +13,7 @@
 
 namespace gk {
 
-size_t MapGrid::cell_of(const Vec3& p, const Container& c) const {
+size_t MapGrid::cell_of(const Vec3& p, const Domain& c) const {
   const double a = radial ? std::hypot(p[0] - c.center_x, p[1] - c.center_y) : p[0];
   // Grains pressed slightly through a wall still belong to the outermost cell.
   auto index = [&](double v, double origin, size_t n) {
@@ -23,7 +23,7 @@ size_t MapGrid::cell_of(const Vec3& p, const Container& c) const {
   return index(p[2], origin_z, nz) * n0 + index(a, origin0, n0);
 }
 
-MapGrid make_map_grid(const Container& c, double bin) {
+MapGrid make_map_grid(const Domain& c, double bin) {
   MapGrid g;
   g.radial = c.is_cylinder();
   g.bin = bin;
@@ -46,7 +46,7 @@ double mean_diameter(const std::vector<double>& radius) {
   return 2 * std::accumulate(radius.begin(), radius.end(), 0.0) / radius.size();
 }
 
-FieldMap bin_field(const MapGrid& g, const Container& c, const std::vector<Vec3>& position,
+FieldMap bin_field(const MapGrid& g, const Domain& c, const std::vector<Vec3>& position,
                    const std::vector<double>& value, const std::vector<uint8_t>& mask,
                    const std::string& name) {
   FieldMap m{name, std::vector<double>(g.n0 * g.nz, 0.0), std::vector<int64_t>(g.n0 * g.nz, 0)};

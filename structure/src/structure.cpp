@@ -1,6 +1,5 @@
 #include "gk/structure.hpp"
 #include "gk/sphere.hpp"
-#include "gk/radical_faces.hpp"
 
 #include <fmt/format.h>
 
@@ -14,7 +13,6 @@
 #include "gk/neighbours.hpp"
 #include "gk/statistics.hpp"
 #include "gk/voronoi.hpp"
-#include "gk/voronoi_periodic.hpp"
 
 namespace gk {
 namespace {
@@ -54,7 +52,7 @@ void check_distinct_centres(const Snapshot& s, const NeighbourTable& t, const st
 
 }  // namespace
 
-double wall_distance(const Container& c, const Vec3& p) {
+double wall_distance(const Domain& c, const Vec3& p) {
   return c.wall_clearance(p);
 }
 
@@ -97,7 +95,7 @@ StructureResult analyse_structure(const Snapshot& s, const StructureOptions& o,
   GrainStructure& g = res.grains;
   t0 = std::chrono::steady_clock::now();
   {
-    PowerCells cells = snapshot_radical_cells(s, o.image_depth_diameters);
+    PowerCells cells = radical_cells(s, o.image_depth_diameters);
     g.volume = std::move(cells.volume);
     g.faces = std::move(cells.faces);
     g.cell_flags = std::move(cells.flags);

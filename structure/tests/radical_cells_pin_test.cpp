@@ -10,7 +10,7 @@
 #include <string>
 
 #include "gk/packing.hpp"
-#include "gk/radical_faces.hpp"
+#include "gk/voronoi.hpp"
 
 namespace {
 
@@ -84,8 +84,8 @@ std::string hex(uint64_t h) {
 }
 
 void expect_pinned(const gk::Snapshot& s, uint64_t volumes_only, uint64_t with_faces) {
-  EXPECT_EQ(hex(digest(gk::snapshot_radical_cells(s, 3.0, false))), hex(volumes_only));
-  EXPECT_EQ(hex(digest(gk::snapshot_radical_cells(s, 3.0, true))), hex(with_faces));
+  EXPECT_EQ(hex(digest(gk::radical_cells(s, 3.0, false))), hex(volumes_only));
+  EXPECT_EQ(hex(digest(gk::radical_cells(s, 3.0, true))), hex(with_faces));
 }
 
 const double kA = 2e-3;  // lattice spacing, m

@@ -205,7 +205,7 @@ TEST(RadicalCells, BinaryMixtureTilesTheBoxAndFavoursLargeGrains) {
   // Random sequential addition of 150 large and 300 small non-overlapping grains.
   const double side = 0.03, r_big = 1.5e-3, r_small = 1e-3;
   gk::Snapshot s;
-  s.container = gk::Container::box(0, side, 0, side, 0, side);
+  s.container = gk::Domain::box(0, side, 0, side, 0, side);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
   for (int want_big = 150, want_small = 300; want_big + want_small > 0;) {

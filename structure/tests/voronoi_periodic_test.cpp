@@ -1,5 +1,5 @@
 // Radical cells in periodic boxes against exact lattice answers, a hand-computed radical plane,
-// the box volume, and each other (CGAL's periodic triangulation vs explicit images).
+// the box volume, and CGAL's periodic triangulation (the cross-check of the explicit copies).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,16 +9,16 @@
 #include "gk/structure.hpp"
 #include "gk/voronoi.hpp"
 #include "gk/voronoi_periodic.hpp"
-#include "gk/domain.hpp"
 
 namespace {
 
-using gk::PeriodicRoute;
+// radical_cells (explicit copies), or CGAL's periodic triangulation as a cross-check.
+enum class Route { Images, Periodic };
 
 struct Grains {
   std::vector<gk::Vec3> position;
   std::vector<double> radius;
-  gk::PeriodicBox box;
+  gk::Domain box;
 };
 
 // n[0] x n[1] x n[2] cubic cells of side a, sites at (cell + basis + 1/4) a: a box [0, n a).
@@ -32,7 +32,7 @@ Grains lattice(const std::vector<gk::Vec3>& basis, double a, double r, std::arra
               {(i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a});
           g.radius.push_back(r);
         }
-  g.box.hi = {n[0] * a, n[1] * a, n[2] * a};
+  g.box = gk::Domain::periodic_box(0, n[0] * a, 0, n[1] * a, 0, n[2] * a);
   return g;
 }
 
@@ -46,12 +46,14 @@ Grains fcc(int n) {
   return lattice({{0, 0, 0}, {.5, .5, 0}, {.5, 0, .5}, {0, .5, .5}}, a, kR, {n, n, n});
 }
 
-gk::PowerCells cells(const Grains& g, PeriodicRoute route = PeriodicRoute::Auto) {
-  return gk::periodic_radical_cells(g.position, g.radius, g.box, 3.0, route);
+gk::PowerCells cells(const Grains& g, Route route = Route::Images) {
+  if (route == Route::Periodic) return gk::periodic_cube_radical_cells(g.box, g.position, g.radius);
+  return gk::radical_cells(g.box, g.position, g.radius, 3.0);
 }
 
-double box_volume(const gk::PeriodicBox& b) {
-  return (b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
+double box_volume(const gk::Domain& b) {
+  const gk::Vec3 len = b.lengths();
+  return len[0] * len[1] * len[2];
 }
 
 // Every grain has the lattice cell: phi_V, face count and flags.
@@ -90,34 +92,28 @@ TEST(PeriodicCells, FccEveryGrainHasTheRhombicDodecahedron) {
   const Grains small = fcc(3);  // 108 grains
   ASSERT_EQ(small.position.size(), 108u);
   expect_lattice_cells(small, cells(small), phi, 12);
-  expect_lattice_cells(small, cells(small, PeriodicRoute::Images), phi, 12);
+  expect_lattice_cells(small, cells(small, Route::Images), phi, 12);
   const Grains large = fcc(5);  // 500 grains: CGAL's periodic triangulation can take them
-  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), phi, 12);
-  expect_lattice_cells(large, cells(large, PeriodicRoute::Images), phi, 12);
+  expect_lattice_cells(large, cells(large, Route::Periodic), phi, 12);
+  expect_lattice_cells(large, cells(large, Route::Images), phi, 12);
 }
 
 TEST(PeriodicCells, ScEveryGrainHasTheCube) {
   const Grains small = sc({4, 4, 4});  // CGAL's 1-sheeted cover needs 7^3 or more
   expect_lattice_cells(small, cells(small), kPi / 6, 6);
   const Grains large = sc({8, 8, 8});
-  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), kPi / 6, 6);
+  expect_lattice_cells(large, cells(large, Route::Periodic), kPi / 6, 6);
   const Grains dense = sc({14, 14, 14});
   expect_lattice_cells(dense, cells(dense), kPi / 6, 6);
 }
 
-// Auto takes explicit images even where CGAL's periodic triangulation could run (a dense
-// periodic cube): periodic_cells_bench measures P3RT3 about 2.2 times slower. The same cells as
-// the Images route (to round-off only: which cell of CGAL's an edge is visited from, and so the
-// order the faces add up in, follows the cells' addresses, which differ from call to call).
-TEST(PeriodicCells, AutoTakesImagesOnADensePeriodicCube) {
+// A dense periodic cube, which CGAL's periodic triangulation can take too: the explicit copies
+// give its cells (to round-off: its faces add up in another order).
+TEST(PeriodicCells, DensePeriodicCubeMatchesCgalsPeriodicTriangulation) {
   const Grains g = jittered(sc({14, 14, 14}), 0.2, {0.9 * kR, kR}, 17);
-  const auto automatic = cells(g), images = cells(g, PeriodicRoute::Images);
-  for (size_t i = 0; i < g.position.size(); ++i)
-    EXPECT_NEAR(automatic.volume[i] / images.volume[i], 1.0, 1e-13) << i;
-  EXPECT_EQ(automatic.faces, images.faces);
-  EXPECT_EQ(automatic.flags, images.flags);
-  const auto p3 = cells(g, PeriodicRoute::Periodic);  // CGAL can take this set
-  for (size_t i = 0; i < g.position.size(); ++i) EXPECT_NEAR(p3.volume[i] / automatic.volume[i], 1.0, 1e-10) << i;
+  const auto images = cells(g), p3 = cells(g, Route::Periodic);
+  for (size_t i = 0; i < g.position.size(); ++i) EXPECT_NEAR(p3.volume[i] / images.volume[i], 1.0, 1e-10) << i;
+  EXPECT_EQ(p3.faces, images.faces);
 }
 
 TEST(PeriodicCells, BccEveryGrainHasTheTruncatedOctahedron) {
@@ -125,18 +121,18 @@ TEST(PeriodicCells, BccEveryGrainHasTheTruncatedOctahedron) {
   const Grains small = bcc(3);
   expect_lattice_cells(small, cells(small), phi, 14);
   const Grains large = bcc(5);
-  expect_lattice_cells(large, cells(large, PeriodicRoute::Periodic), phi, 14);
+  expect_lattice_cells(large, cells(large, Route::Periodic), phi, 14);
 }
 
 TEST(PeriodicCells, NonCubicBoxUsesImages) {
   const Grains g = sc({4, 3, 5});
   expect_lattice_cells(g, cells(g), kPi / 6, 6);
-  EXPECT_THROW(cells(g, PeriodicRoute::Periodic), gk::InputError);
+  EXPECT_THROW(cells(g, Route::Periodic), gk::InputError);
 }
 
 TEST(PeriodicCells, JitteredSetTilesTheBoxAndBothRoutesAgree) {
   const Grains g = jittered(sc({10, 10, 10}), 0.3, {kR}, 11);
-  const auto p3 = cells(g, PeriodicRoute::Periodic), images = cells(g, PeriodicRoute::Images);
+  const auto p3 = cells(g, Route::Periodic), images = cells(g, Route::Images);
   expect_tiles_box(g, p3);
   expect_tiles_box(g, images);
   for (size_t i = 0; i < g.position.size(); ++i) {
@@ -151,18 +147,18 @@ TEST(PeriodicCells, JitteredSetTilesTheBoxAndBothRoutesAgree) {
 // RadicalCells.TwoIdenticalCallsGiveBitIdenticalVolumes in structure_test.cpp).
 TEST(PeriodicCells, TwoIdenticalCallsGiveBitIdenticalVolumes) {
   const Grains g = jittered(sc({22, 22, 22}), 0.2, {0.9 * kR, kR}, 17);  // 10 648 grains
-  for (PeriodicRoute route : {PeriodicRoute::Periodic, PeriodicRoute::Images}) {
+  for (Route route : {Route::Periodic, Route::Images}) {
     const auto a = cells(g, route), b = cells(g, route);
     size_t differ = 0;
     for (size_t i = 0; i < a.volume.size(); ++i) differ += !(a.volume[i] == b.volume[i]);
-    EXPECT_EQ(differ, 0u) << (route == PeriodicRoute::Periodic ? "P3RT3" : "images") << ", of " << a.volume.size();
+    EXPECT_EQ(differ, 0u) << (route == Route::Periodic ? "P3RT3" : "images") << ", of " << a.volume.size();
     EXPECT_EQ(a.faces, b.faces);
   }
 }
 
 TEST(PeriodicCells, TwoRadiiTileTheBoxAndBothRoutesAgree) {
   const Grains g = jittered(sc({8, 8, 8}), 0.2, {0.8 * kR, kR}, 13);
-  const auto p3 = cells(g, PeriodicRoute::Periodic), images = cells(g, PeriodicRoute::Images);
+  const auto p3 = cells(g, Route::Periodic), images = cells(g, Route::Images);
   expect_tiles_box(g, p3);
   expect_tiles_box(g, images);
   double big = 0, small = 0;
@@ -180,8 +176,7 @@ TEST(PeriodicCells, RadicalPlaneSitsWherePowersAreEqual) {
   Grains g;
   g.position = {{0, 0, 0}, {1.6, 0, 0}};
   g.radius = {1.0, 0.5};
-  g.box.lo = {-0.5, -1, -1};
-  g.box.hi = {2.7, 1, 1};
+  g.box = gk::Domain::periodic_box(-0.5, 2.7, -1, 1, -1, 1);
   const auto c = cells(g);
   const double t = 1.034375;
   EXPECT_NEAR(c.volume[0], 2 * t * 2 * 2, 1e-12);
@@ -195,9 +190,8 @@ TEST(PeriodicCells, LateralPeriodicBedBetweenPlates) {
   // cell is the cube; only the plates cut cells, nothing laterally.
   Grains g = sc({4, 4, 5});
   const double a = 2 * kR;
-  g.box.lo = {-1.3 * a, -0.6 * a, 0.25 * a - kR};  // lateral box shifted: the bed crosses it
-  g.box.hi = {2.7 * a, 3.4 * a, 4.25 * a + kR};
-  g.box.periodic = {true, true, false};
+  // lateral box shifted: the bed crosses it
+  g.box = gk::Domain::laterally_periodic_box(-1.3 * a, 2.7 * a, -0.6 * a, 3.4 * a, 0.25 * a - kR, 4.25 * a + kR);
   const auto c = cells(g);
   for (size_t i = 0; i < g.position.size(); ++i) {
     EXPECT_NEAR(gk::voronoi_packing_fraction(kR, c.volume[i]), kPi / 6, 1e-10) << i;
@@ -209,28 +203,13 @@ TEST(PeriodicCells, LateralPeriodicBedBetweenPlates) {
   expect_tiles_box(g, c);
 }
 
-TEST(PeriodicCells, WithoutPeriodicAxesMatchesTheBoxContainer) {
-  Grains g = sc({4, 3, 5});
-  g.box.periodic = {false, false, false};
-  gk::Snapshot s;
-  s.position = g.position;
-  s.radius = g.radius;
-  s.container = gk::Container::box(0, g.box.hi[0], 0, g.box.hi[1], 0, g.box.hi[2]);
-  const auto mine = cells(g), theirs = gk::radical_cells(s, 3.0);
-  for (size_t i = 0; i < g.position.size(); ++i) {
-    EXPECT_NEAR(mine.volume[i], theirs.volume[i], 1e-12 * theirs.volume[i]) << i;
-    EXPECT_EQ(mine.faces[i], theirs.faces[i]) << i;
-    EXPECT_EQ(mine.flags[i], theirs.flags[i]) << i;
-  }
-}
-
 TEST(PeriodicCells, CentresOutsideThePeriodicBoxAreWrapped) {
   for (const Grains& g :
        {jittered(sc({4, 3, 5}), 0.3, {kR}, 21), jittered(sc({8, 8, 8}), 0.3, {kR}, 22)}) {
     Grains moved = g;
     for (size_t i = 0; i < g.position.size(); i += 3)
       for (int axis = 0; axis < 3; ++axis)
-        moved.position[i][axis] += (int(i % 7) - 3) * (g.box.hi[axis] - g.box.lo[axis]);
+        moved.position[i][axis] += (int(i % 7) - 3) * g.box.lengths()[axis];
     const auto a = cells(g), b = cells(moved);
     for (size_t i = 0; i < g.position.size(); ++i)
       EXPECT_NEAR(b.volume[i] / a.volume[i], 1.0, 1e-10) << i;
@@ -244,7 +223,7 @@ TEST(PeriodicCells, OneGrainFillsTheBox) {
   Grains g;
   g.position = {{0.3, 0.2, 0.9}};
   g.radius = {0.1};
-  g.box.hi = {1, 1, 1};
+  g.box = gk::Domain::periodic_box(0, 1, 0, 1, 0, 1);
   const auto c = cells(g);
   EXPECT_NEAR(c.volume[0], 1.0, 1e-12);
   EXPECT_EQ(c.faces[0], 6);
@@ -252,7 +231,7 @@ TEST(PeriodicCells, OneGrainFillsTheBox) {
 
 TEST(PeriodicCells, RefusesAnEmptyBox) {
   Grains g = sc({2, 2, 2});
-  g.box.hi[1] = g.box.lo[1];
+  g.box.y_max = g.box.y_min;
   EXPECT_THROW(cells(g), gk::InputError);
 }
 

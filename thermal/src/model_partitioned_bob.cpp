@@ -16,7 +16,7 @@
 #include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 #include "gk/face_tubes.hpp"
-#include "gk/radical_faces.hpp"
+#include "gk/voronoi.hpp"
 #include "gk/sphere.hpp"
 #include "gk/unit_table.hpp"
 #include "gk/vec3.hpp"
@@ -225,7 +225,7 @@ class PartitionedBobModel : public ConductanceModel {
   }
 
   void build_faces(const Snapshot& s) {
-    const PowerCells cells = snapshot_radical_cells(s, 3.0, true);
+    const PowerCells cells = radical_cells(s, 3.0, true);
     const size_t n = s.size();
     std::vector<double> measure(n, 0.0), solid(n, 0.0);
     for (size_t i = 0; i < n; ++i) solid[i] = sphere_volume(s.radius[i]);

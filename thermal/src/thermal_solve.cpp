@@ -20,7 +20,7 @@ constexpr double kDirectResidualLimit = 1e-9;  // relative; a direct solve of th
 
 // The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
 // Held grain layers take the temperature of the plate on their side.
-PlateTemperatures plate_temperatures(const Container& c) {
+PlateTemperatures plate_temperatures(const Domain& c) {
   return c.hot_plate == "top" ? PlateTemperatures{0.0, kPlateDifference}
                               : PlateTemperatures{kPlateDifference, 0.0};
 }
@@ -241,7 +241,7 @@ void check_solve_domain(const Domain& domain, const std::string& file) {
 
 // Results that cannot be right: a residual above the solver's tolerance, heat that does not
 // run from the hot plate to the cold one, a non-finite k_eff, an eq. 2-14 slope of the wrong sign.
-void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
+void check_solution(const SolveResult& r, const Domain& container, double iterative_tolerance,
                     const std::string& file) {
   const std::string where = fmt::format("solve at {:g} Pa", r.pressure);
   const double limit = residual_limit(iterative_tolerance);

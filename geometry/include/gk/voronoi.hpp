@@ -1,5 +1,6 @@
 #pragma once
-// Radical (Laguerre / power) cells of the grains, weights r_i^2, bounded by wall images.
+// Radical (Laguerre / power) cells of the grains, weights r_i^2, closed by periodic copies and
+// bounded by wall images.
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -8,11 +9,11 @@
 
 namespace gk {
 
-// Why a grain's cell is not a full, interior cell (bit flags; 0 = full cell inside the container).
+// Why a grain's cell is not a full, interior cell (bit flags; 0 = full cell inside the domain).
 enum CellFlag : uint8_t {
   kCellUnbounded = 1,  // on the convex hull of all sites: the cell reaches infinity
-  kCellCutByWall = 2,  // shares a face with a wall image: the container cuts the cell
-  kCellOutside = 4,    // a cell vertex lies outside the container
+  kCellCutByWall = 2,  // shares a face with a wall image: a wall cuts the cell
+  kCellOutside = 4,    // a cell vertex lies outside the domain
   kCellHidden = 8,     // no cell at all (power diagram hides the site)
   kCellShallowImages = 16,  // periodic copies may miss a neighbour (never returned: deepened)
 };
@@ -61,20 +62,23 @@ using VertexFlags = std::function<uint8_t(const Vec3& x, double power)>;
 // With `record_faces` (needs sites.origin) also the faces themselves.
 PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces = false);
 
-// Appends the mirror images across the plane x_axis = plane of those of the first `count` sites
-// that lie on the side `side` (+1: above the plane, -1: below) closer than `image_depth`.
-void add_mirror_images(PowerSites& s, size_t count, int axis, double plane, int side,
-                       double image_depth);
+// The one place the sites of a domain are built: the grains (wrapped into the box on periodic
+// axes), their periodic copies `depth` deep, then mirror images of both across every wall closer
+// than `depth`: exact planes for the plates and walled box sides, a radial reflection for a
+// cylinder mantle (whose cells are then cut by the tangent plane, slightly outside the mantle,
+// and flagged anyway). `weight` = r^2.
+PowerSites domain_sites(const Domain& d, const std::vector<Vec3>& position, const std::vector<double>& weight,
+                        double depth);
 
-// Grains plus their mirror images across every wall closer than `image_depth` to the centre:
-// exact planes for the plates and box sides, a radial reflection for a cylinder mantle (whose
-// cells are then cut by the tangent plane, slightly outside the mantle, and flagged anyway).
-PowerSites sites_with_wall_images(const Snapshot& s, double image_depth);
-
-// Whether x is inside the container, allowing `tolerance` (m) beyond the walls.
-bool inside_container(const Container& c, const Vec3& x, double tolerance);
-
-// Radical cells of a snapshot; images reach `image_depth_diameters` largest diameters deep.
+// Radical cells of grains in a domain (walled, periodic along some axes, or a cylinder), the one
+// path of every stage. Wall images reach `image_depth_diameters` largest diameters deep; periodic
+// copies that deep too (at least one radius), deepened until every cell provably closes, so
+// periodic axes give no wall faces and no kCellOutside. With record_faces the cells carry their
+// faces (PowerCells::face_list), positions as used: wrapped into the box on periodic axes.
+// Positions and radii must be finite and r > 0 (analyse_structure checks this). Throws
+// InputError for no grains, sizes that differ or an axis without a positive length.
+PowerCells radical_cells(const Domain& d, const std::vector<Vec3>& position, const std::vector<double>& radius,
+                         double image_depth_diameters = 3.0, bool record_faces = false);
 PowerCells radical_cells(const Snapshot& s, double image_depth_diameters = 3.0, bool record_faces = false);
 
 }  // namespace gk

@@ -52,6 +52,8 @@ struct Domain {
   double lateral_clearance(const Vec3& p) const;
   // Distance from a centre to the nearest wall or plate (infinite when every axis is periodic).
   double wall_clearance(const Vec3& p) const;
+  // Whether x lies within the walls and plates, allowing `tolerance` (m) beyond them.
+  bool contains(const Vec3& x, double tolerance) const;
   // Largest distance from the axis to the lateral boundary: cylinder radius, box half-diagonal.
   double lateral_circumradius() const;
 
@@ -67,9 +69,6 @@ struct Domain {
   // Short human description, e.g. "cylinder R=20 mm", "box 25x25 mm", "periodic-box 5x5x5 mm (xyz)".
   std::string describe() const;
 };
-
-// The name the stages grew up with: a Snapshot's container is its domain.
-using Container = Domain;
 
 // One periodic coordinate: x - L round(x / L), the component of a minimum-image displacement.
 double minimum_image(double delta, double length);

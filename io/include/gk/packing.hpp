@@ -37,7 +37,7 @@ struct Snapshot {
   std::vector<double> radius;  // m
   std::vector<int32_t> material;  // optional, empty if single material
   std::vector<double> power;      // optional heat generated in each grain, W (empty: none recorded)
-  Container container;
+  Domain container;
   DemInfo dem;
   size_t size() const { return radius.size(); }
 };

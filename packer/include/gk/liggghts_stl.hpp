@@ -8,13 +8,13 @@
 namespace gk {
 
 // A horizontal plate at z = 0 covering the container's cross-section with a margin.
-void write_plate_stl(const std::string& path, const Container& c, double margin);
+void write_plate_stl(const std::string& path, const Domain& c, double margin);
 
 // One equilateral triangle at height z whose incircle covers the cross-section plus margin:
 // no triangle edge lies under a grain, so every plate contact is a face contact (a grain over
 // a shared edge could otherwise be seen by two triangles).
-void write_single_triangle_plate_stl(const std::string& path, const Container& c, double z, double margin);
+void write_single_triangle_plate_stl(const std::string& path, const Domain& c, double z, double margin);
 // Distance from the axis to the corners of that triangle.
-double plate_triangle_circumradius(const Container& c, double margin);
+double plate_triangle_circumradius(const Domain& c, double margin);
 
 }  // namespace gk

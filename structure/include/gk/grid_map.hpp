@@ -14,7 +14,7 @@ struct MapGrid {
   double bin = 0;            // cell size, m
   double origin0 = 0, origin_z = 0;
   size_t n0 = 0, nz = 0;
-  size_t cell_of(const Vec3& p, const Container& c) const;  // row-major [iz * n0 + i0]
+  size_t cell_of(const Vec3& p, const Domain& c) const;  // row-major [iz * n0 + i0]
   double edge0(size_t i) const { return origin0 + i * bin; }
   double edge_z(size_t i) const { return origin_z + i * bin; }
 };
@@ -23,7 +23,7 @@ struct MapGrid {
 // Cells of one map at most (16 bytes per cell and field): a clear error instead of bad_alloc.
 inline constexpr double kMaxMapCells = 1e7;
 // Throws gk::InputError (field --bin) when `bin` would make more than kMaxMapCells cells.
-MapGrid make_map_grid(const Container& c, double bin);
+MapGrid make_map_grid(const Domain& c, double bin);
 // Default bin: the mean grain diameter.
 double mean_diameter(const std::vector<double>& radius);
 
@@ -34,7 +34,7 @@ struct FieldMap {
 };
 
 // Cell means of `value` over the grains with mask != 0 (empty mask = all); NaN values skipped.
-FieldMap bin_field(const MapGrid& g, const Container& c, const std::vector<Vec3>& position,
+FieldMap bin_field(const MapGrid& g, const Domain& c, const std::vector<Vec3>& position,
                    const std::vector<double>& value, const std::vector<uint8_t>& mask,
                    const std::string& name);
 

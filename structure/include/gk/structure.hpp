@@ -81,7 +81,7 @@ void check_interior_left(const StructureResult& r, const std::string& source,
                          OptionSpelling spelling = OptionSpelling::Cli);
 
 // Centre distance to the nearest wall: plates and lateral wall.
-double wall_distance(const Container& c, const Vec3& p);
+double wall_distance(const Domain& c, const Vec3& p);
 // phi_V,i = (4/3 pi r_i^3) / V_i (radical cell when radii differ).
 double voronoi_packing_fraction(double radius, double cell_volume);
 

@@ -141,7 +141,7 @@ double residual_limit(double iterative_tolerance);
 // Throws gk::InputError for a result that cannot be right: residual above the solver's tolerance
 // (1e-9 for direct solves), heat not running from the hot plate to the cold one, a non-finite
 // k_eff, or an eq. 2-14 slope whose sign says heat runs up the gradient.
-void check_solution(const SolveResult& r, const Container& container, double iterative_tolerance,
+void check_solution(const SolveResult& r, const Domain& container, double iterative_tolerance,
                     const std::string& file);
 
 // A uniform slab 0 <= z <= L with volumetric source q (W/m^3) and conductivity k: its peak
