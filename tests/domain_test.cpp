@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <string>
 #include <tuple>
@@ -276,6 +277,22 @@ TEST(NeighbourQuery, GrainPairAcrossThePeriodicFace) {
   EXPECT_NEAR(units[0].overlap, 2e-3 - 1.2e-3, 1e-15);
   EXPECT_NEAR(units[0].normal[0], -1, 1e-12);  // from grain 0 back across x = 0 to grain 1
   EXPECT_NEAR(units[0].normal[1], 0, 1e-12);
+}
+
+// The query keeps the domain it was built on (a copy: the caller's may go), and asks it for
+// periodicity and minimum images.
+TEST(NeighbourQuery, HoldsTheDomainItWasBuiltOn) {
+  const std::vector<gk::Vec3> p = {{0.0004, 0.005, 0.002}, {0.0092, 0.005, 0.002}};
+  const auto query = [&] {
+    const gk::Domain d = gk::Domain::laterally_periodic_box(0, 0.01, 0, 0.01, 0, 0.004);
+    return std::make_unique<gk::NeighbourQuery>(d, p, 0.002);
+  }();
+  EXPECT_TRUE(query->domain().periodic(0) && query->domain().periodic(1) && !query->domain().periodic(2));
+  EXPECT_EQ(query->domain().x_max, 0.01);
+  std::vector<gk::Neighbour> near;
+  query->later_within(0, 0.002, near);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_NEAR(near[0].delta[0], -0.0012, 1e-15);  // across x = 0
 }
 
 // ---- packing format version 2 ------------------------------------------------------------------

@@ -99,7 +99,7 @@ TEST(FileFormat, WrittenWithChecksummedMetadataAndFixedLengthStrings) {
     H5Oclose(o);
   }
   H5Fclose(f);
-  EXPECT_EQ(gk::read_snapshot(p).container.hot_plate, "top");
+  EXPECT_EQ(gk::read_snapshot(p).container.hot_plate, gk::Plate::Top);
 }
 
 TEST(FileFormat, LongStringAttributesStillFit) {
@@ -198,6 +198,27 @@ TEST(FileFormat, NonUtf8BytesAreEscapedInMessages) {
   EXPECT_NE(m.find("cyl\\xff\\xfe\\x1b[31m"), std::string::npos) << m;
   EXPECT_EQ(m.find('\xff'), std::string::npos);
   EXPECT_EQ(gk::InputError::printable("caf\xc3\xa9"), "caf\xc3\xa9") << "valid UTF-8 passes unchanged";
+}
+
+// The hot and cold plates are read into gk::Plate: names other than top and bottom, or one plate
+// for both, are refused by name; the bottom as the hot plate round-trips.
+TEST(FileFormat, HotAndColdPlatesAreTopAndBottomOneEach) {
+  const std::string p = packing("plates.h5");
+  auto set_plates = [&](const char* hot, const char* cold) {
+    edit(p, [&](hid_t f) {
+      hid_t c = H5Gopen2(f, "/snapshots/000/container", H5P_DEFAULT);
+      gk::h5::set_attr(c, "hot_plate", std::string(hot));
+      gk::h5::set_attr(c, "cold_plate", std::string(cold));
+      H5Gclose(c);
+    });
+  };
+  set_plates("bottom", "top");
+  EXPECT_EQ(gk::read_snapshot(p).container.hot_plate, gk::Plate::Bottom);
+  for (const auto& [hot, cold] : {std::pair{"top", "top"}, std::pair{"left", "bottom"}, std::pair{"top", ""}}) {
+    set_plates(hot, cold);
+    const gk::InputError e = input_error([&] { gk::read_snapshot(p); });
+    EXPECT_EQ(e.field(), "/snapshots/000/container/hot_plate") << hot << " " << cold;
+  }
 }
 
 TEST(FileFormat, SnapshotIndexBeyondSizeTIsANamedError) {

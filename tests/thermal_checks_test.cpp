@@ -89,8 +89,7 @@ TEST(Checks, SolutionsThatCannotBeRightAreRefused) {
   good.k_eff_gradient = 0.52;
   const gk::Domain top_hot = gk::Domain::box(0, 1, 0, 1, 0, 1);
   gk::Domain bottom_hot = top_hot;
-  bottom_hot.hot_plate = "bottom";
-  bottom_hot.cold_plate = "top";
+  bottom_hot.hot_plate = gk::Plate::Bottom;
   EXPECT_EQ(refusal([&] { gk::check_solution(good, top_hot, 1e-12, "p.h5"); }), "");
   auto with = [&](const std::function<void(gk::SolveResult&)>& edit, const gk::Domain& c) {
     gk::SolveResult r = good;

@@ -142,8 +142,7 @@ TEST(Network, MirrorSymmetry) {
   s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
   auto m = s;  // mirror z and swap the hot plate: the same physical problem
   for (auto& p : m.position) p[2] = s.container.z_top - p[2];
-  m.container.hot_plate = "bottom";
-  m.container.cold_plate = "top";
+  m.container.hot_plate = gk::Plate::Bottom;
   auto x = s;  // mirror x: the same k_eff
   for (auto& p : x.position) p[0] = -p[0];
   const auto cfg = config();
@@ -496,8 +495,7 @@ TEST(Network, GrainLayersMirrorSymmetry) {
   s.container = gk::Domain::box(-0.0125, 0.0125, -0.0125, 0.0125, 0, 0.0272882);
   auto m = s;
   for (auto& p : m.position) p[2] = s.container.z_top - p[2];
-  m.container.hot_plate = "bottom";
-  m.container.cold_plate = "top";
+  m.container.hot_plate = gk::Plate::Bottom;
   std::vector<std::string> sets = kPublishedConventions;
   sets.push_back("boundary.kind=grain-layers");
   gk::ThermalProblem pa(s, config(sets), "a"), pb(m, config(sets), "b");

@@ -224,8 +224,7 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
   EXPECT_NEAR(r.plate.flux_gap, 0, 1e-12);
   // A hot bottom plate reverses G_z and the heat: the same K.
   gk::Snapshot hot_bottom = s;
-  hot_bottom.container.hot_plate = "bottom";
-  hot_bottom.container.cold_plate = "top";
+  hot_bottom.container.hot_plate = gk::Plate::Bottom;
   const gk::TensorResult b = tensor(hot_bottom, c);
   EXPECT_LT(b.plate.nominal_gradient, 0);
   EXPECT_LT((b.k - r.k).norm(), 1e-12 * r.k.norm());

@@ -15,6 +15,14 @@ double wrap_coordinate(double x, double lo, double length) {
   return w >= lo + length || w < lo ? lo : w;
 }
 
+const char* plate_name(Plate p) { return p == Plate::Top ? "top" : "bottom"; }
+
+std::optional<Plate> plate_from_name(const std::string& name) {
+  if (name == "top") return Plate::Top;
+  if (name == "bottom") return Plate::Bottom;
+  return std::nullopt;
+}
+
 Domain Domain::cylinder(double cx, double cy, double r, double zb, double zt) {
   Domain d;
   d.shape = Shape::Cylinder;
@@ -91,15 +99,6 @@ bool Domain::contains(const Vec3& x, double tolerance) const {
 
 double Domain::lateral_circumradius() const {
   return is_cylinder() ? radius : 0.5 * std::hypot(x_max - x_min, y_max - y_min);
-}
-
-Vec3 Domain::displacement(const Vec3& p_i, const Vec3& p_j) const {
-  Vec3 d = {p_j[0] - p_i[0], p_j[1] - p_i[1], p_j[2] - p_i[2]};
-  if (!any_periodic()) return d;
-  const Vec3 len = lengths();
-  for (int k = 0; k < 3; ++k)
-    if (periodic(k)) d[k] = minimum_image(d[k], len[k]);
-  return d;
 }
 
 double Domain::distance(const Vec3& p_i, const Vec3& p_j) const {

@@ -10,9 +10,9 @@
 namespace gk {
 
 NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p, double cell)
-    : p_(p) {
+    : p_(p), domain_(domain), len_(domain.lengths()) {
   if (!(cell > 0) || !std::isfinite(cell)) throw std::invalid_argument("NeighbourQuery: cell must be positive");
-  const Vec3 dlo = domain.lower(), dlen = domain.lengths();
+  const Vec3 dlo = domain.lower(), dlen = len_;
   // Walled axes span the grains' bounding box, periodic axes the box itself.
   Vec3 lo = p.empty() ? dlo : p[0], hi = lo;
   for (size_t i = 0; i < p.size(); ++i)
@@ -24,13 +24,10 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
       hi[k] = std::max(hi[k], q[k]);
     }
   double extent[3];
-  any_periodic_ = domain.any_periodic();
   for (int k = 0; k < 3; ++k) {
-    periodic_[k] = domain.periodic(k);
-    len_[k] = dlen[k];
-    if (periodic_[k] && !(len_[k] > 0 && std::isfinite(len_[k])))
+    if (domain.periodic(k) && !(len_[k] > 0 && std::isfinite(len_[k])))
       throw std::invalid_argument("NeighbourQuery: a periodic length must be positive");
-    extent[k] = periodic_[k] ? dlen[k] : hi[k] - lo[k] + cell;
+    extent[k] = domain.periodic(k) ? dlen[k] : hi[k] - lo[k] + cell;
   }
   // Sparse packings would make too many empty cells: keep at most ~4 cells per grain.
   cell = std::max(cell, std::cbrt(extent[0] * extent[1] * extent[2] / (4.0 * std::max<size_t>(p.size(), 1))));
@@ -48,7 +45,7 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
   while (!(cells_for(cell) <= max_cells)) cell *= 2;
   cell_ = cell;
   for (int k = 0; k < 3; ++k) {
-    if (periodic_[k]) {
+    if (domain.periodic(k)) {
       lo_[k] = dlo[k];
       n_[k] = std::max<int64_t>(1, static_cast<int64_t>(len_[k] / cell));
       width_[k] = len_[k] / n_[k];
@@ -72,7 +69,7 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
 }
 
 int64_t NeighbourQuery::coord(double x, int k) const {
-  if (periodic_[k]) x = wrap_coordinate(x, lo_[k], len_[k]);
+  if (domain_.periodic(k)) x = wrap_coordinate(x, lo_[k], len_[k]);
   // x >= lo_ (the grains' minimum or the wrapped box), so truncation is the floor.
   return std::min(static_cast<int64_t>((x - lo_[k]) * inv_width_[k]), n_[k] - 1);
 }
@@ -85,7 +82,7 @@ NeighbourQuery::Runs NeighbourQuery::runs(int64_t centre, int64_t reach, int k) 
   Runs r;
   const int64_t n = n_[k], lo = centre - reach, hi = centre + reach;
   auto add = [&](int64_t a, int64_t b) { r.lo[r.count] = a, r.hi[r.count] = b, ++r.count; };
-  if (!periodic_[k]) {
+  if (!domain_.periodic(k)) {
     add(std::max<int64_t>(lo, 0), std::min(hi, n - 1));
   } else if (2 * reach + 1 >= n) {
     add(0, n - 1);  // every cell once, however far the block reaches
@@ -103,27 +100,19 @@ double NeighbourQuery::covered_radius(size_t i, int64_t reach) const {
   double covered = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     const int64_t c = coord(p_[i][k], k);
-    const bool spans = periodic_[k] ? 2 * reach + 1 >= n_[k] : c - reach <= 0 && c + reach >= n_[k] - 1;
+    const bool spans = domain_.periodic(k) ? 2 * reach + 1 >= n_[k] : c - reach <= 0 && c + reach >= n_[k] - 1;
     if (spans) continue;
-    const double x = (periodic_[k] ? wrap_coordinate(p_[i][k], lo_[k], len_[k]) : p_[i][k]) - lo_[k];
+    const double x = (domain_.periodic(k) ? wrap_coordinate(p_[i][k], lo_[k], len_[k]) : p_[i][k]) - lo_[k];
     // A walled side clamped at the grid edge has no grain beyond it.
-    if (periodic_[k] || c - reach > 0) covered = std::min(covered, x - (c - reach) * width_[k]);
-    if (periodic_[k] || c + reach < n_[k] - 1) covered = std::min(covered, (c + reach + 1) * width_[k] - x);
+    if (domain_.periodic(k) || c - reach > 0) covered = std::min(covered, x - (c - reach) * width_[k]);
+    if (domain_.periodic(k) || c + reach < n_[k] - 1) covered = std::min(covered, (c + reach + 1) * width_[k] - x);
   }
   return std::max(covered, 0.0);
 }
 
-Vec3 NeighbourQuery::delta(const Vec3& p, const Vec3& q) const {
-  Vec3 d = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-  if (any_periodic_)
-    for (int k = 0; k < 3; ++k)
-      if (periodic_[k]) d[k] = minimum_image(d[k], len_[k]);
-  return d;
-}
-
 void NeighbourQuery::check_radius(double radius) const {
   for (int k = 0; k < 3; ++k)
-    if (periodic_[k] && radius > 0.5 * len_[k])
+    if (domain_.periodic(k) && radius > 0.5 * len_[k])
       throw InputError("", "container",
                        "periodic length along " + std::string(1, "xyz"[k]) + " (" + std::to_string(len_[k]) +
                            " m) is less than twice the neighbour search radius (" + std::to_string(radius) +
@@ -151,7 +140,7 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
     sure.clear();
     for_each_in_block(i, reach, [&](uint32_t j) {
       if (j == i) return;
-      const Vec3 d = delta(p, p_[j]);
+      const Vec3 d = domain_.displacement(p, p_[j]);
       const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       if (d2 <= c2) sure.push_back({d2, j});
     });
@@ -160,7 +149,7 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   std::nth_element(sure.begin(), sure.begin() + (k - 1), sure.end());
   std::sort(sure.begin(), sure.begin() + k);
   sure.resize(k);
-  for (const auto& [d2, j] : sure) out.push_back({j, delta(p, p_[j]), d2});
+  for (const auto& [d2, j] : sure) out.push_back({j, domain_.displacement(p, p_[j]), d2});
 }
 
 }  // namespace gk

@@ -16,8 +16,8 @@ double plate_overlap_share(double r, double centre_to_plane) { return (r - centr
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share) {
   if (limit.allowed || !(share > limit.max_share)) return;
-  const std::string other = other_id == kBottomPlateId ? "the bottom plate"
-                            : other_id == kTopPlateId  ? "the top plate"
+  const std::string other = other_id == kBottomPlate ? "the bottom plate"
+                            : other_id == kTopPlate    ? "the top plate"
                                                        : "grain id " + std::to_string(other_id);
   char shares[64];
   std::snprintf(shares, sizeof shares, "%.3g %% of the smaller diameter, more than the %.3g %%", 100 * share,
@@ -74,8 +74,8 @@ void check_plate_overlaps(const Snapshot& s, const OverlapLimit& limit, const st
   if (limit.allowed || !s.container.has_plates()) return;
   for (size_t i = 0; i < s.size(); ++i) {
     const double z = s.position[i][2];
-    check_overlap_share(limit, file, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
-    check_overlap_share(limit, file, s.id[i], kTopPlateId, plate_overlap_share(s.radius[i], s.container.z_top - z));
+    check_overlap_share(limit, file, s.id[i], kBottomPlate, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
+    check_overlap_share(limit, file, s.id[i], kTopPlate, plate_overlap_share(s.radius[i], s.container.z_top - z));
   }
 }
 

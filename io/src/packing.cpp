@@ -94,10 +94,6 @@ void validate_domain(const Domain& c, const std::string& file, const std::string
                          std::to_string(c.z_bottom) + " m)",
                      "give z_top > z_bottom");
   validate_domain_shape(c, file, where);
-  if (c.hot_plate == c.cold_plate || (c.hot_plate != "top" && c.hot_plate != "bottom") ||
-      (c.cold_plate != "top" && c.cold_plate != "bottom"))
-    throw InputError(file, field("container/hot_plate"),
-                     "hot and cold plates must be 'top' and 'bottom' (one each)");
 }
 
 void validate(const Snapshot& s, const std::string& file, const std::string& where) {
@@ -228,8 +224,8 @@ void write_snapshot(hid_t file, const Snapshot& s, size_t index) {
   }
   h5::set_attr(c.id(), "z_bottom", k.z_bottom);
   h5::set_attr(c.id(), "z_top", k.z_top);
-  h5::set_attr(c.id(), "hot_plate", k.hot_plate);
-  h5::set_attr(c.id(), "cold_plate", k.cold_plate);
+  h5::set_attr(c.id(), "hot_plate", std::string(plate_name(k.hot_plate)));
+  h5::set_attr(c.id(), "cold_plate", std::string(plate_name(other_plate(k.hot_plate))));
 
   h5::Handle d = h5::create_group(g.id(), "dem");
   h5::set_attr(d.id(), "material", s.dem.material);
@@ -349,8 +345,11 @@ Snapshot read_one(hid_t file, const std::string& name, int64_t version, const st
   auto kind = h5::get_string(c.id(), "kind");
   if (!kind) throw InputError(path, cw + "/kind", "missing attribute");
   s.container = read_domain(c.id(), *kind, version, path, cw);
-  s.container.hot_plate = h5::get_string(c.id(), "hot_plate").value_or("top");
-  s.container.cold_plate = h5::get_string(c.id(), "cold_plate").value_or("bottom");
+  const auto hot = plate_from_name(h5::get_string(c.id(), "hot_plate").value_or("top"));
+  const auto cold = plate_from_name(h5::get_string(c.id(), "cold_plate").value_or("bottom"));
+  if (!hot || !cold || *hot == *cold)
+    throw InputError(path, cw + "/hot_plate", "hot and cold plates must be 'top' and 'bottom' (one each)");
+  s.container.hot_plate = *hot;
 
   if (h5::exists(g.id(), "dem")) {
     h5::Handle d = h5::open_group(g.id(), "dem");

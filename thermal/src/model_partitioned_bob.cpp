@@ -33,8 +33,6 @@ struct FaceGeometry {
   Vec3 direction{0, 0, 0};  // unit vector from grain i to the other site
 };
 
-constexpr uint32_t kNoGrain = std::numeric_limits<uint32_t>::max();
-
 uint64_t pair_key(uint32_t a, uint32_t b) {
   return (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
 }
@@ -266,7 +264,7 @@ class PartitionedBobModel : public ConductanceModel {
       } else {
         const bool plate = j == i && std::fabs(fg.direction[2]) > 1 - 1e-9 && s.container.has_plates();
         if (!plate) continue;  // lateral walls are adiabatic; faces with other grains' images carry nothing
-        key = pair_key(i, fg.direction[2] < 0 ? kNoGrain - 1 : kNoGrain - 2);
+        key = pair_key(i, uint32_t(fg.direction[2] < 0 ? kBottomPlate : kTopPlate));
       }
       auto& entries = index_[key];
       // a face across a periodic boundary comes twice, once from each grain: keep one
@@ -287,7 +285,7 @@ class PartitionedBobModel : public ConductanceModel {
   // of one pair have several faces).
   int find_face(const ContactUnit& c) const {
     const uint32_t i = uint32_t(c.i);
-    const uint32_t j = c.is_wall() ? (c.j == kBottomPlate ? kNoGrain - 1 : kNoGrain - 2) : uint32_t(c.j);
+    const uint32_t j = uint32_t(c.j);  // a plate's sentinel as a key (above every grain row)
     const auto it = index_.find(pair_key(i, j));
     if (it == index_.end()) return -1;
     int best = -1;

@@ -100,7 +100,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
   const ThermalConfig& c = config_;
   const Snapshot& s = snapshot_;
   const size_t n = s.size();
-  const bool top_hot = s.container.hot_plate == "top";
+  const bool top_hot = s.container.hot_plate == Plate::Top;
   const double t_hot = c.hot_temperature ? *c.hot_temperature : mean_temperature + 0.5 * kPlateDifference;
   const double t_cold = c.cold_temperature ? *c.cold_temperature : mean_temperature - 0.5 * kPlateDifference;
   PlateTemperatures plates{top_hot ? t_cold : t_hot, top_hot ? t_hot : t_cold};

@@ -21,8 +21,8 @@ constexpr double kDirectResidualLimit = 1e-9;  // relative; a direct solve of th
 // The hot plate is Delta T above the cold one, which is the zero of reported temperatures.
 // Held grain layers take the temperature of the plate on their side.
 PlateTemperatures plate_temperatures(const Domain& c) {
-  return c.hot_plate == "top" ? PlateTemperatures{0.0, kPlateDifference}
-                              : PlateTemperatures{kPlateDifference, 0.0};
+  return c.hot_plate == Plate::Top ? PlateTemperatures{0.0, kPlateDifference}
+                                  : PlateTemperatures{kPlateDifference, 0.0};
 }
 
 // Grain layers that leave nothing to solve, or that overlap, are refused.
@@ -53,7 +53,7 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   for (const ContactUnit& c : units_)  // every overlapping pair and plate contact is a unit
     if (c.is_contact())
       check_overlap_share(config_.overlap, packing_file_, snapshot_.id[c.i],
-                          c.j == kBottomPlate ? kBottomPlateId : c.j == kTopPlate ? kTopPlateId : snapshot_.id[c.j],
+                          c.is_wall() ? int64_t{c.j} : snapshot_.id[c.j],
                           c.is_wall() ? plate_overlap_share(c.r_i, c.r_i - c.overlap)
                                       : pair_overlap_share(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap));
   if (plates || !snapshot_.container.has_plates()) {  // no layers to hold without a z boundary
@@ -255,7 +255,7 @@ void check_solution(const SolveResult& r, const Domain& container, double iterat
                                  "run from the hot to the cold plate",
                                  r.heat_in, r.heat_out),
                      "check the packing's plates and the conductances (--units)");
-  const bool top_hot = container.hot_plate == "top";
+  const bool top_hot = container.hot_plate == Plate::Top;
   // A bed too thin for the fit has no eq. 2-14 value (NaN, never written as a number).
   if (std::isfinite(r.gradient) && ((top_hot && !(r.gradient > 0)) || (!top_hot && !(r.gradient < 0))))
     throw InputError(file, where + ": k_eff (eq. 2-14)",
@@ -272,7 +272,7 @@ void ThermalProblem::post_process(const std::vector<ContactUnit>& units, const s
                                   SolveResult& r) const {
   const Snapshot& s = snapshot_;
   const int32_t n = static_cast<int32_t>(s.size());
-  const bool top_hot = s.container.hot_plate == "top";
+  const bool top_hot = s.container.hot_plate == Plate::Top;
   const bool plates_mode = config_.boundary == BoundaryKind::Plates;
   const HeldAt hot_side = top_hot ? HeldAt::Top : HeldAt::Bottom;
   const HeldAt cold_side = top_hot ? HeldAt::Bottom : HeldAt::Top;

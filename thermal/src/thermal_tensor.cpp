@@ -330,7 +330,7 @@ void solve_plate_column(const ThermalProblem& problem, const std::vector<Vec3>& 
   const Snapshot& s = problem.snapshot();
   const Domain& domain = s.container;
   const SolveResult z = problem.solve({r.pressure}).front();
-  const bool top_hot = domain.hot_plate == "top";
+  const bool top_hot = domain.hot_plate == Plate::Top;
   const double t_top = top_hot ? z.delta_t : 0.0, t_bottom = top_hot ? 0.0 : z.delta_t;
   PlateColumn& pc = r.plate;
   pc.nominal_gradient = nominal_gradient(t_bottom, t_top, domain.height());

@@ -3,12 +3,29 @@
 // a box with its axis along z, each box axis walled or periodic. Periodicity enters every
 // displacement through displacement() (minimum image), as freud's Box does.
 #include <array>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace gk {
 
 using Vec3 = std::array<double, 3>;
+
+// A plate of the bed. Its value is also the one sentinel that stands for it where a grain row or
+// id would (a contact unit's other end, an overlap report's other grain): negative, never a row.
+enum class Plate : int32_t { Bottom = -1, Top = -2 };
+inline constexpr int32_t kBottomPlate = static_cast<int32_t>(Plate::Bottom);
+inline constexpr int32_t kTopPlate = static_cast<int32_t>(Plate::Top);
+inline constexpr Plate other_plate(Plate p) { return p == Plate::Top ? Plate::Bottom : Plate::Top; }
+// "bottom" / "top" (the file format's hot_plate and cold_plate).
+const char* plate_name(Plate p);
+std::optional<Plate> plate_from_name(const std::string& name);
+
+// One periodic coordinate: x - L round(x / L), the component of a minimum-image displacement.
+double minimum_image(double delta, double length);
+// One periodic coordinate moved into [lo, lo + length).
+double wrap_coordinate(double x, double lo, double length);
 
 struct Domain {
   enum class Shape { Cylinder, Box };
@@ -18,8 +35,7 @@ struct Domain {
   // Plate planes; with a periodic z axis the box bounds along z (there are no plates).
   double z_bottom = 0, z_top = 0;
   std::array<bool, 3> periodic_axes{false, false, false};  // x, y, z; only a box is periodic
-  std::string hot_plate = "top";
-  std::string cold_plate = "bottom";
+  Plate hot_plate = Plate::Top;  // the other plate is the cold one
 
   static Domain cylinder(double cx, double cy, double radius, double z_bottom, double z_top);
   static Domain box(double x_min, double x_max, double y_min, double y_max, double z_bottom, double z_top);
@@ -59,7 +75,14 @@ struct Domain {
 
   // p_j - p_i, by the minimum image along periodic axes: each such component lies in
   // [-L/2, L/2] (a component of exactly L/2 maps to -L/2 for p_j - p_i and back for p_i - p_j).
-  Vec3 displacement(const Vec3& p_i, const Vec3& p_j) const;
+  Vec3 displacement(const Vec3& p_i, const Vec3& p_j) const {  // inline: every neighbour query's inner loop
+    Vec3 d = {p_j[0] - p_i[0], p_j[1] - p_i[1], p_j[2] - p_i[2]};
+    if (!any_periodic()) return d;
+    const Vec3 len = lengths();
+    for (int k = 0; k < 3; ++k)
+      if (periodic(k)) d[k] = minimum_image(d[k], len[k]);
+    return d;
+  }
   double distance(const Vec3& p_i, const Vec3& p_j) const;
   // p moved by whole box lengths into [min, max) along periodic axes; walled axes unchanged.
   Vec3 wrap(const Vec3& p) const;
@@ -69,10 +92,5 @@ struct Domain {
   // Short human description, e.g. "cylinder R=20 mm", "box 25x25 mm", "periodic-box 5x5x5 mm (xyz)".
   std::string describe() const;
 };
-
-// One periodic coordinate: x - L round(x / L), the component of a minimum-image displacement.
-double minimum_image(double delta, double length);
-// One periodic coordinate moved into [lo, lo + length).
-double wrap_coordinate(double x, double lo, double length);
 
 }  // namespace gk

@@ -24,6 +24,7 @@ class NeighbourQuery {
   NeighbourQuery(const Domain& domain, const std::vector<Vec3>& position, double cell);
 
   size_t size() const { return p_.size(); }
+  const Domain& domain() const { return domain_; }
   // Calls f(j, delta, d2) for every grain j != i with d2 <= radius^2, in cell order.
   // Throws gk::InputError when radius exceeds half a periodic length (images would be missed).
   template <class F>
@@ -52,12 +53,11 @@ class NeighbourQuery {
   double covered_radius(size_t i, int64_t reach) const;
   int64_t coord(double x, int axis) const;
   int64_t block_reach(double radius) const;  // cells each way that hold every grain within radius
-  Vec3 delta(const Vec3& p, const Vec3& q) const;
   void check_radius(double radius) const;
 
   const std::vector<Vec3>& p_;
-  bool periodic_[3], any_periodic_;
-  double len_[3];                 // periodic lengths
+  const Domain domain_;           // periodicity and minimum images: the query asks it
+  Vec3 len_;                      // domain_.lengths(), once
   double cell_;                   // smallest cell width
   double lo_[3], width_[3], inv_width_[3];  // grid origin and cell widths
   int64_t n_[3];
@@ -102,7 +102,7 @@ void NeighbourQuery::scan_within(size_t i, double radius, size_t first, F&& f) c
   const Vec3& p = p_[i];
   for_each_in_block(i, block_reach(radius), [&](uint32_t j) {
     if (j < first || j == i) return;
-    const Vec3 d = delta(p, p_[j]);
+    const Vec3 d = domain_.displacement(p, p_[j]);
     const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (d2 <= r2) f(j, d, d2);
   });

@@ -21,9 +21,8 @@ struct OverlapLimit {
   bool allowed = false;     // --allow-overlap: larger overlaps pass (recorded in provenance)
 };
 
-// Throws gk::InputError naming `file`, the grain ids (other_id < 0: kBottomPlateId/kTopPlateId)
+// Throws gk::InputError naming `file`, the grain ids (other_id < 0: kBottomPlate/kTopPlate)
 // and the share, unless the limit allows it. The one place the limit is applied.
-inline constexpr int64_t kBottomPlateId = -1, kTopPlateId = -2;
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share);
 

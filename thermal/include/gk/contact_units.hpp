@@ -8,8 +8,6 @@
 namespace gk {
 
 enum class UnitKind : int32_t { PairContact = 0, PairGap = 1, WallContact = 2, WallGap = 3 };
-constexpr int32_t kBottomPlate = -1;
-constexpr int32_t kTopPlate = -2;
 
 struct ContactUnit {
   int32_t i = 0;     // grain row
