@@ -52,9 +52,9 @@ int main(int argc, char** argv) {
     const auto& u = units[k];
     const bool c = u.is_contact();
     const double r_cont = c ? (cfg.contact_radius == "lens"
-                                   ? (wall ? gk::bob::plane_lens_contact_radius(r, u.overlap)
-                                           : gk::bob::lens_contact_radius(r, r, u.overlap))
-                                   : gk::bob::hertz_contact_radius(r_ij, u.overlap))
+                                   ? (wall ? gk::plane_lens_contact_radius(r, u.overlap)
+                                           : gk::lens_contact_radius(r, r, u.overlap))
+                                   : gk::hertz_contact_radius(r_ij, u.overlap))
                             : 0.0;
     const double len = wall ? (c ? gk::bob::feature_length_wall_contact(r, r_cont) : gk::bob::feature_length_wall_gap(r, u.gap()))
                             : (c ? gk::bob::feature_length_pair_contact(r, r, r_cont) : gk::bob::feature_length_pair_gap(r, r, u.gap()));

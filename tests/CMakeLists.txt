@@ -115,3 +115,8 @@ gtest_discover_tests(thermal_nonlinear_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR
 add_executable(thermal_radiation_test thermal_radiation_test.cpp)
 target_link_libraries(thermal_radiation_test PRIVATE gk_thermal gk_packer GTest::gtest_main)
 gtest_discover_tests(thermal_radiation_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The pair header (io/include/gk/pair.hpp) against values worked out by hand.
+add_executable(pair_test pair_test.cpp)
+target_link_libraries(pair_test PRIVATE gk_io GTest::gtest_main)
+gtest_discover_tests(pair_test)

@@ -15,6 +15,7 @@
 #include "gk/thermal_config.hpp"
 
 using namespace gk::bob;
+using gk::effective_radius, gk::hertz_contact_radius, gk::lens_contact_radius, gk::plane_lens_contact_radius;
 
 TEST(Chi, PaperValues) {  // eq. 2-5, sec. 2.2
   EXPECT_NEAR(chi(120), 0.528, 5e-4);

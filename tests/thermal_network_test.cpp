@@ -41,7 +41,7 @@ gk::Snapshot sc_column(int layers, double radius, double gap, int nx = 1) {
 double unit_conductance(const gk::ThermalConfig& c, bool wall, double r, double overlap, double p) {
   using namespace gk::bob;
   const double r_eff = wall ? 2 * r : r;
-  const double r_cont = overlap > 0 ? hertz_contact_radius(r_eff, overlap) : 0;
+  const double r_cont = overlap > 0 ? gk::hertz_contact_radius(r_eff, overlap) : 0;
   const double h = overlap > 0 ? 0 : -overlap;
   const double lf = wall ? (overlap > 0 ? feature_length_wall_contact(r, r_cont) : feature_length_wall_gap(r, h))
                          : (overlap > 0 ? feature_length_pair_contact(r, r, r_cont) : feature_length_pair_gap(r, r, h));
@@ -565,7 +565,7 @@ TEST(Geometry, ContactUnitSearchFindsExactlyTheBruteForceUnits) {
         const double d = std::hypot(s.position[i][0] - s.position[j][0], s.position[i][1] - s.position[j][1],
                                     s.position[i][2] - s.position[j][2]);
         const double overlap = s.radius[i] + s.radius[j] - d;
-        if (overlap > 0 || -overlap <= eps * gk::bob::effective_radius(s.radius[i], s.radius[j]))
+        if (gk::thermally_linked(overlap, gk::effective_radius(s.radius[i], s.radius[j]), eps))
           expected.push_back({static_cast<int32_t>(i), static_cast<int32_t>(j)});
       }
     std::vector<std::pair<int32_t, int32_t>> found;
@@ -580,7 +580,7 @@ TEST(Geometry, GapCutoffIsEpsilonTimesEffectiveRadius) {
   // Two grains of 1 mm and 2 mm (r_ij = 4/3 mm): a gap of 0.5 r_ij is a unit, a hair more is not.
   for (double factor : {0.999999, 1.000001}) {
     gk::Snapshot s;
-    const double r1 = 1e-3, r2 = 2e-3, rij = gk::bob::effective_radius(r1, r2);
+    const double r1 = 1e-3, r2 = 2e-3, rij = gk::effective_radius(r1, r2);
     const double gap = 0.5 * rij * factor;
     s.position = {{0.01, 0.01, 0.01}, {0.01 + r1 + r2 + gap, 0.01, 0.01}};
     s.radius = {r1, r2};

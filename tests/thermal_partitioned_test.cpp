@@ -212,8 +212,8 @@ TEST(PartitionedBob, NecksFromTheGeometryOrRescaledFromASoftDem) {
                 " --youngs-modulus 5e6 --poisson 0.24 --out " + soft).code, 0);
   const double k_lens = tensor_k(soft, 0, lens);
   const double k_hertz = tensor_k(soft, 0, " --set model.contact_radius=hertz-rescaled");
-  const double a_lens = gk::bob::lens_contact_radius(r, r, overlap);
-  const double a_hertz = gk::bob::hertz_rescale_factor(5e6, 0.24, 72e9, 0.17) * gk::bob::hertz_contact_radius(r, overlap);
+  const double a_lens = gk::lens_contact_radius(r, r, overlap);
+  const double a_hertz = gk::bob::hertz_rescale_factor(5e6, 0.24, 72e9, 0.17) * gk::hertz_contact_radius(r, overlap);
   EXPECT_NEAR(k_lens, tensor_k(lattice, 0, lens), 1e-12);  // a recorded modulus changes nothing for the lens
   EXPECT_NEAR((k_hertz / k_lens) / (a_hertz / a_lens), 1.0, 0.1) << k_hertz << " " << k_lens;
 }

@@ -6,12 +6,13 @@
 
 #include "gk/error.hpp"
 #include "gk/neighbour_query.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 
-double pair_overlap_share(double r_i, double r_j, double d) { return (r_i + r_j - d) / (2 * std::min(r_i, r_j)); }
+double pair_overlap_share(double r_i, double r_j, double d) { return pair_overlap(r_i, r_j, d) / (2 * std::min(r_i, r_j)); }
 
-double plate_overlap_share(double r, double centre_to_plane) { return (r - centre_to_plane) / (2 * r); }
+double plate_overlap_share(double r, double centre_to_plane) { return plate_overlap(r, centre_to_plane) / (2 * r); }
 
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share) {
@@ -35,7 +36,7 @@ void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_
   const NeighbourQuery query(s.container, s.position, reach);
   for_each_pair_within(query, reach, [&](size_t i, size_t j, const Vec3&, double d2) {
     const double d = std::sqrt(d2);
-    if (s.radius[i] + s.radius[j] - d > 0) visit(i, j, d);
+    if (pair_overlap(s.radius[i], s.radius[j], d) > 0) visit(i, j, d);
   });
 }
 

@@ -1,5 +1,5 @@
 #include "gk/packing.hpp"
-#include "gk/sphere.hpp"
+#include "gk/pair.hpp"
 
 #include <algorithm>
 #include <array>

@@ -12,13 +12,13 @@
 #include "gk/h5.hpp"
 #include "gk/liggghts_session.hpp"
 #include "gk/liggghts_stl.hpp"
+#include "gk/pair.hpp"
 #include "gk/provenance.hpp"
 #include "gk/run_checks.hpp"
 
 namespace gk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // LIGGGHTS only sees a wall temperature above 0 (FixWallGran::wall_temperature_unique), so the
 // cold plate is at 1 K and the hot one at 2 K; results are reported relative to the cold plate.
 constexpr double kColdPlate = 1.0;
@@ -27,8 +27,8 @@ constexpr double kHotPlate = 2.0;
 // of order 10-1000 J/(kg K), far above LIGGGHTS' SMALL cut-off for capacities.
 constexpr double kTimestep = 1.0;
 
-// The network LIGGGHTS will step, written with LIGGGHTS' own formulas (fix heat/gran/conduction
-// and FixWallGran::addHeatFlux with equal conductivities: 2 k sqrt(A)). Used here only to choose
+// The network LIGGGHTS will step, with LIGGGHTS' contact conductance (gk/pair.hpp; equal
+// conductivities: 2 k sqrt(A)) on the lens areas. Used here only to choose
 // the heat capacity; the reference values come from LIGGGHTS.
 struct Network {
   std::vector<size_t> i, j;
@@ -43,16 +43,15 @@ Network liggghts_network(const Snapshot& s, double k) {
   n.g_top.assign(s.size(), 0.0);
   for_each_overlapping_pair(s, [&](size_t a, size_t b, double d) {
     const double ra = s.radius[a], rb = s.radius[b];
-    const double area = -kPi / 4 * ((d - ra - rb) * (d + ra - rb) * (d - ra + rb) * (d + ra + rb)) / (d * d);
     n.i.push_back(a);
     n.j.push_back(b);
-    n.g.push_back(2 * k * std::sqrt(std::max(0.0, area)));
+    n.g.push_back(liggghts_contact_conductance(k, k, lens_contact_radius(ra, rb, pair_overlap(ra, rb, d))));
   });
   for (size_t a = 0; a < s.size(); ++a) {
     const double r = s.radius[a];
     const double db = s.position[a][2] - s.container.z_bottom, dt = s.container.z_top - s.position[a][2];
-    if (db < r) n.g_bottom[a] = 2 * k * std::sqrt(kPi * (r * r - db * db));
-    if (dt < r) n.g_top[a] = 2 * k * std::sqrt(kPi * (r * r - dt * dt));
+    n.g_bottom[a] = liggghts_contact_conductance(k, k, plane_lens_contact_radius(r, plate_overlap(r, db)));
+    n.g_top[a] = liggghts_contact_conductance(k, k, plane_lens_contact_radius(r, plate_overlap(r, dt)));
   }
   return n;
 }
@@ -185,7 +184,7 @@ HeatReference run_heat_reference(const Snapshot& s, const HeatReferenceOptions& 
   std::vector<double> mass(s.size());
   double r_min = INFINITY, r_max = 0;
   for (size_t a = 0; a < s.size(); ++a) {
-    mass[a] = o.density * 4.0 / 3.0 * kPi * std::pow(s.radius[a], 3);
+    mass[a] = o.density * sphere_volume(s.radius[a]);
     r_min = std::min(r_min, s.radius[a]);
     r_max = std::max(r_max, s.radius[a]);
   }

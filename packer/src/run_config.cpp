@@ -14,6 +14,7 @@
 
 #include "gk/error.hpp"
 #include "gk/materials.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 namespace {
@@ -329,7 +330,7 @@ double RunConfig::r_min() const { return radii.empty() ? 0 : *std::min_element(r
 double RunConfig::r_max() const { return radii.empty() ? 0 : *std::max_element(radii.begin(), radii.end()); }
 double RunConfig::mean_grain_volume() const {
   double v = 0;
-  for (size_t i = 0; i < radii.size(); ++i) v += number_fractions[i] * 4.0 / 3.0 * kPi * std::pow(radii[i], 3);
+  for (size_t i = 0; i < radii.size(); ++i) v += number_fractions[i] * sphere_volume(radii[i]);
   return v;
 }
 double RunConfig::cross_section() const { return container.cross_section(); }

@@ -12,6 +12,7 @@
 #include "gk/liggghts_session.hpp"
 #include "gk/liggghts_stl.hpp"
 #include "gk/number_text.hpp"
+#include "gk/pair.hpp"
 #include "gk/run_checks.hpp"
 #include "gk/run_order.hpp"
 
@@ -50,7 +51,7 @@ class Protocol {
     container_ = c.container;
     double m = 0, d = 0;
     for (size_t i = 0; i < c.radii.size(); ++i) {
-      m += c.number_fractions[i] * c.material.density * 4.0 / 3.0 * kPi * std::pow(c.radii[i], 3);
+      m += c.number_fractions[i] * c.material.density * sphere_volume(c.radii[i]);
       d += c.number_fractions[i] * 2 * c.radii[i];
     }
     ke_scale_ = c.count * m * kG * d;

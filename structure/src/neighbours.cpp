@@ -57,7 +57,8 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
       }
       auto& li = linked[i];
       auto link = [&](uint32_t j, double d2) {
-        if (thermally_linked(radius[i], radius[j], std::sqrt(d2), gap_epsilon)) li.push_back(j);
+        if (thermally_linked(pair_overlap(radius[i], radius[j], std::sqrt(d2)), effective_radius(radius[i], radius[j]), gap_epsilon))
+          li.push_back(j);
       };
       const double reach = link_reach(radius[i], r_max, gap_epsilon);
       if (near.size() == n - 1 || near.back().d2 > reach * reach) {  // every candidate is in hand

@@ -1,5 +1,5 @@
 #include "gk/structure.hpp"
-#include "gk/sphere.hpp"
+#include "gk/pair.hpp"
 
 #include <fmt/format.h>
 

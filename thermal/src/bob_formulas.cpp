@@ -5,12 +5,6 @@
 
 namespace gk::bob {
 
-double effective_radius(double r_i, double r_j) { return 2 * r_i * r_j / (r_i + r_j); }
-
-double hertz_contact_radius(double r_ij, double overlap) {
-  return std::sqrt(r_ij * std::max(overlap, 0.0) / 2);
-}
-
 double hertz_rescale_factor(double e_dem, double nu_dem, double e_real, double nu_real) {
   // E* of two like bodies is E / (2 (1 - nu^2)): the factor 2 cancels in the ratio.
   const double estar_dem = e_dem / (1 - nu_dem * nu_dem);
@@ -127,27 +121,6 @@ double polynomial_celsius_mean_conductivity(const double* c, int n, double a_k, 
     ib = ib * b + c[i] / (i + 1);
   }
   return (ib * b - ia * a) / (b - a);
-}
-
-// Centres D = r_i + r_j - d apart; the circle lies in the plane at distance x from centre i where
-// both spheres' surfaces meet: r_i^2 - x^2 = r_j^2 - (D - x)^2, so x = (D^2 + r_i^2 - r_j^2) / (2D)
-// and a^2 = r_i^2 - x^2 = (r_i - x)(r_i + x). Factorised,
-//   r_i - x = (r_j^2 - (D - r_i)^2) / (2D) = d (D - r_i + r_j) / (2D),
-//   r_i + x = ((D + r_i)^2 - r_j^2) / (2D) = (D + r_i - r_j)(D + r_i + r_j) / (2D),
-// so a^2 = d (D - r_i + r_j)(D + r_i - r_j)(D + r_i + r_j) / (4 D^2): written with the overlap d
-// itself, with no cancellation of nearly equal numbers for small overlaps. Equal radii r:
-// a^2 = d (4r - d) / 4, i.e. a ~ sqrt(r d), sqrt(2) times the Hertz radius sqrt(r d / 2).
-double lens_contact_radius(double r_i, double r_j, double d) {
-  if (!(d > 0)) return 0.0;
-  const double D = r_i + r_j - d;
-  return std::sqrt(d * (D - r_i + r_j) * (D + r_i - r_j) * (D + r_i + r_j)) / (2 * D);
-}
-
-// A plane at distance r_i - d from the centre cuts the sphere in a circle of radius
-// a^2 = r_i^2 - (r_i - d)^2 = d (2 r_i - d) (the r_j -> infinity limit of the pair formula).
-double plane_lens_contact_radius(double r_i, double d) {
-  if (!(d > 0)) return 0.0;
-  return std::sqrt(d * (2 * r_i - d));
 }
 
 double vacuum_contact_conductance(double k_s, double r_cont) { return 2 * k_s * r_cont; }

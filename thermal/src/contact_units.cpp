@@ -6,9 +6,9 @@
 #include <cmath>
 #include <optional>
 
-#include "gk/bob_formulas.hpp"
 #include "gk/error.hpp"
 #include "gk/neighbour_query.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 
@@ -22,8 +22,8 @@ ContactUnit wall_unit(const Snapshot& s, int32_t i, int32_t plate) {
   u.i = i;
   u.j = plate;
   u.r_i = r;
-  u.r_eff = 2 * r;  // r_iw = lim 2 r_i r_w / (r_i + r_w)
-  u.overlap = r - dist;
+  u.r_eff = plate_effective_radius(r);
+  u.overlap = plate_overlap(r, dist);
   u.kind = u.overlap > 0 ? UnitKind::WallContact : UnitKind::WallGap;
   u.normal = {0, 0, plate == kBottomPlate ? -1.0 : 1.0};
   return u;
@@ -41,10 +41,10 @@ void pair_units_of(const Snapshot& s, const NeighbourQuery& query, size_t i, dou
     // (with a 1e-12 margin, so a pair exactly at the cutoff is still decided by the exact test below).
     const double bound = (r_i + r_j) * (1 + 0.5 * gap_cutoff) * (1 + 1e-12);
     if (nb.d2 > bound * bound) continue;
-    const double r_ij = bob::effective_radius(r_i, r_j);
+    const double r_ij = effective_radius(r_i, r_j);
     const double dist = std::sqrt(nb.d2);
-    const double overlap = r_i + r_j - dist;
-    if (overlap <= 0 && -overlap > gap_cutoff * r_ij) continue;
+    const double overlap = pair_overlap(r_i, r_j, dist);
+    if (!thermally_linked(overlap, r_ij, gap_cutoff)) continue;
     if (overlap >= std::min(r_i, r_j))
       throw InputError("", "position", "grains " + std::to_string(s.id[i]) + " and " +
                                            std::to_string(s.id[j]) +
@@ -101,7 +101,7 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {
       ContactUnit u = wall_unit(s, static_cast<int32_t>(i), plate);
-      if (u.overlap > 0 || -u.overlap <= gap_cutoff * u.r_eff) units.push_back(u);
+      if (thermally_linked(u.overlap, u.r_eff, gap_cutoff)) units.push_back(u);
     }
   return units;
 }

@@ -1,10 +1,7 @@
-// LIGGGHTS `fix heat/gran/conduction`: solid contacts only, no gas. Pair conductance
-// 4 k_i k_j / (k_i + k_j) sqrt(A), A = pi a^2 the overlap lens area; the plates conduct like
-// the grain (wall conductivity = k_s), A = pi (r^2 - dist^2).
-#include <cmath>
-
-#include "gk/bob_formulas.hpp"
+// LIGGGHTS `fix heat/gran/conduction`: solid contacts only, no gas, the pair conductance of
+// gk/pair.hpp on the overlap lens; the plates conduct like the grain (wall conductivity = k_s).
 #include "gk/conductance_model.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 
@@ -23,9 +20,7 @@ class LiggghtsContactModel : public ConductanceModel {
       const ContactUnit& c = units[u];
       if (!c.is_contact()) continue;
       const double k_s = props ? props->k_s[u] : k_s_;
-      const double k_harm = 4 * k_s * k_s / (k_s + k_s);
-      const double a = unit_contact_radius(c, true, 1.0);  // the lens
-      g[u] = k_harm * std::sqrt(M_PI) * a;
+      g[u] = liggghts_contact_conductance(k_s, k_s, unit_contact_radius(c, true, 1.0));  // the lens
     }
     stats.note = "solid contacts only (no gas), as LIGGGHTS heat/gran/conduction";
     return g;

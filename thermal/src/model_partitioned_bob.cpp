@@ -17,7 +17,7 @@
 #include "gk/error.hpp"
 #include "gk/face_tubes.hpp"
 #include "gk/voronoi.hpp"
-#include "gk/sphere.hpp"
+#include "gk/pair.hpp"
 #include "gk/unit_table.hpp"
 #include "gk/vec3.hpp"
 

@@ -11,7 +11,7 @@
 #include "gk/elapsed.hpp"
 #include "gk/error.hpp"
 #include "gk/radiation_network.hpp"
-#include "gk/sphere.hpp"
+#include "gk/pair.hpp"
 #include "gk/view_factors.hpp"
 #include "gk/thermal_solve.hpp"
 

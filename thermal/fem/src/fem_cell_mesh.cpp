@@ -61,7 +61,7 @@ std::vector<CellPair> cell_pairs(const CellGeometry& g, double gap_range) {
               dist2 += u[k] * u[k];
             }
             const double dist = std::sqrt(dist2);
-            const double r_ij = bob::effective_radius(a.radius, b.radius);
+            const double r_ij = effective_radius(a.radius, b.radius);
             const double overlap = a.radius + b.radius - dist;
             if (-overlap >= gap_range * r_ij) continue;
             CellPair p;
@@ -71,7 +71,7 @@ std::vector<CellPair> cell_pairs(const CellGeometry& g, double gap_range) {
             p.distance = dist;
             p.r_ij = r_ij;
             p.overlap = overlap;
-            p.neck_radius = overlap > 0 ? bob::lens_contact_radius(a.radius, b.radius, overlap) : 0.0;
+            p.neck_radius = overlap > 0 ? lens_contact_radius(a.radius, b.radius, overlap) : 0.0;
             // Neck: the lens plane, (D^2 + r_i^2 - r_j^2) / (2 D) from i; gap: its midpoint.
             const double along = overlap > 0 ? (dist2 + a.radius * a.radius - b.radius * b.radius) / (2 * dist)
                                              : a.radius - overlap / 2;

@@ -1,15 +1,13 @@
 #pragma once
 // The paper's formulas, one small function each (equation numbers of Dai, Hanaor & Gan, with
-// the corrections listed in docs/thermal-model.md). SI units: m, W/mK, Pa, K.
+// the corrections listed in docs/thermal-model.md). SI units: m, W/mK, Pa, K. The geometry of a
+// pair (effective radius, overlap, link criterion, lens and Hertz radii) is gk/pair.hpp's.
+#include "gk/pair.hpp"
 
 namespace gk::bob {
 
 constexpr double kBoltzmann = 1.380649e-23;  // J/K
 
-// r_ij = 2 r_i r_j / (r_i + r_j) (sec. 2.1); a flat wall is r_iw = 2 r_i.
-double effective_radius(double r_i, double r_j);
-// r_cont = sqrt(r_ij d / 2), Hertz (sec. 2.1).
-double hertz_contact_radius(double r_ij, double overlap);
 // Equal-force Hertz rescaling: r_cont_real = r_cont_DEM (E*_DEM / E*_real)^(1/3) (docs/thermal-model.md).
 double hertz_rescale_factor(double youngs_dem, double poisson_dem, double youngs_real,
                             double poisson_real);
@@ -55,13 +53,6 @@ double polynomial_celsius_conductivity(const double* coeffs, int n, double tempe
 // ends sit at a and b); the value itself when a == b.
 double power_law_mean_conductivity(double coeff, double exponent, double a, double b);
 double polynomial_celsius_mean_conductivity(const double* coeffs, int n, double a, double b);
-
-// Radius a of the circle in which two undeformed spheres overlapping by d = r_i + r_j - D
-// intersect (the "lens" contact radius of the published resistor-network codes and of the
-// LIGGGHTS contact model); 0 when they do not overlap. Derivation in bob_formulas.cpp.
-double lens_contact_radius(double r_i, double r_j, double overlap);
-// The same for a sphere cutting a plane by d = r_i - (distance from centre to plane).
-double plane_lens_contact_radius(double r_i, double overlap);
 
 // Vacuum (k_g = 0): the beta -> infinity limit of eq. 2-2, H = 2 k_s r_cont (two half-spaces
 // joined by a disc of radius r_cont). Taken as the limit: pi k_g r_ij f is 0 * infinity at k_g = 0.
