@@ -127,3 +127,8 @@ add_executable(toml_reader_test toml_reader_test.cpp)
 target_link_libraries(toml_reader_test PRIVATE gk_packer_run GTest::gtest_main)
 add_dependencies(toml_reader_test packer)
 gtest_discover_tests(toml_reader_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")
+
+# The pair header (io/include/gk/pair.hpp) against values worked out by hand.
+add_executable(pair_test pair_test.cpp)
+target_link_libraries(pair_test PRIVATE gk_io GTest::gtest_main)
+gtest_discover_tests(pair_test)

@@ -6,18 +6,19 @@
 
 #include "gk/error.hpp"
 #include "gk/neighbour_query.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 
-double pair_overlap_share(double r_i, double r_j, double d) { return (r_i + r_j - d) / (2 * std::min(r_i, r_j)); }
+double pair_overlap_share(double r_i, double r_j, double d) { return pair_overlap(r_i, r_j, d) / (2 * std::min(r_i, r_j)); }
 
-double plate_overlap_share(double r, double centre_to_plane) { return (r - centre_to_plane) / (2 * r); }
+double plate_overlap_share(double r, double centre_to_plane) { return plate_overlap(r, centre_to_plane) / (2 * r); }
 
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share) {
   if (limit.allowed || !(share > limit.max_share)) return;
-  const std::string other = other_id == kBottomPlateId ? "the bottom plate"
-                            : other_id == kTopPlateId  ? "the top plate"
+  const std::string other = other_id == kBottomPlate ? "the bottom plate"
+                            : other_id == kTopPlate    ? "the top plate"
                                                        : "grain id " + std::to_string(other_id);
   char shares[64];
   std::snprintf(shares, sizeof shares, "%.3g %% of the smaller diameter, more than the %.3g %%", 100 * share,
@@ -35,7 +36,7 @@ void for_each_overlapping_pair(const Snapshot& s, const std::function<void(size_
   const NeighbourQuery query(s.container, s.position, reach);
   for_each_pair_within(query, reach, [&](size_t i, size_t j, const Vec3&, double d2) {
     const double d = std::sqrt(d2);
-    if (s.radius[i] + s.radius[j] - d > 0) visit(i, j, d);
+    if (pair_overlap(s.radius[i], s.radius[j], d) > 0) visit(i, j, d);
   });
 }
 
@@ -74,8 +75,8 @@ void check_plate_overlaps(const Snapshot& s, const OverlapLimit& limit, const st
   if (limit.allowed || !s.container.has_plates()) return;
   for (size_t i = 0; i < s.size(); ++i) {
     const double z = s.position[i][2];
-    check_overlap_share(limit, file, s.id[i], kBottomPlateId, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
-    check_overlap_share(limit, file, s.id[i], kTopPlateId, plate_overlap_share(s.radius[i], s.container.z_top - z));
+    check_overlap_share(limit, file, s.id[i], kBottomPlate, plate_overlap_share(s.radius[i], z - s.container.z_bottom));
+    check_overlap_share(limit, file, s.id[i], kTopPlate, plate_overlap_share(s.radius[i], s.container.z_top - z));
   }
 }
 

@@ -91,8 +91,8 @@ CommandRun add_import(CLI::App& imp) {
                            "drop --z-bottom/--z-top");
         for (Vec3& p : s.position) p = s.container.wrap(p);  // dumps may hold atoms just outside the box
       } else {
-        s.container = cylinder ? Container::cylinder(o->center[0], o->center[1], o->cyl_r, b, t)
-                               : Container::box(o->box[0], o->box[1], o->box[2], o->box[3], b, t);
+        s.container = cylinder ? Domain::cylinder(o->center[0], o->center[1], o->cyl_r, b, t)
+                               : Domain::box(o->box[0], o->box[1], o->box[2], o->box[3], b, t);
       }
       s.dem = o->dem.info();
       check_overlaps(s, o->dem.overlap, o->in_file);

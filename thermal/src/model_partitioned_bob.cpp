@@ -16,8 +16,8 @@
 #include "gk/conductance_model.hpp"
 #include "gk/error.hpp"
 #include "gk/face_tubes.hpp"
-#include "gk/radical_faces.hpp"
-#include "gk/sphere.hpp"
+#include "gk/voronoi.hpp"
+#include "gk/pair.hpp"
 #include "gk/unit_table.hpp"
 #include "gk/vec3.hpp"
 
@@ -32,8 +32,6 @@ struct FaceGeometry {
   double area = 0;
   Vec3 direction{0, 0, 0};  // unit vector from grain i to the other site
 };
-
-constexpr uint32_t kNoGrain = std::numeric_limits<uint32_t>::max();
 
 uint64_t pair_key(uint32_t a, uint32_t b) {
   return (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
@@ -241,7 +239,7 @@ class PartitionedBobModel : public ConductanceModel {
   }
 
   void build_faces(const Snapshot& s) {
-    const PowerCells cells = snapshot_radical_cells(s, 3.0, true);
+    const PowerCells cells = radical_cells(s, 3.0, true);
     const size_t n = s.size();
     std::vector<double> measure(n, 0.0), solid(n, 0.0);
     for (size_t i = 0; i < n; ++i) solid[i] = sphere_volume(s.radius[i]);
@@ -282,7 +280,7 @@ class PartitionedBobModel : public ConductanceModel {
       } else {
         const bool plate = j == i && std::fabs(fg.direction[2]) > 1 - 1e-9 && s.container.has_plates();
         if (!plate) continue;  // lateral walls are adiabatic; faces with other grains' images carry nothing
-        key = pair_key(i, fg.direction[2] < 0 ? kNoGrain - 1 : kNoGrain - 2);
+        key = pair_key(i, uint32_t(fg.direction[2] < 0 ? kBottomPlate : kTopPlate));
       }
       auto& entries = index_[key];
       // a face across a periodic boundary comes twice, once from each grain: keep one
@@ -303,7 +301,7 @@ class PartitionedBobModel : public ConductanceModel {
   // of one pair have several faces).
   int find_face(const ContactUnit& c) const {
     const uint32_t i = uint32_t(c.i);
-    const uint32_t j = c.is_wall() ? (c.j == kBottomPlate ? kNoGrain - 1 : kNoGrain - 2) : uint32_t(c.j);
+    const uint32_t j = uint32_t(c.j);  // a plate's sentinel as a key (above every grain row)
     const auto it = index_.find(pair_key(i, j));
     if (it == index_.end()) return -1;
     int best = -1;
