@@ -1,4 +1,4 @@
-add_library(gk_packer src/lattice.cpp src/import.cpp)
+add_library(gk_packer src/lattice.cpp src/import.cpp src/meshable_cell.cpp)
 target_include_directories(gk_packer PUBLIC include)
 target_link_libraries(gk_packer PUBLIC gk_io PRIVATE fmt::fmt)
 
@@ -6,7 +6,8 @@ target_link_libraries(gk_packer PUBLIC gk_io PRIVATE fmt::fmt)
 find_library(LIGGGHTS_LIBRARY liggghts REQUIRED)
 find_path(LIGGGHTS_INCLUDE_DIR liggghts/library.h REQUIRED)
 add_library(gk_packer_run src/run_config.cpp src/run_protocol.cpp src/run_checks.cpp src/run_output.cpp
-                          src/liggghts_session.cpp src/liggghts_stl.cpp src/heat_reference.cpp src/run_order.cpp)
+                          src/liggghts_session.cpp src/liggghts_stl.cpp src/heat_reference.cpp src/run_order.cpp
+                          src/periodic_cell.cpp)
 target_include_directories(gk_packer_run PUBLIC include PRIVATE ${LIGGGHTS_INCLUDE_DIR})
 # gk_structure: the snapshots' S6 and phi_V come from the structure stage's one implementation.
 target_link_libraries(gk_packer_run PUBLIC gk_io MPI::MPI_CXX PRIVATE gk_structure ${LIGGGHTS_LIBRARY} tomlplusplus::tomlplusplus

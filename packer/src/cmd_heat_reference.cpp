@@ -3,7 +3,6 @@
 #include <fmt/core.h>
 #include <mpi.h>
 
-#include <filesystem>
 #include <memory>
 
 #include "gk/atomic_file.hpp"
@@ -51,12 +50,7 @@ CommandRun add_heat_reference(CLI::App& heat) {
       options.conductivity = m.thermal_conductivity;
       options.density = m.density;
     }
-    int provided = 0;
-    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
-    int rank = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    if (rank == 0) std::filesystem::create_directories(paths.work_dir);
-    MPI_Barrier(MPI_COMM_WORLD);
+    const int rank = start_mpi(paths.work_dir).rank;
     const HeatReference r = run_heat_reference(snap, options, paths.work_dir, MPI_COMM_WORLD);
     if (rank == 0) {
       write_text_atomic(paths.script, "# LIGGGHTS 3.8.0 commands issued by `packer heat-reference`; replay with\n"

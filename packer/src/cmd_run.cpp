@@ -4,7 +4,6 @@
 #include <fmt/core.h>
 #include <mpi.h>
 
-#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -44,13 +43,7 @@ CommandRun add_run(CLI::App& run) {
       cfg.seed = o->seed;
       cfg.text += fmt::format("\n# packer run --seed {} (replaces [run] seed)\n", o->seed);
     }
-    int provided = 0;
-    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
-    int rank = 0, ranks = 1;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-    if (rank == 0) std::filesystem::create_directories(paths.work_dir);
-    MPI_Barrier(MPI_COMM_WORLD);
+    const auto [rank, ranks] = start_mpi(paths.work_dir);
     RunResult result = run_protocol(cfg, paths.work_dir, MPI_COMM_WORLD);
     if (rank == 0) {
       write_run_outputs(paths, cfg, result, ranks);

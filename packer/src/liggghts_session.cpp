@@ -109,4 +109,20 @@ double LiggghtsSession::fix_vector(const std::string& fid, int index) {
   return value;
 }
 
+namespace {
+double global_double(void* lmp, const char* name) {
+  auto* v = static_cast<double*>(lammps_extract_global(lmp, name));
+  if (!v) throw std::runtime_error(std::string("LIGGGHTS has no global '") + name + "'");
+  return *v;
+}
+}  // namespace
+
+Vec3 LiggghtsSession::box_lo() {
+  return {global_double(lmp_, "boxxlo"), global_double(lmp_, "boxylo"), global_double(lmp_, "boxzlo")};
+}
+
+Vec3 LiggghtsSession::box_hi() {
+  return {global_double(lmp_, "boxxhi"), global_double(lmp_, "boxyhi"), global_double(lmp_, "boxzhi")};
+}
+
 }  // namespace gk

@@ -1,6 +1,9 @@
 #include "packer_cli.hpp"
 
 #include <fmt/core.h>
+#include <mpi.h>
+
+#include <filesystem>
 
 namespace gk::packer {
 
@@ -11,6 +14,17 @@ void add_dem_options(CLI::App& c, DemOptions& o) {
   c.add_option("--max-overlap", o.overlap.max_share, "largest pair or plate overlap, as a share of the smaller diameter")
       ->check(CLI::Range(0.0, 0.999))->capture_default_str();
   c.add_flag("--allow-overlap", o.overlap.allowed, "accept larger overlaps; recorded in the provenance");
+}
+
+MpiRanks start_mpi(const std::string& work_dir) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SINGLE, &provided);
+  MpiRanks r;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &r.ranks);
+  if (r.rank == 0) std::filesystem::create_directories(work_dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  return r;
 }
 
 void print_summary(const std::string& path, const PackingFile& f) {

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
          {"import", "convert a LIGGGHTS dump or an x y z r table", add_import},
          {"info", "describe a packing file", add_info},
          {"run", "DEM packing through LIGGGHTS: insert, settle, compress, vibrate", add_run},
+         {"cell", "random fully periodic cell jammed by isotropic DEM compression (for thermal-fem cell)", add_cell},
          {"heat-reference", "LIGGGHTS fix heat/gran/conduction on a frozen snapshot, stepped to a steady heat balance",
           add_heat_reference}},
         argc, argv);

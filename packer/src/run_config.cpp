@@ -278,10 +278,13 @@ std::vector<double> geometric_durations(double first, double cap) {
   return d;
 }
 
+double rayleigh_time(double radius, double density, double poisson, double E) {
+  const double G = E / (2 * (1 + poisson));
+  return kPi * radius * std::sqrt(density / G) / (0.1631 * poisson + 0.8766);
+}
+
 double rayleigh_time(const RunConfig& c, double E) {
-  const double nu = c.material.poisson_ratio;
-  const double G = E / (2 * (1 + nu));
-  return kPi * c.r_min() * std::sqrt(c.material.density / G) / (0.1631 * nu + 0.8766);
+  return rayleigh_time(c.r_min(), c.material.density, c.material.poisson_ratio, E);
 }
 
 double estimated_max_overlap(const RunConfig& c, double pressure, double E) {

@@ -33,3 +33,10 @@ target_link_libraries(packer_periodic_test PRIVATE gk_io nlohmann_json::nlohmann
 add_dependencies(packer_periodic_test packer)
 gtest_discover_tests(packer_periodic_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)
+# packer cell: fully periodic isotropic compression through LIGGGHTS (30 grains, a few seconds)
+# and the meshable-radii step.
+add_executable(packer_cell_test periodic_cell_test.cpp)
+target_link_libraries(packer_cell_test PRIVATE gk_packer gk_io GTest::gtest_main)
+add_dependencies(packer_cell_test packer)
+gtest_discover_tests(packer_cell_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}" TIMEOUT 300)

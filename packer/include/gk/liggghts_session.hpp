@@ -38,6 +38,9 @@ class LiggghtsSession {
   double** local_positions();
   double* fix_atom_vector(const std::string& id);
   double fix_vector(const std::string& id, int index);  // 0-based
+  // The simulation box now (it moves under fix deform).
+  Vec3 box_lo();
+  Vec3 box_hi();
 
  private:
   void* lmp_ = nullptr;

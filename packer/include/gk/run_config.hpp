@@ -81,7 +81,10 @@ struct RunConfig {
 RunConfig load_run_config(const std::string& path, const std::vector<std::string>& overrides = {});
 RunConfig parse_run_config(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
 
-// Rayleigh time of the smallest grain for modulus E (LIGGGHTS' formula).
+// Rayleigh time pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)) (LIGGGHTS'
+// formula, fix check/timestep/gran), of a grain of this radius.
+double rayleigh_time(double radius, double density, double poisson, double youngs_modulus);
+// ... of the config's smallest grain for modulus E.
 double rayleigh_time(const RunConfig& c, double youngs_modulus);
 // first x 2^k for k = 0, 1, ... while <= cap (relative slack 1e-9).
 std::vector<double> geometric_durations(double first, double cap);
