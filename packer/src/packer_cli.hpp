@@ -34,6 +34,7 @@ CommandRun add_import(CLI::App& sub);
 CommandRun add_info(CLI::App& sub);
 CommandRun add_run(CLI::App& sub);
 CommandRun add_cell(CLI::App& sub);
+CommandRun add_tile(CLI::App& sub);
 CommandRun add_heat_reference(CLI::App& sub);
 
 }  // namespace gk::packer

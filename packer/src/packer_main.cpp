@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
          {"info", "describe a packing file", add_info},
          {"run", "DEM packing through LIGGGHTS: insert, settle, compress, vibrate", add_run},
          {"cell", "random fully periodic cell jammed by isotropic DEM compression (for thermal-fem cell)", add_cell},
+         {"tile", "repeat a fully periodic packing nx x ny x nz times", add_tile},
          {"heat-reference", "LIGGGHTS fix heat/gran/conduction on a frozen snapshot, stepped to a steady heat balance",
           add_heat_reference}},
         argc, argv);

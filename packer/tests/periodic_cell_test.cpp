@@ -137,3 +137,39 @@ TEST(PackerCell, RefusesABadOptionByName) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PackerTile, RepeatsAPeriodicCellAndRefusesAWalledOne) {
+  const fs::path dir = fs::temp_directory_path() / "gk_packer_tile";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cell = (dir / "sc.h5").string(), tiled = (dir / "tiled.h5").string();
+  const std::string packer = bin() + "/packer/packer";
+  ASSERT_EQ(std::system((packer + " lattice --periodic --kind sc --n 3,3,3 --radius 1e-3 --gap 1e-5 --out " + cell +
+                         " > /dev/null").c_str()),
+            0);
+  ASSERT_EQ(std::system((packer + " tile " + cell + " --n 2,1,3 --out " + tiled + " > /dev/null").c_str()), 0);
+  const gk::Snapshot a = gk::read_snapshot(cell), b = gk::read_snapshot(tiled);
+  ASSERT_EQ(b.size(), 6 * a.size());
+  const gk::Vec3 la = a.container.lengths(), lb = b.container.lengths();
+  EXPECT_DOUBLE_EQ(lb[0], 2 * la[0]);
+  EXPECT_DOUBLE_EQ(lb[1], la[1]);
+  EXPECT_DOUBLE_EQ(lb[2], 3 * la[2]);
+  EXPECT_TRUE(b.container.periodic(0) && b.container.periodic(1) && b.container.periodic(2));
+  // The last copy is the cell shifted by (1, 0, 2) periods; ids run 1..N.
+  const size_t last = 5 * a.size();
+  EXPECT_DOUBLE_EQ(b.position[last][0], a.position[0][0] + la[0]);
+  EXPECT_DOUBLE_EQ(b.position[last][2], a.position[0][2] + 2 * la[2]);
+  EXPECT_EQ(b.id.back(), int64_t(b.size()));
+  EXPECT_NEAR(gk::container_packing_fraction(b), gk::container_packing_fraction(a), 1e-12);
+  const std::string walled = (dir / "walled.h5").string();
+  ASSERT_EQ(std::system((packer + " lattice --kind sc --n 2,2,2 --out " + walled + " > /dev/null").c_str()), 0);
+  const std::string bad = packer + " tile " + walled + " --out " + (dir / "bad.h5").string() + " > " +
+                          (dir / "bad.log").string() + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  EXPECT_NE(slurp((dir / "bad.log").string()).find("fully periodic"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "bad.h5"));
+}
+
+}  // namespace
