@@ -97,13 +97,15 @@ struct Lattice {
   std::string kind;
   double neck;  // a / r of the lens
   int cells;
+  double gap = 0;  // h / r of a surface gap instead of a neck (neck = 0)
 };
 
-// A periodic lattice of grains of radius 1 mm whose necks have radius a = neck r.
+// A periodic lattice of grains of radius 1 mm whose necks have radius a = neck r (or whose
+// nearest neighbours are a gap h = gap r apart).
 std::string periodic_lattice(const Lattice& l) {
-  const std::string out = dir() + "/" + l.kind + "_" + std::to_string(l.neck) + ".h5";
+  const std::string out = dir() + "/" + l.kind + "_" + std::to_string(l.neck) + "_" + std::to_string(l.gap) + ".h5";
   if (fs::exists(out)) return out;
-  const double r = 1e-3, overlap = 2 * r * (1 - std::sqrt(1 - l.neck * l.neck));
+  const double r = 1e-3, overlap = l.gap > 0 ? -l.gap * r : 2 * r * (1 - std::sqrt(1 - l.neck * l.neck));
   const std::string c = std::to_string(l.cells);
   const auto res = run(bin("packer/packer") + " lattice --periodic --kind " + l.kind + " --radius 0.001 --n " + c +
                        "," + c + "," + c + " --gap " + number(-overlap) + " --out " + out);
@@ -167,6 +169,25 @@ TEST(PartitionedBob, SimpleCubicAndFccWithinTenPercentOfTheContinuum) {
     if (row.alpha > 0) {
       EXPECT_LT(k, gk::hashin_shtrikman_upper(1.0, 1 / row.alpha, row.phi)) << name;
     }
+  }
+}
+
+// Gas-limited rows, where the solid the tubes count twice must weigh little (the weight of eq.
+// P4): BCC and FCC with gaps at alpha 100 and 1000. Without the weight they were -6.0, -10.2,
+// -9.5 and -5.6 %; FEM K_zz of `make fem-table` (docs/results/fem-table-2026-12-21).
+TEST(PartitionedBob, GasLimitedLatticesWithinFivePercentOfTheContinuum) {
+  struct Row {
+    Lattice lattice;
+    double alpha, fem_over_ks;
+  };
+  const Row rows[] = {{{"bcc", 0, 4, 0.001}, 100, 0.128115},
+                      {{"bcc", 0, 4, 0.001}, 1000, 0.0174927},
+                      {{"bcc", 0, 4, 0.01}, 1000, 0.0118317},
+                      {{"fcc", 0, 4, 0.1}, 1000, 0.0071815}};
+  for (const Row& row : rows) {
+    const double k = tensor_k(periodic_lattice(row.lattice), row.alpha);
+    EXPECT_NEAR(k / row.fem_over_ks, 1.0, 0.05) << row.lattice.kind << " gap " << row.lattice.gap << " alpha "
+                                                << row.alpha << ": K = " << k;
   }
 }
 

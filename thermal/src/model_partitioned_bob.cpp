@@ -146,8 +146,9 @@ class PartitionedBobModel : public ConductanceModel {
     return out;
   }
 
-  // Eq. P5: H = G_F + c (T_F - G_F) + w dH, with G_F = k_g A_F / D the face's gas alone, T_F the
-  // tube integral over the face (P3 with P1), c the grains' solid share (P4), dH = H_unit - T_unit
+  // Eq. P5: H = G_F + (T_F - G_F) - (1 - c) Q_F + w dH, with G_F = k_g A_F / D the face's gas alone,
+  // T_F the tube integral over the face (P3 with P1), c the grains' solid share (P4) and Q_F the
+  // face integral of the tubes' excess times P4's weight, dH = H_unit - T_unit
   // the FEM unit's excess over the tubes of its own geometry (equal spheres of radius r_ij, the
   // table's neck or gap, disc of radius r_ij), and w the share of the pair's tube excess on that
   // disc that lies inside this face.
@@ -162,9 +163,12 @@ class PartitionedBobModel : public ConductanceModel {
     const double inner = std::min(fg.polygon.inradius, r_unit);
     const double outer = fg.polygon.outradius;
     // [0, inner] lies in the face and in the disc: graded towards the neck rim (or a gap's axis)
-    double i_in = 0;
-    face::for_each_node(face::quadrature_pieces(nullptr, 0, inner, {neck, t.r_i, t.r_j}, neck),
-                        [&](double rho, double w) { i_in += w * 2 * M_PI * rho * tube(rho); });
+    double i_in = 0, q_face = 0;  // q_face: the face integral of the tubes' excess weighted as P4 wants
+    face::for_each_node(face::quadrature_pieces(nullptr, 0, inner, {neck, t.r_i, t.r_j}, neck), [&](double rho, double w) {
+      const double f = tube(rho);
+      i_in += w * 2 * M_PI * rho * f;
+      q_face += w * 2 * M_PI * rho * (f - k_g / D) * face::twice_counted_solid_weight(D, f, k_s);
+    });
     // beyond it, one pass: the face inside and outside the disc, the disc, their common area
     double t_face_disc = 0, t_face_beyond = 0, t_disc = 0, a_face_disc = M_PI * inner * inner;
     const bool cached = !arcs.empty();
@@ -180,6 +184,7 @@ class PartitionedBobModel : public ConductanceModel {
             l = arcs.back();  // as stored: the first pressure of a sweep sees what the others do
           }
           const double f = tube(rho);
+          q_face += w * l * (f - k_g / D) * face::twice_counted_solid_weight(D, f, k_s);  // l = 0 beyond the face
           if (rho < r_unit) {
             t_face_disc += w * l * f;
             a_face_disc += w * l;
@@ -196,7 +201,9 @@ class PartitionedBobModel : public ConductanceModel {
     const double w = x_disc > 0 ? std::clamp(x_face_disc / x_disc, 0.0, 1.0)
                                 : std::min(1.0, a_face_disc / (M_PI * r_unit * r_unit));
     const double g_face = k_g * fg.area / D;
-    return g_face + c_share * (t_face - g_face) + w * unit_excess(k_s, k_g, r_unit, contact, r_cont, gap);
+    // P4 with its weight: H's tube part is T_F - G_F - (1 - c) q_face (c = 1: no solid counted twice).
+    const double shared = t_face - g_face - (1 - c_share) * q_face;
+    return g_face + shared + w * unit_excess(k_s, k_g, r_unit, contact, r_cont, gap);
   }
 
   // dH of eq. P5 for a unit of radius r: the table's grid of dH / (k_s r) interpolated

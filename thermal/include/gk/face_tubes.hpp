@@ -58,6 +58,18 @@ inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k
   return 1 / (solid / k_s + gas / k_g);
 }
 
+// Eq. P4 (weight): the share of a tube's excess over the gas that P4's solid-sharing factor c
+// takes, 1 - (1 - c) times this weight. D f / k_s is the share of the tube's resistance in its
+// solid over the share of its length in solid: 1 at alpha = 1 (where P4 is exact to first order)
+// and through a neck, -> 0 where the gas limits the tube and the grain is nearly isothermal, so
+// a solid counted twice weighs as much as its resistance does. The exponent is the model's one
+// fitted number: over the 72 lattice rows of the FEM table (SC, BCC, FCC) the largest error is
+// 10.2, 6.3, 5.5, 4.8, 5.4, 8.4 % for 0 (no weight), 0.1, 0.125, 0.15, 0.2, 0.3.
+constexpr double kTwiceCountedSolidExponent = 0.15;
+inline double twice_counted_solid_weight(double D, double f, double k_s) {
+  return std::pow(std::min(1.0, D * f / k_s), kTwiceCountedSolidExponent);
+}
+
 // Integral over rho in [lo, hi] of g(rho) w(rho) with w = L(rho) of `face` (or 2 pi rho when
 // face is null: a disc), Gauss-Legendre on pieces split at every kink of L, at `extra_breaks`
 // and, with `grade_from` >= lo, on pieces shrinking by 4 towards grade_from from above (where g
