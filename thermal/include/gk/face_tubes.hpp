@@ -67,7 +67,9 @@ inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k
 // 10.2, 6.3, 5.5, 4.8, 5.4, 8.4 % for 0 (no weight), 0.1, 0.125, 0.15, 0.2, 0.3.
 constexpr double kTwiceCountedSolidExponent = 0.15;
 inline double twice_counted_solid_weight(double D, double f, double k_s) {
-  return std::pow(std::min(1.0, D * f / k_s), kTwiceCountedSolidExponent);
+  const double share = D * f / k_s;
+  // exp(p ln x): three quarters of std::pow's time in the model's profile
+  return share >= 1 ? 1.0 : std::exp(kTwiceCountedSolidExponent * std::log(share));
 }
 
 // Integral over rho in [lo, hi] of g(rho) w(rho) with w = L(rho) of `face` (or 2 pi rho when
