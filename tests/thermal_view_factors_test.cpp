@@ -17,7 +17,6 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 1e-3;
 
 gk::Snapshot spheres(const std::vector<gk::Vec3>& p, const std::vector<double>& r, const gk::Domain& d) {
@@ -53,7 +52,7 @@ gk::ViewFactors view_factors(const gk::Snapshot& s, long rays, uint64_t seed = 1
 double point_source_view_factor(double r, double c) { return 0.5 * (1 - std::sqrt(1 - (r / c) * (r / c))); }
 
 // Area share of a sphere of radius r outside a cap of height h (the cap's area is 2 pi r h).
-double share_outside_cap(double r, double h) { return 1 - 2 * kPi * r * h / (4 * kPi * r * r); }
+double share_outside_cap(double r, double h) { return 1 - 2 * M_PI * r * h / (4 * M_PI * r * r); }
 
 const gk::RadiativeLink* find_link(const gk::ViewFactors& vf, int32_t i, int32_t j) {
   for (const auto& l : vf.links)
@@ -84,8 +83,8 @@ TEST(ViewFactors, DistantPairMatchesThePointSourceFormulaFromBothSides) {
   }
   ASSERT_EQ(direct, 1);  // one link for both directions
   const double a1 = vf.exposed_area[0], a2 = vf.exposed_area[1];
-  EXPECT_DOUBLE_EQ(a1, 4 * kPi * r1 * r1);
-  EXPECT_DOUBLE_EQ(a2, 4 * kPi * r2 * r2);
+  EXPECT_DOUBLE_EQ(a1, 4 * M_PI * r1 * r1);
+  EXPECT_DOUBLE_EQ(a2, 4 * M_PI * r2 * r2);
   const double f12 = point_source_view_factor(r2, c), f21 = point_source_view_factor(r1, c);
   EXPECT_NEAR(link->area_factor / a1, f12, 3 * link->area_factor_error / a1);
   EXPECT_NEAR(link->area_factor / a2, f21, 3 * link->area_factor_error / a2);
@@ -171,7 +170,7 @@ TEST(ViewFactors, DensePeriodicFccIsClosed) {
     EXPECT_DOUBLE_EQ(vf.exposed_area[i], vf.area[i]);  // gaps: nothing hidden
     EXPECT_NEAR(incident[i], vf.area[i], 3 * std::sqrt(incident_var[i]));
   }
-  EXPECT_NEAR(vf.exchange, 0.5 * s.size() * 4 * kPi * kR * kR, 1e-9 * vf.exchange);
+  EXPECT_NEAR(vf.exchange, 0.5 * s.size() * 4 * M_PI * kR * kR, 1e-9 * vf.exchange);
 }
 
 // A periodic length below a diameter: the grain overlaps its own six nearest images and sees

@@ -18,7 +18,6 @@
 namespace gk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDensestFraction = 0.7405;  // FCC: no packing of spheres holds more
 
 // Tables and keys the config may contain; anything else is a typo and is refused.
@@ -200,7 +199,7 @@ void read_protocol(const Reader& r, RunConfig& c) {
   require_positive(f, "vibrate.frequency", c.frequency);
   if (r.has("vibrate", "amplitude") && r.has("vibrate", "gamma"))
     throw InputError(f, "vibrate.gamma", "give amplitude or gamma, not both");
-  const double omega = 2 * kPi * c.frequency;
+  const double omega = 2 * M_PI * c.frequency;
   c.amplitude = r.has("vibrate", "amplitude") ? r.number("vibrate", "amplitude", 0)
                                               : r.number("vibrate", "gamma", 2.0) * 9.81 / (omega * omega);
   require_positive(f, r.has("vibrate", "amplitude") ? "vibrate.amplitude" : "vibrate.gamma", c.amplitude);
@@ -280,7 +279,7 @@ std::vector<double> geometric_durations(double first, double cap) {
 
 double rayleigh_time(double radius, double density, double poisson, double E) {
   const double G = E / (2 * (1 + poisson));
-  return kPi * radius * std::sqrt(density / G) / (0.1631 * poisson + 0.8766);
+  return M_PI * radius * std::sqrt(density / G) / (0.1631 * poisson + 0.8766);
 }
 
 double rayleigh_time(const RunConfig& c, double E) {

@@ -32,7 +32,6 @@ long next_prime(long n) {
 namespace {
 
 constexpr double kG = 9.81;
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kChunk = 1000;  // steps between checks, progress lines and time-step checks
 constexpr int kLoadStageChunks = 10;  // longest intermediate decade of the load-scaled stiffening
 

@@ -20,7 +20,6 @@
 namespace gk {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Lateral-wall re-emissions and grid cells (over all segments) a ray may take before it counts
 // as escaped: both are reached only by rays along channels of a periodic cell or trapped in
@@ -729,7 +728,7 @@ ViewFactors compute_view_factors(const Snapshot& s, const ViewFactorOptions& opt
   double var_exchange = 0;
   for (int32_t i = 0; i < n; ++i) {
     const GrainTally& t = tally[i];
-    const double full = 4 * kPi * s.radius[i] * s.radius[i], p = exposed_share(t);
+    const double full = 4 * M_PI * s.radius[i] * s.radius[i], p = exposed_share(t);
     est[i] = {full * p, full * full * share_variance(p, t.accepted), t.accepted};
     vf.area[i] = full;
     vf.exposed_area[i] = est[i].area;
