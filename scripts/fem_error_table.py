@@ -7,7 +7,14 @@ changes by less than the tolerance) against `thermal tensor` on the same lattice
 gas (k_g fixed, no Smoluchowski, lens contact radius) for each network model, with the
 Hashin-Shtrikman bounds of the FEM's solid fraction beside every row.
 
-usage: fem_error_table.py --bin BUILD --out DIR [--chi-table FILE] [--quick]
+Random cells (--random; their FEM does not finish yet: gmsh's Delaunay mesher stalls on them and
+its high-order optimiser takes over 10 min per cell after HXT): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
+fractions ~0.57-0.63), `--meshable` moves radii so every pair is a neck >= 0.05 r_ij or a gap >=
+0.02 r_ij; the FEM takes the cell (periodic route, HXT mesher, the three diagonal entries) and
+the network its 2 x 2 x 2 tiling (`packer tile`: the same medium, in a box long enough for the
+neighbour search). Their rows compare the mean of K's diagonal.
+
+usage: fem_error_table.py --bin BUILD --out DIR [--chi-table FILE] [--unit-table FILE] [--random] [--quick]
 Writes DIR/error_table.tsv and keeps each case's files in DIR/cases/ (an existing FEM result
 made by the same command is reused).
 """
@@ -27,6 +34,12 @@ ALPHAS = [4, 10, 100, 1000]
 TOLERANCE = 5e-3
 VACUUM_PLOT_ALPHA = 1e5  # where the figure draws the vacuum
 MAX_LEVELS = 2
+# Random periodic cells (lattice "random", contact "friction", ratio = the DEM friction).
+RANDOM_FRICTIONS = [0.0, 0.3, 1.0]
+RANDOM_GRAINS = 20
+RANDOM_SEED = 1
+RANDOM_OVERLAP = 1e-3  # mean pair overlap / d at which the DEM compression stops
+RANDOM_MESHABLE = "0.05,0.02"  # smallest neck a / r_ij, smallest gap h / r_ij
 SCALE = 1.5  # first mesh; the second is 0.75x finer
 
 
@@ -93,7 +106,9 @@ def main():
     ap.add_argument("--chi-table", default="", help="thermal chi-table file: adds the chi = fem network")
     ap.add_argument("--unit-table", default="", help="FEM unit table for partitioned-bob (default: none, model left out)")
     ap.add_argument("--lattices", default="sc,bcc,fcc")
-    ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice (a smoke run)")
+    ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice, one random cell (a smoke run)")
+    ap.add_argument("--random", action="store_true",
+                    help="add the random periodic cells (packer cell); their FEM does not finish yet")
     ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
     a = ap.parse_args()
     if a.chi_table and not os.path.exists(a.chi_table):
@@ -113,41 +128,64 @@ def main():
     rows = []
     failed = []
     cases = [(k, s) for k in lattices for s in specs]
+    if a.random:
+        cases += [("random", ("friction", mu)) for mu in (RANDOM_FRICTIONS[1:2] if a.quick else RANDOM_FRICTIONS)]
     t0 = time.time()
+    packer = os.path.join(a.bin, "packer", "packer")
     for n, (kind, spec) in enumerate(cases):
         name = f"{kind}_{spec[0]}_{spec[1]:g}"
         base = os.path.join(a.out, "cases", name)
         cell = base + ".h5"
-        gap = surface_gap(spec)
-        c = CELLS[kind]
-        run([os.path.join(a.bin, "packer", "packer"), "lattice", "--periodic", "--kind", kind, "--radius", repr(RADIUS),
-             "--n", f"{c},{c},{c}", "--gap", repr(gap), "--max-overlap", "0.1", "--out", cell], log)
-        alphas = ALPHAS + (["vacuum"] if spec[0] == "neck" else [])
+        fem_args = ["--tolerance", repr(TOLERANCE), "--max-levels", str(MAX_LEVELS), "--scale", repr(SCALE)]
+        if kind == "random":
+            # The FEM meshes the cell (last snapshot: meshable); the network takes its tiling.
+            if not os.path.exists(cell):
+                run([packer, "cell", "--count", str(RANDOM_GRAINS), "--friction", repr(spec[1]), "--seed", str(RANDOM_SEED),
+                     "--overlap", repr(RANDOM_OVERLAP), "--meshable", RANDOM_MESHABLE, "--radius", repr(RADIUS),
+                     "--out", cell], log)
+            network_cell = base + ".tiled.h5"
+            if not os.path.exists(network_cell):
+                run([packer, "tile", cell, "--n", "2,2,2", "--out", network_cell], log)
+            alphas = ALPHAS + ["vacuum"]
+            fem_args += ["--method", "periodic", "--axes", "xyz", "--mesher", "hxt"]
+        else:
+            gap = surface_gap(spec)
+            c = CELLS[kind]
+            run([packer, "lattice", "--periodic", "--kind", kind, "--radius", repr(RADIUS),
+                 "--n", f"{c},{c},{c}", "--gap", repr(gap), "--max-overlap", "0.1", "--out", cell], log)
+            network_cell = cell
+            alphas = ALPHAS + (["vacuum"] if spec[0] == "neck" else [])
+            fem_args += ["--axes", "z"]
         fem_json = base + ".fem.json"
-        fem_cmd = [os.path.join(a.bin, "thermal", "thermal-fem"), "cell", cell, "--axes", "z",
-                   "--alphas", ",".join(str(x) for x in alphas), "--tolerance", repr(TOLERANCE),
-                   "--max-levels", str(MAX_LEVELS), "--scale", repr(SCALE), "--json", fem_json]
-        fem = reusable(fem_json, fem_cmd)
+        fem_cmd = [os.path.join(a.bin, "thermal", "thermal-fem"), "cell", cell,
+                   "--alphas", ",".join(str(x) for x in alphas)] + fem_args + ["--json", fem_json]
+        # A lattice cell gmsh's Delaunay mesher cannot finish (its high-order optimiser fails on
+        # the FCC cells with a/r = 0.1 and h/r = 0.01) gets HXT, gmsh's other 3-D mesher.
+        tries = [fem_cmd] if "--mesher" in fem_cmd else [fem_cmd, fem_cmd[:-2] + ["--mesher", "hxt"] + fem_cmd[-2:]]
+        fem = next((r for r in (reusable(fem_json, c) for c in tries) if r is not None), None)
         if fem is None and a.only_existing:
             print(f"[fem-table] {name}: no FEM result yet, left out (--only-existing)", file=sys.stderr)
             continue
         if fem is None:
-            if not run_fem(fem_cmd, log):
+            if not any(run_fem(c, log) for c in tries):
                 print(f"[fem-table] {name}: the FEM failed (see {log}), left out of the table", file=sys.stderr)
                 failed.append(name)
                 continue
             with open(fem_json) as f:
                 fem = json.load(f)
+        mesher = "hxt" if "hxt" in fem["provenance"]["command"].split() else "delaunay"
         for res in fem["results"]:
             alpha = res["alpha"]
-            k_fem = res["K"][2][2]
+            K = res["K"]
+            # Lattices: K_zz (cubic: isotropic); random cells: the mean of the diagonal.
+            k_fem = (K[0][0] + K[1][1] + K[2][2]) / 3 if kind == "random" else K[2][2]
             row = {"lattice": kind, "contact": spec[0], "ratio": spec[1], "alpha": alpha,
                    "alpha_plot": VACUUM_PLOT_ALPHA if alpha == "vacuum" else alpha,
-                   "phi_fem": fem["solid_fraction"], "method": fem["method"], "fem_K_over_ks": k_fem,
+                   "phi_fem": fem["solid_fraction"], "method": fem["method"], "mesher": mesher, "fem_K_over_ks": k_fem,
                    "fem_last_change": fem["last_change"], "fem_converged": int(fem["converged"]),
                    "hs_lower_over_ks": res["hashin_shtrikman_lower"], "hs_upper_over_ks": res["hashin_shtrikman_upper"]}
             for model, sets in models:
-                k_net = network_k(a.bin, cell, alpha, sets, base + f".{model}.a{alpha}.h5", log)
+                k_net = network_k(a.bin, network_cell, alpha, sets, base + f".{model}.a{alpha}.h5", log)
                 row[f"{model}_K_over_ks"] = k_net
                 row[f"{model}_error_pct"] = 100 * (k_net / k_fem - 1)
                 row[f"{model}_above_hs_upper"] = int(k_net > res["hashin_shtrikman_upper"])

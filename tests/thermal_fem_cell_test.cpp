@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "gk/composite_bounds.hpp"
@@ -87,6 +88,24 @@ TEST(FemCell, CubicLatticeIsIsotropicAndMirrorEqualsPeriodic) {
   EXPECT_TRUE(m.finest().mirror);
   EXPECT_FALSE(p.finest().mirror);
   EXPECT_LT(m.finest().tetrahedra, p.finest().tetrahedra / 3);
+}
+
+TEST(FemCell, HxtMesherAgreesWithDelaunay) {
+  // gmsh's HXT mesher (the fallback of the FEM table where Delaunay's high-order optimiser
+  // fails): a different mesh of the same cell, the same K to the discretisation error.
+  CellMeshOptions o = coarse(CellMethod::Mirror);
+  o.scale = 1.2;
+  o.neck_elements = 8;
+  const CellGeometry bcc = lattice("bcc", 0.05);
+  const ConvergedCell d = solve_cell_converged(bcc, {10.0, kVacuum}, 0.5, 1, o);
+  o.algorithm3d = 10;
+  const ConvergedCell h = solve_cell_converged(bcc, {10.0, kVacuum}, 0.5, 1, o);
+  EXPECT_NE(d.finest().tetrahedra, h.finest().tetrahedra);  // another mesher, another mesh
+  for (size_t k = 0; k < 2; ++k) {
+    std::printf("HXT / Delaunay, K_zz at %s: %.5f (%zu and %zu tetrahedra)\n", k ? "vacuum" : "alpha 10",
+                k_of(h, k, 2) / k_of(d, k, 2), h.finest().tetrahedra, d.finest().tetrahedra);
+    EXPECT_NEAR(k_of(h, k, 2) / k_of(d, k, 2), 1, 0.01) << k;
+  }
 }
 
 TEST(FemCell, RefinementMovesKDown) {

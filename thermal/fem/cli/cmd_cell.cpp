@@ -17,7 +17,7 @@ namespace gk::fem::cli {
 
 Run add_cell(CLI::App& cell) {
   struct Options {
-    std::string packing, snapshot, method = "auto", axes = "xyz", json_path;
+    std::string packing, snapshot, method = "auto", axes = "xyz", json_path, mesher = "delaunay";
     std::vector<std::string> alphas = {"10", "100", "1000", "vacuum"};
     double tolerance = 5e-3;
     int max_levels = 3;
@@ -36,6 +36,7 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("--thickness-elements", o->mesh.thickness_elements, "elements per local gas-film thickness");
   cell.add_option("--growth", o->mesh.growth, "element size growth per unit distance from a film or neck ring");
   cell.add_option("--max-size", o->mesh.max_size, "largest element / mean radius");
+  cell.add_option("--mesher", o->mesher, "3-D mesher: delaunay (gmsh's Delaunay) | hxt (gmsh's parallel HXT)");
   cell.add_option("--json", o->json_path, "also write the JSON document here");
 
   return [o](int argc, char** argv) {
@@ -64,6 +65,9 @@ Run add_cell(CLI::App& cell) {
     else if (o->method == "mirror") o->mesh.method = CellMethod::Mirror;
     else if (o->method == "periodic") o->mesh.method = CellMethod::Periodic;
     else throw InputError(src, "--method", "'" + o->method + "' is not a method", "auto | mirror | periodic");
+    if (o->mesher == "delaunay") o->mesh.algorithm3d = 1;
+    else if (o->mesher == "hxt") o->mesh.algorithm3d = 10;
+    else throw InputError(src, "--mesher", "'" + o->mesher + "' is not a mesher", "delaunay | hxt");
     std::vector<int> axes;
     for (char c : o->axes) {
       const auto pos = std::string("xyz").find(c);

@@ -91,6 +91,9 @@ struct CellMeshOptions {
   double thickness_elements = 1;  // elements per local gas thickness near necks and gaps
   double growth = 0.5;            // size growth per unit distance from a film or neck ring
   double gap_range = 0.5;         // pairs with h < gap_range r_ij get a graded film
+  // gmsh's Mesh.Algorithm3D: 1 Delaunay (the lattices' table), 10 HXT (parallel, far faster on
+  // random cells, whose many graded films stall the Delaunay refinement).
+  int algorithm3d = 1;
 };
 
 struct CellMesh {
