@@ -52,6 +52,11 @@ if(GK_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/claims_test.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pipeline_claims PROPERTIES TIMEOUT 60)
+  # The two-model table of make paper-models (scripts/model_compare.py) on synthetic tables.
+  add_test(NAME pipeline_model_compare
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/model_compare_test.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pipeline_model_compare PROPERTIES TIMEOUT 60)
   # The wall-effect table of make paper-periodic (scripts/wall_effect.py) against hand values.
   add_test(NAME pipeline_wall_effect
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/wall_effect_test.py

@@ -41,7 +41,7 @@ ORDERED_S6 := 8
 MAP_FIELDS := --field S6 --field phi_V --field k_zz --field theta_z --field H_flow
 
 .PHONY: demo bench paper paper-periodic paper-periodic-files figures report regress-update demo-files paper-files figures-files report-files chi chi-files \
-  paper-outputs figures-outputs report-outputs paper-periodic-outputs
+  paper-outputs figures-outputs report-outputs paper-periodic-outputs paper-models paper-models-files paper-models-outputs
 
 # ---------------------------------------------------------------------------------------------
 # Rules shared by all studies.
@@ -149,7 +149,7 @@ PERIODIC_PACKINGS := $(foreach c,$(D40_CASES) $(PERIODIC_CASES),$(PAPER)/$(c)/pa
 # and makes the analysis. No included makefile is remade (GNU make remakes those even under -n,
 # which made `make -n paper` start the DEM): a dry run prints the packers' commands and the
 # analysis of the packings that exist, and runs nothing. `make demo` / `make test` read nothing.
-SNAPSHOT_GOALS := paper-outputs figures-outputs report-outputs paper-periodic-outputs
+SNAPSHOT_GOALS := paper-outputs figures-outputs report-outputs paper-periodic-outputs paper-models-outputs
 ifneq ($(filter $(SNAPSHOT_GOALS),$(MAKECMDGOALS)),)
 snapshot_records := $(foreach c,$(PAPER_CASES) $(PERIODIC_CASES),\
   $(if $(wildcard $(PAPER)/$(c)/packing.h5),$(c) $(PAPER)/$(c)/packing.run.json))
@@ -187,6 +187,32 @@ $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call CHI_FEM_RULES,$
 CHI_ROWS := $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s) $(c)_chifem=$(PAPER)/$(c)/s$(s)/chi_fem))
 $(eval $(call TABLE_RULE,$(PAPER)/tables/chi_d40.tsv,$(CHI_ROWS),$(foreach r,$(CHI_ROWS),$(addprefix $(word 2,$(subst =, ,$(r)))/,snapshot.json thermal.json))))
 
+# The D40 study with both network models (issue 19): the same snapshots and structure solved
+# again with model.name = "partitioned-bob" (one directory per snapshot, partitioned/), their
+# vibration table (same case names, so claims.py gives the same verdicts on them) and
+# models_d40.md, the two models side by side (scripts/model_compare.py).
+define PARTITIONED_RULES
+$(1)/partitioned/thermal.json: $(2) $(PAPER_THERMAL) $(DB) configs/unit_table.h5 $(THERMAL_SRC) | $(THERMAL)
+	@mkdir -p $$(@D)
+	$(THERMAL) solve $(2) --snapshot $(3) --config $(PAPER_THERMAL) --set model.name=partitioned-bob \
+	  --out $$(@D)/thermal.h5 --json $$@ --quiet > $$(@D)/thermal.log
+$(1)/partitioned/snapshot.json: $(1)/snapshot.json
+	@mkdir -p $$(@D)
+	cp $$< $$@
+$(1)/partitioned/structure.json: $(1)/structure.json
+	@mkdir -p $$(@D)
+	cp $$< $$@
+$(1)/partitioned/tensor.json: $(1)/structure.json $(1)/partitioned/thermal.json $(STRUCTURE_SRC) | $(STRUCTURE)
+	$(STRUCTURE) correlate $(1)/structure.h5 $$(@D)/thermal.h5 --out $$(@D)/tensor.h5 --json $$@ > $$(@D)/tensor.log
+endef
+$(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(eval $(call PARTITIONED_RULES,$(PAPER)/$(c)/s$(s),$(PAPER)/$(c)/packing.h5,$(s)))))
+D40_DIRS := $(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(PAPER)/$(c)/s$(s)))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/vibration_d40.tsv,$(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s))),$(foreach d,$(D40_DIRS),$(addprefix $(d)/,snapshot.json structure.json thermal.json tensor.json))))
+$(eval $(call TABLE_RULE,$(PAPER)/tables/vibration_d40_partitioned.tsv,$(foreach c,$(D40_CASES),$(foreach s,$(SNAPS_$(c)),$(c)=$(PAPER)/$(c)/s$(s)/partitioned)),$(foreach d,$(D40_DIRS),$(addprefix $(d)/partitioned/,snapshot.json structure.json thermal.json tensor.json))))
+$(PAPER)/tables/models_d40.md: $(PAPER)/tables/vibration_d40.tsv $(PAPER)/tables/vibration_d40_partitioned.tsv scripts/model_compare.py scripts/claims.py
+	/usr/bin/python3 scripts/model_compare.py $(PAPER)/tables/vibration_d40.tsv $(PAPER)/tables/vibration_d40_partitioned.tsv $@
+	@$(PROV) $@ $(PAPER)/tables/vibration_d40.tsv $(PAPER)/tables/vibration_d40_partitioned.tsv
+
 # The wall effect (issue 13): every snapshot of the periodic beds also gets its bulk conductivity
 # tensor K at the study's pressures (thermal tensor: x, y jump problems, z between the plates);
 # tables of both bed kinds per snapshot, and wall_effect.py sets cylinder against periodic bed
@@ -215,6 +241,15 @@ paper-periodic-files: $(PERIODIC_PACKINGS)
 paper-periodic: build
 	@start=$$(date +%s); $(MAKE) --no-print-directory paper-periodic-files PAPER_SCALE=$(PAPER_SCALE) && \
 	  echo "paper-periodic ($(PAPER_SCALE)): $(PAPER)/tables/wall_effect.md ($$(( $$(date +%s) - start )) s this invocation)"
+
+paper-models-outputs: $(PAPER)/tables/models_d40.md
+paper-models-files: $(foreach c,$(D40_CASES),$(PAPER)/$(c)/packing.h5)
+	@$(MAKE) --no-print-directory paper-models-outputs PAPER_SCALE=$(PAPER_SCALE)
+# make paper-models: the D40 packings of make paper (made here if missing), solved with both
+# network models; tables/models_d40.md sets them side by side.
+paper-models: build
+	@$(MAKE) --no-print-directory paper-models-files PAPER_SCALE=$(PAPER_SCALE)
+	@echo "paper-models: $(PAPER)/tables/models_d40.md"
 
 # alpha(P) of Fig. 7a: a tiny SC lattice of 2.3 mm SiO2 grains (contacts and gaps) in helium,
 # 1 Pa ... 1e5 Pa; alpha_mean is the mean over its units.

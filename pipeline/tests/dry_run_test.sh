@@ -54,6 +54,7 @@ check() {
 check paper "" "$work/fake/packer run configs/packer/D40_H60.toml --seed 1 --out $work/runs/paper/D40_H60_seed1/packing.h5"
 check paper PAPER_SCALE=small "$work/fake/packer run configs/pipeline/small/D40_H60.toml --seed 1"
 check paper-periodic "" "$work/fake/packer run configs/packer/P40_H60.toml --seed 1"
+check paper-models "" "$work/fake/packer run configs/packer/D40_H60.toml --seed 3"
 check figures "" "$work/fake/packer run configs/packer/D30_H75.toml --seed 1"
 check report "" "$work/fake/packer run configs/packer/D50_H25.toml --seed 1"
 check demo "" "$work/fake/packer run configs/packer/small.toml  --out $work/runs/demo/packing.h5"
