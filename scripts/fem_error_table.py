@@ -7,10 +7,12 @@ changes by less than the tolerance) against `thermal tensor` on the same lattice
 gas (k_g fixed, no Smoluchowski, lens contact radius) for each network model, with the
 Hashin-Shtrikman bounds of the FEM's solid fraction beside every row.
 
-Random cells (--random; their FEM does not finish yet: gmsh's Delaunay mesher stalls on them and
-its high-order optimiser takes over 10 min per cell after HXT): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
+Random cells (--random): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
 fractions ~0.57-0.63), `--meshable` moves radii so every pair is a neck >= 0.05 r_ij or a gap >=
-0.02 r_ij; the FEM takes the cell (periodic route, HXT mesher, the three diagonal entries) and
+0.02 r_ij; the FEM takes the cell (periodic route, HXT mesher, straight-sided P2: gmsh's Delaunay
+mesher stalls on these cells and its high-order optimiser does not finish their curved meshes;
+the facets lose ~1 % of the solid, recorded as phi_fem beside phi_geometry; the three diagonal
+entries, two meshes from scale 2) and
 the network its 2 x 2 x 2 tiling (`packer tile`: the same medium, in a box long enough for the
 neighbour search). Their rows compare the mean of K's diagonal.
 
@@ -40,6 +42,7 @@ RANDOM_GRAINS = 20
 RANDOM_SEED = 1
 RANDOM_OVERLAP = 1e-3  # mean pair overlap / d at which the DEM compression stops
 RANDOM_MESHABLE = "0.05,0.02"  # smallest neck a / r_ij, smallest gap h / r_ij
+RANDOM_SCALE = 2.0  # first mesh of a random cell (surface elements at most 0.2 r at any scale)
 SCALE = 1.5  # first mesh; the second is 0.75x finer
 
 
@@ -107,8 +110,7 @@ def main():
     ap.add_argument("--unit-table", default="", help="FEM unit table for partitioned-bob (default: none, model left out)")
     ap.add_argument("--lattices", default="sc,bcc,fcc")
     ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice, one random cell (a smoke run)")
-    ap.add_argument("--random", action="store_true",
-                    help="add the random periodic cells (packer cell); their FEM does not finish yet")
+    ap.add_argument("--random", action="store_true", help="add the random periodic cells (packer cell)")
     ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
     a = ap.parse_args()
     if a.chi_table and not os.path.exists(a.chi_table):
@@ -147,7 +149,8 @@ def main():
             if not os.path.exists(network_cell):
                 run([packer, "tile", cell, "--n", "2,2,2", "--out", network_cell], log)
             alphas = ALPHAS + ["vacuum"]
-            fem_args += ["--method", "periodic", "--axes", "xyz", "--mesher", "hxt"]
+            fem_args = ["--tolerance", repr(TOLERANCE), "--max-levels", str(MAX_LEVELS), "--scale", repr(RANDOM_SCALE),
+                        "--method", "periodic", "--axes", "xyz", "--mesher", "hxt", "--geometry", "straight"]
         else:
             gap = surface_gap(spec)
             c = CELLS[kind]
@@ -181,7 +184,8 @@ def main():
             k_fem = (K[0][0] + K[1][1] + K[2][2]) / 3 if kind == "random" else K[2][2]
             row = {"lattice": kind, "contact": spec[0], "ratio": spec[1], "alpha": alpha,
                    "alpha_plot": VACUUM_PLOT_ALPHA if alpha == "vacuum" else alpha,
-                   "phi_fem": fem["solid_fraction"], "method": fem["method"], "mesher": mesher, "fem_K_over_ks": k_fem,
+                   "phi_fem": fem["solid_fraction"], "phi_geometry": fem.get("geometric_solid_fraction", math.nan),
+                   "method": fem["method"], "mesher": mesher, "fem_K_over_ks": k_fem,
                    "fem_last_change": fem["last_change"], "fem_converged": int(fem["converged"]),
                    "hs_lower_over_ks": res["hashin_shtrikman_lower"], "hs_upper_over_ks": res["hashin_shtrikman_upper"]}
             for model, sets in models:

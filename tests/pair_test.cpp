@@ -65,4 +65,18 @@ TEST(Pair, SphereVolumes) {
   EXPECT_EQ(gk::sphere_cap_volume(1.0, 1.0), 0.0);
 }
 
+TEST(Pair, LensVolumeIsTheTwoCaps) {
+  // Equal radii 1, overlap 0.1: two caps of height 0.05, pi 0.01 (6 - 0.1) / 12.
+  expect_rel(gk::lens_volume(1.0, 1.0, 0.1), M_PI * 0.01 * 5.9 / 12);
+  // r 1 and 2, overlap 0.3 (D = 2.7): the circle lies x = (D^2 + 1 - 4) / (2 D) = 0.794444 from
+  // the small centre; caps of height 0.205556 and 0.094444, pi h^2 (3 r - h) / 3 each.
+  const double x = (2.7 * 2.7 + 1 - 4) / (2 * 2.7), h1 = 1 - x, h2 = 2 - (2.7 - x);
+  const double caps = gk::sphere_cap_volume(1.0, x) + gk::sphere_cap_volume(2.0, 2.7 - x);
+  EXPECT_NEAR(gk::lens_volume(1.0, 2.0, 0.3), caps, 1e-13 * caps);  // the caps' form cancels in the last bits
+  EXPECT_NEAR(gk::lens_volume(2.0, 1.0, 0.3), M_PI * (h1 * h1 * (3 - h1) + h2 * h2 * (6 - h2)) / 3, 1e-13 * caps);
+  EXPECT_NEAR(gk::lens_volume(1.0, 2.0, 0.3), 0.178809, 1e-6);  // by hand: pi 0.0569169
+  EXPECT_EQ(gk::lens_volume(1.0, 1.0, 0.0), 0.0);
+  EXPECT_EQ(gk::lens_volume(1.0, 1.0, -0.2), 0.0);  // a gap
+}
+
 }  // namespace

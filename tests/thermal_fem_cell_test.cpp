@@ -108,6 +108,29 @@ TEST(FemCell, HxtMesherAgreesWithDelaunay) {
   }
 }
 
+TEST(FemCell, StraightSidedElementsOnThePeriodicRoute) {
+  // Straight-sided P2 (random cells): no optimiser, no folded element; the facets lose a little
+  // solid, and K follows the curved mesh's to that loss.
+  CellMeshOptions o = coarse(CellMethod::Periodic);
+  o.scale = 1.2;
+  o.neck_elements = 8;
+  const CellGeometry sc = lattice("sc", 0.08);
+  const ConvergedCell curved = solve_cell_converged(sc, {10.0, kVacuum}, 0.5, 1, o);
+  o.straight_edges = true;
+  const ConvergedCell straight = solve_cell_converged(sc, {10.0, kVacuum}, 0.5, 1, o);
+  const double phi = geometric_solid_fraction(sc);
+  std::printf("solid fraction: geometry %.5f, curved %.5f, straight %.5f\n", phi, curved.finest().solid_fraction,
+              straight.finest().solid_fraction);
+  EXPECT_NEAR(curved.finest().solid_fraction / phi, 1, 2e-4);
+  EXPECT_LT(straight.finest().solid_fraction, phi);  // inscribed facets
+  EXPECT_GT(straight.finest().solid_fraction, 0.98 * phi);
+  for (size_t k = 0; k < 2; ++k) {
+    std::printf("straight / curved, mean K at %s: %.5f\n", k ? "vacuum" : "alpha 10",
+                straight.finest().results[k].mean_diagonal() / curved.finest().results[k].mean_diagonal());
+    EXPECT_NEAR(straight.finest().results[k].mean_diagonal() / curved.finest().results[k].mean_diagonal(), 1, 0.03) << k;
+  }
+}
+
 TEST(FemCell, RefinementMovesKDown) {
   // A conforming FEM overestimates the energy: K falls with every finer mesh.
   CellMeshOptions o = coarse(CellMethod::Mirror);
@@ -145,6 +168,7 @@ TEST(FemCell, SimpleCubicAgreesWithAnIndependentFem) {
   const double a = 0.05, t = 1 - std::sqrt(1 - a * a), d = 2 * std::sqrt(1 - a * a);
   const double solid = 4.0 / 3 * M_PI - 6 * M_PI * t * t * (3 - t) / 3;
   EXPECT_NEAR(c.finest().solid_fraction, solid / (d * d * d), 2e-4);
+  EXPECT_NEAR(geometric_solid_fraction(g), solid / (d * d * d), 1e-12);
   // In a vacuum the SC octant's solid is the axisymmetric unit's (the sphere fits in both the
   // square prism and the cylinder of radius r, the gas carries nothing): the 3-D cell equals
   // `thermal unit` (2-D, alpha = 1e6: gas ~1e-5 of the neck's heat), H = 2 r K. Measured +1.0 %:

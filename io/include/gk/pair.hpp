@@ -57,6 +57,16 @@ inline double liggghts_contact_conductance(double k_i, double k_j, double a) {
 // 4/3 pi r^3, as (4/3 pi) r r r: the form every stage's results were computed with.
 inline double sphere_volume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 
+// Volume of the lens two spheres overlapping by d share (the two caps beyond the plane of their
+// intersection circle): pi d^2 (D^2 + 2 D (r_i + r_j) - 3 (r_i - r_j)^2) / (12 D), D = r_i + r_j - d
+// the centre distance; 0 without overlap. Equal radii: pi d^2 (6 r - d) / 12, two caps of
+// height d / 2.
+inline double lens_volume(double r_i, double r_j, double d) {
+  if (!(d > 0)) return 0.0;
+  const double D = r_i + r_j - d;
+  return M_PI * d * d * (D * D + 2 * D * (r_i + r_j) - 3 * (r_i - r_j) * (r_i - r_j)) / (12 * D);
+}
+
 // The cap of a sphere of radius r beyond a plane at distance d from its centre (0 for d >= r):
 // pi h^2 (3r - h) / 3 with h = r - d.
 inline double sphere_cap_volume(double r, double d) {

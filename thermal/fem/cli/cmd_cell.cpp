@@ -17,7 +17,7 @@ namespace gk::fem::cli {
 
 Run add_cell(CLI::App& cell) {
   struct Options {
-    std::string packing, snapshot, method = "auto", axes = "xyz", json_path, mesher = "delaunay";
+    std::string packing, snapshot, method = "auto", axes = "xyz", json_path, mesher = "delaunay", geometry = "curved";
     std::vector<std::string> alphas = {"10", "100", "1000", "vacuum"};
     double tolerance = 5e-3;
     int max_levels = 3;
@@ -37,6 +37,9 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("--growth", o->mesh.growth, "element size growth per unit distance from a film or neck ring");
   cell.add_option("--max-size", o->mesh.max_size, "largest element / mean radius");
   cell.add_option("--mesher", o->mesher, "3-D mesher: delaunay (gmsh's Delaunay) | hxt (gmsh's parallel HXT)");
+  cell.add_option("--geometry", o->geometry,
+                  "curved (P2 on curved tetrahedra) | straight (straight-sided P2: no high-order optimiser, the "
+                  "spheres faceted)");
   cell.add_option("--json", o->json_path, "also write the JSON document here");
 
   return [o](int argc, char** argv) {
@@ -68,6 +71,9 @@ Run add_cell(CLI::App& cell) {
     if (o->mesher == "delaunay") o->mesh.algorithm3d = 1;
     else if (o->mesher == "hxt") o->mesh.algorithm3d = 10;
     else throw InputError(src, "--mesher", "'" + o->mesher + "' is not a mesher", "delaunay | hxt");
+    if (o->geometry == "curved") o->mesh.straight_edges = false;
+    else if (o->geometry == "straight") o->mesh.straight_edges = true;
+    else throw InputError(src, "--geometry", "'" + o->geometry + "' is not a geometry", "curved | straight");
     std::vector<int> axes;
     for (char c : o->axes) {
       const auto pos = std::string("xyz").find(c);

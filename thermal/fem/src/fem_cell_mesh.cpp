@@ -17,6 +17,7 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -79,6 +80,15 @@ std::vector<CellPair> cell_pairs(const CellGeometry& g, double gap_range) {
             out.push_back(p);
           }
   return out;
+}
+
+double geometric_solid_fraction(const CellGeometry& g) {
+  double solid = 0;
+  for (const CellGrain& c : g.grains) solid += sphere_volume(c.radius);
+  for (const CellPair& p : cell_pairs(g, 0.0))
+    solid -= lens_volume(g.grains[p.i].radius, g.grains[p.j].radius, p.overlap);
+  const Vec3 len = g.lengths();
+  return solid / (len[0] * len[1] * len[2]);
 }
 
 void validate(const CellGeometry& g, const std::string& source) {
@@ -227,9 +237,30 @@ double axis_clearance(const CellGeometry& g, const std::vector<CellPair>& pairs,
   return c;
 }
 
+// Smallest gap, over grains, between a sphere and the box edges (the lines through the box
+// corner along x, y and z, and their periodic copies) after moving the cell by t; < 0 where a
+// sphere crosses an edge. gmsh's periodic meshes of a box whose edges are cut by spheres lose
+// the periodic copies of nodes on those edges (random cells), so the periodic route looks for
+// a translation that keeps every edge in the gas.
+double edge_clearance(const CellGeometry& g, const Vec3& t) {
+  const Vec3 len = g.lengths();
+  double c = INFINITY;
+  for (const auto& s : g.grains) {
+    double d[3];
+    for (int k = 0; k < 3; ++k) d[k] = minimum_image(s.centre[k] + t[k] - g.lower[k], len[k]);
+    for (int k = 0; k < 3; ++k) c = std::min(c, std::hypot(d[(k + 1) % 3], d[(k + 2) % 3]) - s.radius);
+  }
+  return c;
+}
+
 constexpr int kTranslationCandidates = 64;
+constexpr int kEdgeCandidates = 32;    // per axis, for the edge search (32^3 translations)
+constexpr double kEdgeMargin = 0.05;  // edge clearance sought, / mean radius
 // Largest element / mean radius at any scale: coarser curved tetrahedra on a sphere fold.
 constexpr double kCurvatureSize = 0.45;  // per axis, evenly over one period
+// ... with straight-sided elements: their facets cut the spheres (0.45 r loses 4 % of the solid
+// of a random cell; 0.2 r about 0.8 %, reported as the mesh's solid fraction).
+constexpr double kStraightSurfaceSize = 0.2;
 
 struct SizeFeature {
   Vec3 point, axis;
@@ -388,7 +419,7 @@ CellMesh build_and_mesh(const CellGeometry& cell, const std::vector<CellPair>& p
       if (a > 0) s = std::min(s, floor + opt.growth * std::hypot(rho - a, axial));
       h = std::min(h, s);
     }
-    return std::min(opt.scale * h, kCurvatureSize * mean_r);
+    return std::min(opt.scale * h, (opt.straight_edges ? kStraightSurfaceSize : kCurvatureSize) * mean_r);
   });
   gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
@@ -408,12 +439,17 @@ CellMesh build_and_mesh(const CellGeometry& cell, const std::vector<CellPair>& p
     gmsh::model::setPhysicalName(3, CellMesh::kGas, "gas");
   }
   gmsh::model::mesh::generate(3);
+  // Straight-sided P2 (quadratic field, planar faces): no element can fold, so no optimiser.
+  gmsh::option::setNumber("Mesh.SecondOrderLinear", opt.straight_edges ? 1 : 0);
   gmsh::model::mesh::setOrder(2);
-  // Curved elements whose scaled Jacobian falls below the threshold (tangled where a coarse
-  // element spans a thin wedge) are untangled by gmsh's high-order optimiser; the rest stay.
-  // On periodic meshes the copies follow their masters (Mesh.HighOrderPeriodic).
-  gmsh::option::setNumber("Mesh.HighOrderThresholdMin", 0.1);
-  gmsh::model::mesh::optimize("HighOrder");
+  gmsh::option::setNumber("Mesh.SecondOrderLinear", 0);  // options are global: the units' meshes are curved
+  if (!opt.straight_edges) {
+    // Curved elements whose scaled Jacobian falls below the threshold (tangled where a coarse
+    // element spans a thin wedge) are untangled by gmsh's high-order optimiser; the rest stay.
+    // On periodic meshes the copies follow their masters (Mesh.HighOrderPeriodic).
+    gmsh::option::setNumber("Mesh.HighOrderThresholdMin", 0.1);
+    gmsh::model::mesh::optimize("HighOrder");
+  }
 
   gmsh::model::mesh::removeSizeCallback();
 
@@ -491,6 +527,32 @@ CellMesh mesh_cell(const CellGeometry& cell, const CellMeshOptions& opt, const s
         }
       }
       clearance = std::min(clearance, best);
+    }
+    const double margin = kEdgeMargin * mean_radius(cell);
+    if (edge_clearance(cell, translation) < margin) {
+      // Spheres cross the box edges: of the translations that keep the edges in the gas, the one
+      // with the largest face clearance (none found: the per-axis choice stays).
+      std::array<std::vector<double>, 3> face_clear;
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < kEdgeCandidates; ++c)
+          face_clear[k].push_back(axis_clearance(cell, pairs, k, cell.lengths()[k] * c / kEdgeCandidates));
+      double best = -INFINITY;
+      Vec3 best_t = translation;
+      for (int cx = 0; cx < kEdgeCandidates; ++cx)
+        for (int cy = 0; cy < kEdgeCandidates; ++cy)
+          for (int cz = 0; cz < kEdgeCandidates; ++cz) {
+            const double v = std::min({face_clear[0][cx], face_clear[1][cy], face_clear[2][cz]});
+            if (v <= best) continue;
+            const Vec3 t{cell.lengths()[0] * cx / kEdgeCandidates, cell.lengths()[1] * cy / kEdgeCandidates,
+                         cell.lengths()[2] * cz / kEdgeCandidates};
+            if (edge_clearance(cell, t) < margin) continue;
+            best = v;
+            best_t = t;
+          }
+      if (best > -INFINITY) {
+        translation = best_t;
+        clearance = best;
+      }
     }
   }
   const auto session = gmsh_session();

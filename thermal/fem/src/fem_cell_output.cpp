@@ -46,6 +46,7 @@ std::string cell_json(const ConvergedCell& c, const CellGeometry& g, const CellR
   j["method"] = f.mirror ? "mirror" : "periodic";
   j["box"] = {{"lower", g.lower}, {"upper", g.upper}, {"length_unit_m", g.length_unit}};  // the primitive cell
   j["solid_fraction"] = f.solid_fraction;
+  j["geometric_solid_fraction"] = geometric_solid_fraction(g);  // the spheres less their lenses
   j["pairs"] = {{"necks", pairs.necks}, {"gaps", pairs.gaps}};
   if (pairs.necks) j["pairs"]["neck_over_r_ij"] = {pairs.neck_min, pairs.neck_max};
   if (pairs.gaps) j["pairs"]["gap_over_r_ij"] = {pairs.gap_min, pairs.gap_max};
@@ -85,8 +86,10 @@ std::string cell_json(const ConvergedCell& c, const CellGeometry& g, const CellR
 std::string cell_text(const ConvergedCell& c, const CellGeometry& g, const CellReportContext& ctx) {
   const CellSolve& f = c.finest();
   const CellPairSummary pairs = summarise_pairs(g, ctx.gap_range);
-  std::string s = fmt::format("cell FEM of {} grains, {} ({}), solid fraction {:.5f}\n", g.grains.size(),
-                              f.mirror ? "mirror cell" : "periodic fluctuation", ctx.packing, f.solid_fraction);
+  std::string s = fmt::format("cell FEM of {} grains, {} ({}), solid fraction {:.5f} (spheres less their lenses "
+                              "{:.5f})\n",
+                              g.grains.size(), f.mirror ? "mirror cell" : "periodic fluctuation", ctx.packing,
+                              f.solid_fraction, geometric_solid_fraction(g));
   if (pairs.necks) s += fmt::format("  {} necks, a/r_ij {:.4g} ... {:.4g}\n", pairs.necks, pairs.neck_min, pairs.neck_max);
   if (pairs.gaps) s += fmt::format("  {} gaps, h/r_ij {:.4g} ... {:.4g}\n", pairs.gaps, pairs.gap_min, pairs.gap_max);
   s += "  level     scale  tetrahedra       dofs   mesh/s  solve/s   mean diagonal K / k_s per alpha\n";

@@ -94,6 +94,9 @@ struct CellMeshOptions {
   // gmsh's Mesh.Algorithm3D: 1 Delaunay (the lattices' table), 10 HXT (parallel, far faster on
   // random cells, whose many graded films stall the Delaunay refinement).
   int algorithm3d = 1;
+  // Straight-sided P2 tetrahedra (no high-order optimiser, no folded element; the spheres'
+  // facets lose a little solid): random cells, whose curved meshes the optimiser cannot finish.
+  bool straight_edges = false;
 };
 
 struct CellMesh {
@@ -138,6 +141,11 @@ struct CellSolve {
 // the axes in `axes` (0 = x, 1 = y, 2 = z; the others stay 0 in K); a periodic one all three.
 CellSolve solve_cell_mesh(const CellMesh& mesh, const CellGeometry& g, const std::vector<double>& alphas,
                           const std::vector<int>& axes = {0, 1, 2});
+
+// Solid fraction of the cell's spheres as geometry: their volumes less every pairwise lens (a
+// triple overlap is counted twice; with necks below 0.4 r_ij it is absent), over the box. The
+// mesh's own solid fraction (CellSolve) falls below it by the facets of straight-sided elements.
+double geometric_solid_fraction(const CellGeometry& g);
 
 struct ConvergedCell {
   std::vector<CellSolve> levels;
