@@ -17,7 +17,8 @@ namespace gk {
 namespace {
 
 constexpr double kMargin = 1.05;  // a moved pair lands 5 % beyond the limit
-constexpr int kMaxSweeps = 100;
+constexpr int kMaxSweeps = 200;
+constexpr int kFlipAfter = 20;  // moves of one pair before its side is changed
 
 bool meshable_pair(double r_i, double r_j, double distance, const MeshableLimits& l) {
   const double overlap = pair_overlap(r_i, r_j, distance), r_ij = effective_radius(r_i, r_j);
@@ -79,9 +80,15 @@ MeshableReport make_meshable(Snapshot& s, const MeshableLimits& limits) {
   const NeighbourQuery q(s.container, s.position, reach);
   MeshableReport rep;
   // A pair's side (neck or gap) is decided the first time it is moved, as the nearer one, and kept:
-  // moves of its neighbours that push it back into the band then push it out on the same side,
-  // which ends the sweeps where free choices could cycle.
-  std::map<std::pair<size_t, size_t>, bool> side;  // true: neck
+  // moves of its neighbours that push it back into the band then push it out on the same side
+  // (each move is the projection onto the pair's constraint on r_i + r_j, so the sweeps converge
+  // where the chosen sides leave room). A pair pushed back kFlipAfter times has sides that leave
+  // none (a triangle of two necks and a gap): it changes to the other side, once.
+  struct Side {
+    bool neck = false, flipped = false;
+    int moves = 0;
+  };
+  std::map<std::pair<size_t, size_t>, Side> side;
   for (rep.sweeps = 1; rep.sweeps <= kMaxSweeps; ++rep.sweeps) {
     size_t moved = 0;
     for_each_pair_within(q, reach, [&](size_t i, size_t j, const Vec3&, double d2) {
@@ -91,9 +98,14 @@ MeshableReport make_meshable(Snapshot& s, const MeshableLimits& limits) {
       if (it == side.end()) {
         const double close = radius_step(s.radius[i], s.radius[j], distance, limits, true);
         const double open = radius_step(s.radius[i], s.radius[j], distance, limits, false);
-        it = side.emplace(std::make_pair(i, j), std::abs(close) < std::abs(open)).first;
+        it = side.emplace(std::make_pair(i, j), Side{std::abs(close) < std::abs(open)}).first;
       }
-      const double dr = radius_step(s.radius[i], s.radius[j], distance, limits, it->second);
+      Side& sd = it->second;
+      if (++sd.moves > kFlipAfter && !sd.flipped) {
+        sd.neck = !sd.neck;
+        sd.flipped = true;
+      }
+      const double dr = radius_step(s.radius[i], s.radius[j], distance, limits, sd.neck);
       s.radius[i] += dr;
       s.radius[j] += dr;
       ++moved;
