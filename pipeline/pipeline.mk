@@ -382,15 +382,15 @@ bench: build
 # The network against a continuum FEM of periodic lattices (issue 19): SC, BCC, FCC with necks
 # a/r 0.02-0.1 and gaps h/r 0.001-0.1, alpha 4-1000 and vacuum; the paper's model and
 # chi = "fem" and partitioned-bob against thermal-fem cell (mirror cells, two meshes, < 0.5 % target), with the
-# Hashin-Shtrikman bounds, and random periodic cells from packer cell. The lattices take ~11 min
-# on 2 cores (most of it the FEM of the FCC cells); FEM_TABLE_RANDOM=1 adds the random cells,
-# whose FEM does not finish yet.
+# Hashin-Shtrikman bounds, and three random periodic cells from packer cell (straight-sided P2).
+# ~11 min on 2 cores for the lattices (most of it the FCC cells), ~16 min per random cell;
+# FEM_TABLE_RANDOM=0 leaves the random cells out.
 FEM_TABLE_DIR := $(RUNS)/fem-table
 $(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) configs/unit_table.h5 $(THERMAL_SRC) $(PACKER_SRC) | $(THERMAL) $(PACKER)
 	@mkdir -p $(@D)
 	@echo "fem_error_table.py -> $@ (commands in $(@D)/fem_error_table.log)"
 	@$(MPIRUN_ENV) /usr/bin/python3 scripts/fem_error_table.py --bin $(BIN) --out $(@D) --chi-table $(CHI_TABLE) \
-	  --unit-table configs/unit_table.h5 $(if $(FEM_TABLE_RANDOM),--random)
+	  --unit-table configs/unit_table.h5 $(if $(filter 0,$(FEM_TABLE_RANDOM)),--no-random)
 $(FEM_TABLE_DIR)/fig_fem_error.png: $(FEM_TABLE_DIR)/error_table.tsv scripts/fig_fem_error.gp scripts/plot.sh scripts/common.gp
 	PLOT_RUN="make fem-table: thermal-fem cell against thermal tensor on periodic lattices; git $$(git rev-parse --short HEAD 2>/dev/null)" \
 	  scripts/plot.sh scripts/fig_fem_error.gp $@ $<

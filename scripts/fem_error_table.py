@@ -7,7 +7,7 @@ changes by less than the tolerance) against `thermal tensor` on the same lattice
 gas (k_g fixed, no Smoluchowski, lens contact radius) for each network model, with the
 Hashin-Shtrikman bounds of the FEM's solid fraction beside every row.
 
-Random cells (--random): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
+Random cells (--no-random leaves them out): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
 fractions ~0.57-0.63), `--meshable` moves radii so every pair is a neck >= 0.05 r_ij or a gap >=
 0.02 r_ij; the FEM takes the cell (periodic route, HXT mesher, straight-sided P2: gmsh's Delaunay
 mesher stalls on these cells and its high-order optimiser does not finish their curved meshes;
@@ -16,7 +16,7 @@ entries, two meshes from scale 2) and
 the network its 2 x 2 x 2 tiling (`packer tile`: the same medium, in a box long enough for the
 neighbour search). Their rows compare the mean of K's diagonal.
 
-usage: fem_error_table.py --bin BUILD --out DIR [--chi-table FILE] [--unit-table FILE] [--random] [--quick]
+usage: fem_error_table.py --bin BUILD --out DIR [--chi-table FILE] [--unit-table FILE] [--no-random] [--quick]
 Writes DIR/error_table.tsv and keeps each case's files in DIR/cases/ (an existing FEM result
 made by the same command is reused).
 """
@@ -110,7 +110,8 @@ def main():
     ap.add_argument("--unit-table", default="", help="FEM unit table for partitioned-bob (default: none, model left out)")
     ap.add_argument("--lattices", default="sc,bcc,fcc")
     ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice, one random cell (a smoke run)")
-    ap.add_argument("--random", action="store_true", help="add the random periodic cells (packer cell)")
+    ap.add_argument("--no-random", dest="random", action="store_false",
+                    help="lattices only (the random periodic cells of packer cell take ~45 min of the ~1 h)")
     ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
     a = ap.parse_args()
     if a.chi_table and not os.path.exists(a.chi_table):
