@@ -529,7 +529,13 @@ CellMesh mesh_cell(const CellGeometry& cell, const CellMeshOptions& opt, const s
       clearance = std::min(clearance, best);
     }
     const double margin = kEdgeMargin * mean_radius(cell);
-    if (edge_clearance(cell, translation) < margin) {
+    // Lattices keep the per-axis choice they were validated with (an SC cell moved to clear its
+    // edges lost the periodic copy of an edge node); cells without mirror planes (random cells,
+    // which lost them where spheres cut the edges) search for clear edges. Why gmsh drops
+    // those copies is not understood.
+    Vec3 unused_planes{};
+    const bool symmetric = find_mirror_planes(cell, unused_planes);
+    if (!symmetric && edge_clearance(cell, translation) < margin) {
       // Spheres cross the box edges: of the translations that keep the edges in the gas, the one
       // with the largest face clearance (none found: the per-axis choice stays).
       std::array<std::vector<double>, 3> face_clear;
