@@ -14,10 +14,10 @@ set ylabel "K_network / K_FEM - 1  (%)"
 set key outside right top font ",9"
 set bmargin 5
 sel(l, c, r) = (strcol('lattice') eq l && strcol('contact') eq c && abs(column('ratio') - r) <= 1e-9 * r)
-cases = "sc:neck:0.02 sc:neck:0.05 sc:neck:0.1 sc:gap:0.001 sc:gap:0.01 sc:gap:0.1 bcc:neck:0.02 bcc:neck:0.05 bcc:neck:0.1 bcc:gap:0.001 bcc:gap:0.01 bcc:gap:0.1 fcc:neck:0.02 fcc:neck:0.05 fcc:neck:0.1 fcc:gap:0.001 fcc:gap:0.01 fcc:gap:0.1 random:friction:0 random:friction:0.3 random:friction:1"
+cases = "sc:neck:0.02 sc:neck:0.05 sc:neck:0.1 sc:gap:0.001 sc:gap:0.01 sc:gap:0.1 bcc:neck:0.02 bcc:neck:0.05 bcc:neck:0.1 bcc:gap:0.001 bcc:gap:0.01 bcc:gap:0.1 fcc:neck:0.02 fcc:neck:0.05 fcc:neck:0.1 fcc:gap:0.001 fcc:gap:0.01 fcc:gap:0.1 random:friction:0 random:friction:0.05 random:friction:0.1 random:friction:0.3 random:friction:1"
 part(s, i) = word(system(sprintf("echo '%s' | tr ':' ' '", s)), i)
 lt(l) = (l eq 'sc' ? 1 : (l eq 'bcc' ? 2 : (l eq 'fcc' ? 3 : 4)))
-pt(c, r) = (c eq 'friction' ? (r < 0.1 ? 10 : (r < 0.5 ? 12 : 14)) : c eq 'neck' ? (r < 0.03 ? 4 : (r < 0.07 ? 6 : 8)) : (r < 0.005 ? 5 : (r < 0.05 ? 7 : 9)))
+pt(c, r) = (c eq 'friction' ? (r < 0.01 ? 10 : (r < 0.07 ? 11 : (r < 0.2 ? 12 : (r < 0.5 ? 13 : 14)))) : c eq 'neck' ? (r < 0.03 ? 4 : (r < 0.07 ? 6 : 8)) : (r < 0.005 ? 5 : (r < 0.05 ? 7 : 9)))
 do for [model in "paper chi_fem partitioned"] {
   set title sprintf("network %s against the FEM (lines); HS upper bound (crosses)", model)
   if (model eq "partitioned") { set yrange [-25:25] } else { set autoscale y }
