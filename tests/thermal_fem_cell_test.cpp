@@ -50,6 +50,14 @@ CellMeshOptions coarse(CellMethod method) {
   return o;
 }
 
+// Finer than coarse(): the meshes that compare two routes or two meshers to 1 %.
+CellMeshOptions medium(CellMethod method) {
+  CellMeshOptions o = coarse(method);
+  o.scale = 1.2;
+  o.neck_elements = 8;
+  return o;
+}
+
 double k_of(const ConvergedCell& c, size_t alpha_index, int axis) { return c.finest().results[alpha_index].K[axis][axis]; }
 
 }  // namespace
@@ -66,9 +74,7 @@ TEST(FemCell, HomogeneousCellConductsExactly) {
 }
 
 TEST(FemCell, CubicLatticeIsIsotropicAndMirrorEqualsPeriodic) {
-  CellMeshOptions o = coarse(CellMethod::Periodic);
-  o.scale = 1.2;
-  o.neck_elements = 8;
+  CellMeshOptions o = medium(CellMethod::Periodic);
   const CellGeometry sc = lattice("sc", 0.08);
   const ConvergedCell p = solve_cell_converged(sc, {10.0, kVacuum}, 0.5, 1, o);
   o.method = CellMethod::Mirror;
@@ -93,9 +99,7 @@ TEST(FemCell, CubicLatticeIsIsotropicAndMirrorEqualsPeriodic) {
 TEST(FemCell, HxtMesherAgreesWithDelaunay) {
   // gmsh's HXT mesher (the fallback of the FEM table where Delaunay's high-order optimiser
   // fails): a different mesh of the same cell, the same K to the discretisation error.
-  CellMeshOptions o = coarse(CellMethod::Mirror);
-  o.scale = 1.2;
-  o.neck_elements = 8;
+  CellMeshOptions o = medium(CellMethod::Mirror);
   const CellGeometry bcc = lattice("bcc", 0.05);
   const ConvergedCell d = solve_cell_converged(bcc, {10.0, kVacuum}, 0.5, 1, o);
   o.algorithm3d = 10;
@@ -111,9 +115,7 @@ TEST(FemCell, HxtMesherAgreesWithDelaunay) {
 TEST(FemCell, StraightSidedElementsOnThePeriodicRoute) {
   // Straight-sided P2 (random cells): no optimiser, no folded element; the facets lose a little
   // solid, and K follows the curved mesh's to that loss.
-  CellMeshOptions o = coarse(CellMethod::Periodic);
-  o.scale = 1.2;
-  o.neck_elements = 8;
+  CellMeshOptions o = medium(CellMethod::Periodic);
   const CellGeometry sc = lattice("sc", 0.08);
   const ConvergedCell curved = solve_cell_converged(sc, {10.0, kVacuum}, 0.5, 1, o);
   o.straight_edges = true;
