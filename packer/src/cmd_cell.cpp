@@ -57,7 +57,7 @@ CommandRun add_cell(CLI::App& cell) {
     MeshableLimits limits;
     if (!o->meshable.empty()) {
       limits = {o->meshable[0], o->meshable[1]};
-      if (!(limits.neck_ratio > 0 && limits.neck_ratio < 0.4) || !(limits.gap_ratio > 0 && limits.gap_ratio < 0.5))
+      if (!limits.valid())
         throw InputError("packer cell", "--meshable", "NECK must be in (0, 0.4) and GAP in (0, 0.5)", "e.g. 0.03,0.01");
     }
     validate_cell_spec(o->spec);

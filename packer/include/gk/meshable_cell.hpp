@@ -15,6 +15,8 @@ namespace gk {
 struct MeshableLimits {
   double neck_ratio = 0.03;  // smallest neck a / r_ij
   double gap_ratio = 0.01;   // smallest surface gap h / r_ij
+  // Necks below 0.4 r_ij (beyond, the lens is no longer a neck), gaps below half r_ij.
+  bool valid() const { return neck_ratio > 0 && neck_ratio < 0.4 && gap_ratio > 0 && gap_ratio < 0.5; }
 };
 
 struct MeshableReport {
@@ -24,8 +26,8 @@ struct MeshableReport {
   int sweeps = 0;
 };
 
-// Changes s.radius in place. Throws std::runtime_error if 100 sweeps leave a pair in between
-// (the limits are too wide for the packing).
+// Changes s.radius in place. Throws std::invalid_argument for limits that are not valid(), and
+// std::runtime_error if 200 sweeps leave a pair in between (the limits are too wide for the packing).
 MeshableReport make_meshable(Snapshot& s, const MeshableLimits& limits);
 
 // Pairs of s that are neither a neck >= neck_ratio r_ij nor a gap >= gap_ratio r_ij.

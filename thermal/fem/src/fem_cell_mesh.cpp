@@ -503,7 +503,8 @@ CellMesh mesh_cell(const CellGeometry& cell, const CellMeshOptions& opt, const s
   Vec3 translation{};
   double clearance = INFINITY;
   Vec3 planes{};
-  const bool mirror = opt.method != CellMethod::Periodic && find_mirror_planes(cell, planes);
+  const bool symmetric = find_mirror_planes(cell, planes);
+  const bool mirror = opt.method != CellMethod::Periodic && symmetric;
   if (opt.method == CellMethod::Mirror && !mirror)
     throw InputError("mesh_cell", "method", "the packing has no mirror planes normal to x, y and z",
                      "use the periodic method");
@@ -533,8 +534,6 @@ CellMesh mesh_cell(const CellGeometry& cell, const CellMeshOptions& opt, const s
     // edges lost the periodic copy of an edge node); cells without mirror planes (random cells,
     // which lost them where spheres cut the edges) search for clear edges. Why gmsh drops
     // those copies is not understood.
-    Vec3 unused_planes{};
-    const bool symmetric = find_mirror_planes(cell, unused_planes);
     if (!symmetric && edge_clearance(cell, translation) < margin) {
       // Spheres cross the box edges: of the translations that keep the edges in the gas, the one
       // with the largest face clearance (none found: the per-axis choice stays).
