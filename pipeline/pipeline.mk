@@ -361,9 +361,9 @@ figures: build
 	@$(MAKE) --no-print-directory figures-files PAPER_SCALE=$(PAPER_SCALE)
 
 # make report: runs/report/REPORT.md (or runs/report-small) with tables, figures and one line
-# per claim of sections 4.2-4.3 and the conclusion.
+# per claim of sections 4.2-4.3 and the conclusion, and the D40 study with both network models.
 REPORT_DIR := $(if $(filter small,$(PAPER_SCALE)),$(RUNS)/report-small,$(RUNS)/report)
-$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh scripts/claims.py scripts/chi_compare.py
+$(REPORT_DIR)/REPORT.md: $(PAPER_TABLES) $(PAPER)/tables/models_d40.md $(PAPER)/tables/zehner_schlunder.tsv $(FIGURES) $(CHI_DIR)/fig3_fem_units.png data/validation/measured.tsv scripts/report.sh scripts/claims.py scripts/chi_compare.py
 	scripts/report.sh $(PAPER) $(REPORT_DIR) $(PAPER_SCALE) $(CHI_DIR)/chi_table.fit.tsv
 	@$(PROV) $@ $(PAPER_TABLES)
 report-outputs: $(REPORT_DIR)/REPORT.md
@@ -382,8 +382,8 @@ bench: build
 # The network against a continuum FEM of periodic lattices (issue 19): SC, BCC, FCC with necks
 # a/r 0.02-0.1 and gaps h/r 0.001-0.1, alpha 4-1000 and vacuum; the paper's model and
 # chi = "fem" and partitioned-bob against thermal-fem cell (mirror cells, two meshes, < 0.5 % target), with the
-# Hashin-Shtrikman bounds, and three random periodic cells from packer cell (straight-sided P2).
-# ~11 min on 2 cores for the lattices (most of it the FCC cells), ~16 min per random cell;
+# Hashin-Shtrikman bounds, and eight random periodic cells from packer cell (straight-sided P2).
+# ~11 min on 2 cores for the lattices (most of it the FCC cells), ~10-16 min per random cell;
 # FEM_TABLE_RANDOM=0 leaves the random cells out.
 FEM_TABLE_DIR := $(RUNS)/fem-table
 $(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) configs/unit_table.h5 $(THERMAL_SRC) $(PACKER_SRC) | $(THERMAL) $(PACKER)

@@ -7,8 +7,8 @@ changes by less than the tolerance) against `thermal tensor` on the same lattice
 gas (k_g fixed, no Smoluchowski, lens contact radius) for each network model, with the
 Hashin-Shtrikman bounds of the FEM's solid fraction beside every row.
 
-Random cells (--no-random leaves them out): `packer cell` jams 20 grains in a fully periodic box at three frictions (packing
-fractions ~0.57-0.63), `--meshable` moves radii so every pair is a neck >= 0.05 r_ij or a gap >=
+Random cells (--no-random leaves them out): `packer cell` jams 20 grains in a fully periodic box at
+five frictions and two seeds (packing fractions 0.56-0.66, five of them in 0.58-0.64; column seed), `--meshable` moves radii so every pair is a neck >= 0.05 r_ij or a gap >=
 0.02 r_ij; the FEM takes the cell (periodic route, HXT mesher, straight-sided P2: gmsh's Delaunay
 mesher stalls on these cells and its high-order optimiser does not finish their curved meshes;
 the facets lose ~1 % of the solid, recorded as phi_fem beside phi_geometry; the three diagonal
@@ -37,9 +37,10 @@ TOLERANCE = 5e-3
 VACUUM_PLOT_ALPHA = 1e5  # where the figure draws the vacuum
 MAX_LEVELS = 2
 # Random periodic cells (lattice "random", contact "friction", ratio = the DEM friction).
-RANDOM_FRICTIONS = [0.0, 0.05, 0.1, 0.3, 1.0]  # phi 0.661, 0.630, 0.609, 0.567, 0.564 (seed 1; 20-grain cells are noisy)
+# (DEM friction, seed): packing fractions (after --meshable) 0.661, 0.630, 0.609, 0.567, 0.564 for
+# seed 1 and 0.637, 0.607, 0.592 for seed 3 (20-grain cells are noisy): five in the 0.58-0.64
+RANDOM_CELLS = [(0.0, 1), (0.05, 1), (0.1, 1), (0.3, 1), (1.0, 1), (0.05, 3), (0.1, 3), (0.15, 3)]
 RANDOM_GRAINS = 20
-RANDOM_SEED = 1
 RANDOM_OVERLAP = 1e-3  # mean pair overlap / d at which the DEM compression stops
 RANDOM_MESHABLE = "0.05,0.02"  # smallest neck a / r_ij, smallest gap h / r_ij
 RANDOM_SCALE = 2.0  # first mesh of a random cell (surface elements at most 0.2 r at any scale)
@@ -130,20 +131,20 @@ def main():
     models = network_models(a.chi_table, a.unit_table)
     rows = []
     failed = []
-    cases = [(k, s) for k in lattices for s in specs]
+    cases = [(k, s, 0) for k in lattices for s in specs]  # (lattice, contact, DEM seed of a random cell)
     if a.random:
-        cases += [("random", ("friction", mu)) for mu in (RANDOM_FRICTIONS[1:2] if a.quick else RANDOM_FRICTIONS)]
+        cases += [("random", ("friction", mu), seed) for mu, seed in (RANDOM_CELLS[1:2] if a.quick else RANDOM_CELLS)]
     t0 = time.time()
     packer = os.path.join(a.bin, "packer", "packer")
-    for n, (kind, spec) in enumerate(cases):
-        name = f"{kind}_{spec[0]}_{spec[1]:g}"
+    for n, (kind, spec, seed) in enumerate(cases):
+        name = f"{kind}_{spec[0]}_{spec[1]:g}" + (f"_seed{seed}" if seed > 1 else "")
         base = os.path.join(a.out, "cases", name)
         cell = base + ".h5"
         fem_args = ["--tolerance", repr(TOLERANCE), "--max-levels", str(MAX_LEVELS), "--scale", repr(SCALE)]
         if kind == "random":
             # The FEM meshes the cell (last snapshot: meshable); the network takes its tiling.
             if not os.path.exists(cell):
-                run([packer, "cell", "--count", str(RANDOM_GRAINS), "--friction", repr(spec[1]), "--seed", str(RANDOM_SEED),
+                run([packer, "cell", "--count", str(RANDOM_GRAINS), "--friction", repr(spec[1]), "--seed", str(seed),
                      "--overlap", repr(RANDOM_OVERLAP), "--meshable", RANDOM_MESHABLE, "--radius", repr(RADIUS),
                      "--out", cell], log)
             network_cell = base + ".tiled.h5"
@@ -165,7 +166,9 @@ def main():
                    "--alphas", ",".join(str(x) for x in alphas)] + fem_args + ["--json", fem_json]
         # A lattice cell gmsh's Delaunay mesher cannot finish (its high-order optimiser fails on
         # the FCC cells with a/r = 0.1 and h/r = 0.01) gets HXT, gmsh's other 3-D mesher.
-        tries = [fem_cmd] if "--mesher" in fem_cmd else [fem_cmd, fem_cmd[:-2] + ["--mesher", "hxt"] + fem_cmd[-2:]]
+        # A random cell gets a second try of the same command: HXT aborted on one cell in ~10 runs
+        # (heap corruption inside gmsh, not reproducible under gdb; the same cell then meshes).
+        tries = [fem_cmd, fem_cmd] if "--mesher" in fem_cmd else [fem_cmd, fem_cmd[:-2] + ["--mesher", "hxt"] + fem_cmd[-2:]]
         fem = next((r for r in (reusable(fem_json, c) for c in tries) if r is not None), None)
         if fem is None and a.only_existing:
             print(f"[fem-table] {name}: no FEM result yet, left out (--only-existing)", file=sys.stderr)
@@ -183,7 +186,7 @@ def main():
             K = res["K"]
             # Lattices: K_zz (cubic: isotropic); random cells: the mean of the diagonal.
             k_fem = (K[0][0] + K[1][1] + K[2][2]) / 3 if kind == "random" else K[2][2]
-            row = {"lattice": kind, "contact": spec[0], "ratio": spec[1], "alpha": alpha,
+            row = {"lattice": kind, "contact": spec[0], "ratio": spec[1], "seed": seed, "alpha": alpha,
                    "alpha_plot": VACUUM_PLOT_ALPHA if alpha == "vacuum" else alpha,
                    "phi_fem": fem["solid_fraction"], "phi_geometry": fem.get("geometric_solid_fraction", math.nan),
                    "method": fem["method"], "mesher": mesher, "fem_K_over_ks": k_fem,

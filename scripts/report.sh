@@ -115,6 +115,11 @@ if [ -f "$t/chi_d40.tsv" ]; then
   /usr/bin/python3 "$(dirname "$0")/chi_compare.py" "$t/chi_d40.tsv" "$tmp.chi" || exit 2
   cat "$tmp.chi"
 fi
+if [ -f "$t/models_d40.md" ]; then
+  # the D40 study again with partitioned-bob (make paper-models), one heading level down
+  echo
+  sed -e 's/^#/##/' "$t/models_d40.md"
+fi
 if [ -n "$chi_fit" ]; then
 echo
 echo "## χ(α) from FEM contact units (sec. 2.2, Fig. 3)"

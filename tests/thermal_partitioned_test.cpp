@@ -63,6 +63,38 @@ TEST(FaceTubes, ArcLengthInsideASquareByHand) {
                std::invalid_argument);
 }
 
+TEST(FaceTubes, SquareAreaInsideACircleByHand) {
+  const auto f = sc_face();
+  EXPECT_NEAR(gk::face::area_inside_disc(f, 0.5), M_PI * 0.25, 1e-15);  // the disc lies in the square
+  // beyond the inradius: the disc less four circular segments of height R - 1
+  const double R = 1.2, segment = R * R * std::acos(1 / R) - std::sqrt(R * R - 1);
+  EXPECT_NEAR(gk::face::area_inside_disc(f, R), M_PI * R * R - 4 * segment, 1e-14);
+  EXPECT_NEAR(gk::face::area_inside_disc(f, 1.5), 4.0, 1e-14);  // the whole square
+  // and the quadrature of L agrees
+  EXPECT_NEAR(gk::face::integrate([](double) { return 1.0; }, &f, 0, R, {}), gk::face::area_inside_disc(f, R), 1e-9);
+}
+
+TEST(FaceTubes, SolidUnderASquareFaceByHand) {
+  const auto f = sc_face();
+  // a sphere inside the square's inscribed circle: a hemisphere (d >= r), or a disc of solid
+  // length d inside the neck rim rho_n and the sphere's cap beyond it
+  EXPECT_NEAR(gk::face::solid_under_face(f, 0.8, 0.9), 2 * M_PI * std::pow(0.8, 3) / 3, 1e-14);
+  const double rho_n = std::sqrt(0.64 - 0.25);
+  EXPECT_NEAR(gk::face::solid_under_face(f, 0.8, 0.5), M_PI * rho_n * rho_n * 0.5 + 2 * M_PI * std::pow(0.5, 3) / 3,
+              1e-14);
+  EXPECT_NEAR(gk::face::solid_under_face(f, 2.0, 0.5), 4 * 0.5, 1e-14);  // the whole square inside the neck rim
+  // between: the face integral of eq. P2's solid length
+  for (const auto& [r, d] : {std::pair{1.2, 0.5}, std::pair{1.2, 0.9}, std::pair{1.05, 0.2}}) {
+    const double rn = d < r ? std::sqrt(r * r - d * d) : 0.0;
+    const double by_rho = gk::face::integrate([&](double rho) { return gk::face::tube_solid_length(r, d, rho); }, &f, 0,
+                                              std::min(r, f.outradius), {rn, r}, -1);
+    EXPECT_NEAR(gk::face::solid_under_face(f, r, d), by_rho, 1e-9 * by_rho) << "r " << r << " d " << d;
+  }
+  // a sphere past the face plane and the square's edges (d > r > 1): scipy's double integral of
+  // sqrt(r^2 - x^2 - y^2) over the square within r (that quadrature in rho is 1.7e-7 off here)
+  EXPECT_NEAR(gk::face::solid_under_face(f, 1.3, 1.4), 3.922802026782455, 1e-8);
+}
+
 TEST(FaceTubes, TubeSolidLengthAndConductanceByHand) {
   EXPECT_NEAR(gk::face::tube_solid_length(1, 1.2, 0.6), 0.8, 1e-15);
   EXPECT_NEAR(gk::face::tube_solid_length(1, 0.9, 0.1), 0.9, 1e-15);  // in the neck: up to the face

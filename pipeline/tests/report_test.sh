@@ -93,6 +93,15 @@ scripts/report.sh "$work/paper" "$work/report" small "$work/chi.fit.tsv" > /dev/
 expect "| conditioned | 1.200 ± 0.010 | -0.200 ± 0.001 | 0.757 | -10.6 % | +6.6 % | 0.461 | -12.8 % | -7.9 % | 0.030 |"
 if scripts/report.sh "$work/paper" "$work/report" small "$work/none.tsv" 2> /dev/null; then echo "FAIL: missing chi fit accepted"; fail=1; else echo "ok   missing chi fit refused"; fi
 
+# The two-model section (make paper-models) comes in one heading level down, when its table exists.
+printf '# D40 with both network models: marker\n\n## The verdict lines in full\n' > "$t/models_d40.md"
+scripts/report.sh "$work/paper" "$work/report" small > /dev/null
+expect "## D40 with both network models: marker"
+expect "### The verdict lines in full"
+rm "$t/models_d40.md"
+scripts/report.sh "$work/paper" "$work/report" small > /dev/null
+if grep -q "both network models" "$work/report/REPORT.md"; then echo "FAIL: two-model section without its table"; fail=1; else echo "ok   no two-model section without its table"; fi
+
 # Flip single numbers: D30's last snapshot at 10 Pa below its first; alpha at 1e5 Pa = 40.
 awk -F'\t' 'BEGIN { OFS = "\t" } $1 == "D30_H75" && $2 == "vibrated_5s" && $12 == 10 { $16 = 0.01 } { print }' "$t/vibration.tsv" > "$t/v.tmp" && mv "$t/v.tmp" "$t/vibration.tsv"
 awk -F'\t' 'BEGIN { OFS = "\t" } $12 == 100000 { $13 = 40 } { print }' "$t/alpha.tsv" > "$t/a.tmp" && mv "$t/a.tmp" "$t/alpha.tsv"

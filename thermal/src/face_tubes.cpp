@@ -61,6 +61,60 @@ double arc_length_inside(const Polygon& face, double rho) {
   return rho * inside;
 }
 
+double area_inside_disc(const Polygon& face, double R) {
+  double twice = 0;  // twice the area: the integral of min(R, p / cos phi)^2 d phi over the edges
+  for (const Edge& e : face.edges) {
+    const double span = e.phi1 - e.phi0;
+    if (R <= e.p) {
+      twice += R * R * span;
+      continue;
+    }
+    const double c = std::acos(e.p / R);  // the edge's line lies inside the circle for |phi| < c
+    const double lo = std::max(e.phi0, -c), hi = std::min(e.phi1, c);
+    if (hi > lo)
+      twice += e.p * e.p * (std::tan(hi) - std::tan(lo)) + R * R * (span - (hi - lo));
+    else
+      twice += R * R * span;
+  }
+  return 0.5 * twice;
+}
+
+double solid_under_face(const Polygon& face, double r, double d) {
+  // M(rho) = integral of rho' s(rho') from 0 to rho: d rho^2 / 2 inside the neck rim rho_n, then
+  // M(rho_n) + (e^3 - (r^2 - rho^2)^1.5) / 3 with e = min(d, r), constant M(r) beyond r; the face
+  // integral is the sum over edges of the integral of M(p / cos phi) over the edge's angles.
+  const double e = std::min(d, r), rho_n = d < r ? std::sqrt(r * r - d * d) : 0.0;
+  const double m_n = 0.5 * d * rho_n * rho_n, m_r = m_n + e * e * e / 3;
+  double total = 0;
+  for (const Edge& ed : face.edges) {
+    const double p = ed.p;
+    const double c_r = p < r ? std::acos(p / r) : 0.0;          // |phi| < c_r: the edge lies inside r
+    const double c_n = p < rho_n ? std::acos(p / rho_n) : 0.0;  // |phi| < c_n: inside the neck rim
+    auto clip = [&](double lo, double hi) { return std::pair{std::max(lo, ed.phi0), std::min(hi, ed.phi1)}; };
+    double covered = 0;  // the edge's angle integrated so far; the rest sees M(r)
+    if (c_n > 0) {
+      const auto [lo, hi] = clip(-c_n, c_n);
+      if (hi > lo) {
+        total += 0.5 * d * p * p * (std::tan(hi) - std::tan(lo));
+        covered += hi - lo;
+      }
+    }
+    for (const auto& [band_lo, band_hi] : {std::pair{-c_r, -c_n}, std::pair{c_n, c_r}}) {
+      const auto [lo, hi] = clip(band_lo, band_hi);
+      if (!(hi > lo)) continue;
+      // in t = tan phi (p / cos phi = p sqrt(1 + t^2), d phi = dt / (1 + t^2)): no cosine per node
+      const double t_lo = std::tan(lo), t_hi = std::tan(hi);
+      for_each_node(std::vector<double>{t_lo, 0.5 * (t_lo + t_hi), t_hi}, [&](double t, double w) {
+        const double rr = std::max(0.0, r * r - p * p * (1 + t * t));
+        total += w * (m_n + (e * e * e - rr * std::sqrt(rr)) / 3) / (1 + t * t);
+      });
+      covered += hi - lo;
+    }
+    total += m_r * ((ed.phi1 - ed.phi0) - covered);
+  }
+  return total;
+}
+
 std::vector<double> quadrature_pieces(const Polygon* face, double lo, double hi,
                                       const std::vector<double>& extra_breaks, double grade_from) {
   if (!(hi > lo)) return {};

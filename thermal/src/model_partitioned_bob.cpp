@@ -57,7 +57,7 @@ class PartitionedBobModel : public ConductanceModel {
   std::vector<double> conductances(const std::vector<ContactUnit>& units, double pressure, ModelStats& stats,
                                    const UnitProperties* props) const override {
     std::vector<double> g(units.size(), 0.0);
-    // Each face's arc lengths are cached for the one unit that owns it (the first to claim it;
+    // Each face's quadrature nodes are cached for the one unit that owns it (the first to claim it;
     // a lattice or packing has one unit per face, and any other claimant computes them afresh).
     std::vector<int> face_of(units.size());
     std::vector<char> used(faces_.size(), 0), owner(units.size(), 0);
@@ -91,9 +91,12 @@ class PartitionedBobModel : public ConductanceModel {
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
       const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
-      std::vector<float> scratch;
-      const double h = pair_conductance(fg, relaxed(fg.sides, c, r_cont), owner[u] ? arc_cache_[size_t(f)] : scratch,
-                                        k_s, k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
+      const face::TubeSides sides = relaxed(fg.sides, c, r_cont);
+      FaceNodes scratch;
+      FaceNodes& nodes = owner[u] ? node_cache_[size_t(f)] : scratch;
+      if (!nodes.ready) nodes = tabulate_nodes(fg, sides, r_unit);
+      const double h =
+          pair_conductance(fg, sides, nodes, k_s, k_g, c_share, r_unit, c.is_contact(), r_cont, gap_unit);
       g[u] = c.is_wall() ? 2 * h : h;
       if (!(g[u] >= 0) || !std::isfinite(g[u])) failed = true;
     }
@@ -146,60 +149,108 @@ class PartitionedBobModel : public ConductanceModel {
     return out;
   }
 
+  // A face's quadrature (P1-P3), geometry alone and so the same at every pressure: below the
+  // larger radius R each node's gas share of the tube, gamma = gas length / D, and its weights in
+  // the face integral (w L(rho)) and in the disc's (w 2 pi rho); the nodes inside the disc of
+  // radius r_unit come first. Beyond R both sides are gas (f = k_g / D, no excess): the face
+  // there needs only its area. Stored as float (the integrals keep ~1e-7).
+  struct FaceNodes {
+    bool ready = false;
+    std::vector<float> gas_share, face_weight;
+    size_t inner = 0;                 // nodes [0, inner): on the disc inside the face, disc weight = face weight
+    std::vector<float> disc_weight;   // of the next nodes, those still inside the disc
+    double face_in_disc = 0;  // the face's area inside the disc
+    double face_beyond = 0;   // the face's area beyond R
+  };
+
+  // `t`: the face's tube sides, relaxed to the unit's neck.
+  static FaceNodes tabulate_nodes(const FaceGeometry& fg, const face::TubeSides& t, double r_unit) {
+    FaceNodes nodes;
+    const double D = t.length();
+    auto gas_share = [&](double rho) {
+      const double s_i = face::tube_solid_length(t.r_i, t.d_i, rho), s_j = face::tube_solid_length(t.r_j, t.d_j, rho);
+      return float(((t.d_i - s_i) + (t.d_j - s_j)) / D);
+    };
+    const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;
+    const double inner = std::min(fg.polygon.inradius, r_unit);
+    const double outer = fg.polygon.outradius, R = std::max(t.r_i, t.r_j);
+    // [0, inner] lies in the face and in the disc: graded towards the neck rim (or a gap's axis)
+    face::for_each_node(face::quadrature_pieces(nullptr, 0, inner, {neck, t.r_i, t.r_j}, neck), [&](double rho, double w) {
+      nodes.gas_share.push_back(gas_share(rho));
+      nodes.face_weight.push_back(float(w * 2 * M_PI * rho));
+    });
+    nodes.inner = nodes.gas_share.size();
+    nodes.face_in_disc = M_PI * inner * inner;
+    // beyond it, to R (or the face's end) and to the disc's rim
+    const double end = std::max(std::min(outer, R), r_unit);
+    face::for_each_node(face::quadrature_pieces(&fg.polygon, inner, end, {neck, t.r_i, t.r_j, r_unit, outer}, -1),
+                        [&](double rho, double w) {
+                          const double l = rho < outer ? face::arc_length_inside(fg.polygon, rho) : 0.0;
+                          nodes.gas_share.push_back(gas_share(rho));
+                          nodes.face_weight.push_back(float(w * l));
+                          if (rho < r_unit) {
+                            nodes.disc_weight.push_back(float(w * 2 * M_PI * rho));
+                            nodes.face_in_disc += w * l;
+                          }
+                        });
+    if (outer > R) nodes.face_beyond = face::area_inside_disc(fg.polygon, outer) - face::area_inside_disc(fg.polygon, R);
+    nodes.ready = true;
+    return nodes;
+  }
+
   // Eq. P5: H = G_F + (T_F - G_F) - (1 - c) Q_F + w dH, with G_F = k_g A_F / D the face's gas alone,
   // T_F the tube integral over the face (P3 with P1), c the grains' solid share (P4) and Q_F the
   // face integral of the tubes' excess times P4's weight, dH = H_unit - T_unit
   // the FEM unit's excess over the tubes of its own geometry (equal spheres of radius r_ij, the
   // table's neck or gap, disc of radius r_ij), and w the share of the pair's tube excess on that
   // disc that lies inside this face.
-  // `arcs` holds L(rho) at the face's outer quadrature nodes: geometry, the same at every
-  // pressure, filled on the first call (the arc lengths are half of the model's time).
-  // `t`: the face's tube sides, relaxed to the unit's neck.
-  double pair_conductance(const FaceGeometry& fg, const face::TubeSides& t, std::vector<float>& arcs, double k_s,
+  double pair_conductance(const FaceGeometry& fg, const face::TubeSides& t, const FaceNodes& nodes, double k_s,
                           double k_g, double c_share, double r_unit, bool contact, double r_cont, double gap) const {
-    const double D = t.length();
-    auto tube = [&](double rho) { return face::tube_conductance_per_area(t, k_s, k_g, rho); };
-    const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;
-    const double inner = std::min(fg.polygon.inradius, r_unit);
-    const double outer = fg.polygon.outradius;
-    // [0, inner] lies in the face and in the disc: graded towards the neck rim (or a gap's axis)
-    double i_in = 0, q_face = 0;  // q_face: the face integral of the tubes' excess weighted as P4 wants
-    face::for_each_node(face::quadrature_pieces(nullptr, 0, inner, {neck, t.r_i, t.r_j}, neck), [&](double rho, double w) {
-      const double f = tube(rho);
-      i_in += w * 2 * M_PI * rho * f;
-      q_face += w * 2 * M_PI * rho * (f - k_g / D) * face::twice_counted_solid_weight(D, f, k_s);
-    });
-    // beyond it, one pass: the face inside and outside the disc, the disc, their common area
-    double t_face_disc = 0, t_face_beyond = 0, t_disc = 0, a_face_disc = M_PI * inner * inner;
-    const bool cached = !arcs.empty();
-    size_t node = 0;
-    face::for_each_node(
-        face::quadrature_pieces(&fg.polygon, inner, std::max(outer, r_unit), {neck, t.r_i, t.r_j, r_unit, outer}, -1),
-        [&](double rho, double w) {
-          double l;
-          if (cached) {
-            l = arcs[node++];
-          } else {
-            arcs.push_back(float(rho < outer ? face::arc_length_inside(fg.polygon, rho) : 0.0));
-            l = arcs.back();  // as stored: the first pressure of a sweep sees what the others do
-          }
-          const double f = tube(rho);
-          q_face += w * l * (f - k_g / D) * face::twice_counted_solid_weight(D, f, k_s);  // l = 0 beyond the face
-          if (rho < r_unit) {
-            t_face_disc += w * l * f;
-            a_face_disc += w * l;
-            t_disc += w * 2 * M_PI * rho * f;
-          } else {
-            t_face_beyond += w * l * f;
-          }
-        });
-    const double t_face = i_in + t_face_disc + t_face_beyond;
+    const double D = t.length(), kd = k_s / D, kgd = k_g / D;
+    const size_t n = nodes.gas_share.size(), n_inner = nodes.inner, n_disc = n_inner + nodes.disc_weight.size();
+    const float* gamma = nodes.gas_share.data();
+    const float* a = nodes.face_weight.data();
+    const float* b = nodes.disc_weight.data();
+    // tube conductance per area f = (k_s / D) / x (eq. P3), x = 1 + (alpha - 1) gamma; in a vacuum
+    // only the tubes through the neck conduct
+    const double am1 = k_g > 0 ? k_s / k_g - 1 : 0.0;
+    auto tube = [&](size_t k, double& x) {
+      if (k_g > 0) {
+        x = 1 + am1 * gamma[k];
+        return kd / x;
+      }
+      x = 1;
+      return gamma[k] > 1e-12f ? 0.0 : kd / (1 - gamma[k]);
+    };
+    double t_disc = 0, t_face_disc = 0, t_face = 0;
+    double q_face = 0;  // the face integral of the tubes' excess weighted as P4 wants
+    for (size_t k = 0; k < n_inner; ++k) {
+      double x;
+      const double f = tube(k, x);
+      t_face_disc += a[k] * f;
+      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
+    }
+    t_disc = t_face_disc;
+    for (size_t k = n_inner; k < n_disc; ++k) {
+      double x;
+      const double f = tube(k, x);
+      t_face_disc += a[k] * f;
+      t_disc += b[k - n_inner] * f;
+      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
+    }
+    for (size_t k = n_disc; k < n; ++k) {
+      double x;
+      const double f = tube(k, x);
+      t_face += a[k] * f;
+      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
+    }
+    t_face += t_face_disc + kgd * nodes.face_beyond;
     // the excess over the gas alone (k_g / D per area) on the disc and on face and disc
-    const double x_disc = i_in + t_disc - k_g / D * M_PI * r_unit * r_unit;
-    const double x_face_disc = i_in + t_face_disc - k_g / D * a_face_disc;
+    const double x_disc = t_disc - kgd * M_PI * r_unit * r_unit;
+    const double x_face_disc = t_face_disc - kgd * nodes.face_in_disc;
     // alpha = 1 has no excess to share: share by area
     const double w = x_disc > 0 ? std::clamp(x_face_disc / x_disc, 0.0, 1.0)
-                                : std::min(1.0, a_face_disc / (M_PI * r_unit * r_unit));
+                                : std::min(1.0, nodes.face_in_disc / (M_PI * r_unit * r_unit));
     const double g_face = k_g * fg.area / D;
     // P4 with its weight: H's tube part is T_F - G_F - (1 - c) q_face (c = 1: no solid counted twice).
     const double shared = t_face - g_face - (1 - c_share) * q_face;
@@ -272,8 +323,7 @@ class PartitionedBobModel : public ConductanceModel {
       if (!(fg.area > kSliverArea * r_i * r_j)) continue;  // an edge of a degenerate lattice, not a face
       // Eq. P4's measure: the solid length of each side's tubes integrated over its faces.
       auto add_side = [&](uint32_t g, double r, double dd) {
-        measure[g] += face::integrate([&](double rho) { return face::tube_solid_length(r, dd, rho); },
-                                      &fg.polygon, 0, std::min(r, fg.polygon.outradius), {}, -1);
+        measure[g] += face::solid_under_face(fg.polygon, r, dd);
         solid[g] -= sphere_cap_volume(r, dd);
       };
       add_side(i, r_i, d_i);
@@ -298,7 +348,7 @@ class PartitionedBobModel : public ConductanceModel {
       entries.push_back({faces_.size(), i});
       faces_.push_back(std::move(fg));
     }
-    arc_cache_.assign(faces_.size(), {});
+    node_cache_.assign(faces_.size(), {});
     solid_share_.assign(n, 1.0);
     for (size_t i = 0; i < n; ++i)
       if (measure[i] > 0) solid_share_[i] = solid[i] / (measure[i] / 3);
@@ -329,7 +379,7 @@ class PartitionedBobModel : public ConductanceModel {
   UnitTable table_;
   double gamma_;
   std::vector<FaceGeometry> faces_;
-  mutable std::vector<std::vector<float>> arc_cache_;  // per face, see pair_conductance
+  mutable std::vector<FaceNodes> node_cache_;  // per face, filled by its owner unit on the first call
   std::vector<double> solid_share_;  // eq. P4 per grain
   std::vector<double> unit_excess_contact_, unit_excess_gap_;  // dH / (k_s r) on the table's grid
   std::unordered_map<uint64_t, std::vector<std::pair<size_t, uint32_t>>> index_;  // faces of a pair, seen from

@@ -35,6 +35,17 @@ Polygon polygon_about_foot(const std::vector<Vec3>& ring, const Vec3& foot, cons
 // the integral of g(rho) over the face is the integral of g(rho) L(rho) d rho.
 double arc_length_inside(const Polygon& face, double rho);
 
+// The area of the face inside the circle of radius R about the foot (the integral of L(rho) from 0
+// to R, exact: per edge, the triangle's sector under min(R, p / cos phi)); the face's area at
+// R >= outradius.
+double area_inside_disc(const Polygon& face, double R);
+
+// Eq. P4's measure of one side: the integral over the face of its tubes' solid length
+// min(sqrt(r^2 - rho^2), d) (eq. P2), for a sphere of radius r whose centre lies d from the face
+// plane. Per edge in the angle: exact where the tubes end in the face plane (rho below the neck
+// rim, solid length d) or miss the sphere, Gauss-Legendre where they end on the sphere.
+double solid_under_face(const Polygon& face, double r, double d);
+
 // A pair's two sides: radius r and distance d from the centre to the face plane.
 struct TubeSides {
   double r_i = 0, d_i = 0, r_j = 0, d_j = 0;
@@ -59,17 +70,17 @@ inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k
 }
 
 // Eq. P4 (weight): the share of a tube's excess over the gas that P4's solid-sharing factor c
-// takes, 1 - (1 - c) times this weight. D f / k_s is the share of the tube's resistance in its
-// solid over the share of its length in solid: 1 at alpha = 1 (where P4 is exact to first order)
-// and through a neck, -> 0 where the gas limits the tube and the grain is nearly isothermal, so
-// a solid counted twice weighs as much as its resistance does. The exponent is the model's one
-// fitted number: over the 72 lattice rows of the FEM table (SC, BCC, FCC) the largest error is
-// 10.2, 6.3, 5.5, 4.8, 5.4, 8.4 % for 0 (no weight), 0.1, 0.125, 0.15, 0.2, 0.3.
+// takes, 1 - (1 - c) times this weight, (D f / k_s)^p. D f / k_s is the share of the tube's
+// resistance in its solid over the share of its length in solid: 1 at alpha = 1 (where P4 is
+// exact to first order) and through a neck, -> 0 where the gas limits the tube and the grain is
+// nearly isothermal, so a solid counted twice weighs as much as its resistance does. The exponent
+// is the model's one fitted number: over the 72 lattice rows of the FEM table (SC, BCC, FCC) the
+// largest error is 10.2, 6.3, 5.5, 4.8, 5.4, 8.4 % for 0 (no weight), 0.1, 0.125, 0.15, 0.2, 0.3.
+// Argument: x = k_s / (D f) = 1 + (alpha - 1) gas / D, the tube's resistance over its solid's.
 constexpr double kTwiceCountedSolidExponent = 0.15;
-inline double twice_counted_solid_weight(double D, double f, double k_s) {
-  const double share = D * f / k_s;
-  // exp(p ln x): three quarters of std::pow's time in the model's profile
-  return share >= 1 ? 1.0 : std::exp(kTwiceCountedSolidExponent * std::log(share));
+inline double twice_counted_solid_weight(double x) {
+  // exp(-p ln x): three quarters of std::pow's time in the model's profile
+  return x <= 1 ? 1.0 : std::exp(-kTwiceCountedSolidExponent * std::log(x));
 }
 
 // Integral over rho in [lo, hi] of g(rho) w(rho) with w = L(rho) of `face` (or 2 pi rho when
