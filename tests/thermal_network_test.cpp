@@ -321,6 +321,12 @@ TEST(Network, PcgSolvesAnSpdMatrixThatIsNotAnMMatrix) {
   EXPECT_THROW(unreachable->solve(rhs), std::runtime_error);
 }
 
+// Each solver reports the name its registry row has (the AMG module spells it as a literal).
+TEST(Solvers, NamesAreTheRegistryNames) {
+  for (gk::SolverKind kind : {gk::SolverKind::Cholmod, gk::SolverKind::Amg, gk::SolverKind::Pcg})
+    EXPECT_EQ(gk::make_linear_solver(kind, 10, 1000, 1e-10)->name(), gk::solver_choices().name(kind));
+}
+
 // Several right-hand sides share one factorisation and give what one solve each gives.
 TEST(Network, SolvingThreeRightHandSidesAtOnceEqualsThreeSolves) {
   Eigen::MatrixXd b;

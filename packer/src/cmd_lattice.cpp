@@ -20,7 +20,8 @@ CommandRun add_lattice(CLI::App& lat) {
     CLI::Option* cylinder = nullptr;
   };
   auto o = std::make_shared<Options>();
-  lat.add_option("--kind", o->kind, "sc | bcc | fcc | hcp")->check(CLI::IsMember({"sc", "bcc", "fcc", "hcp"}));
+  lat.add_option("--kind", o->kind, lattice_kind_choices().family().help())
+      ->check(CLI::IsMember(lattice_kind_choices().family().names));
   lat.add_option("--radius", o->radius, "grain radius, m")->check(number_at_least(0, true, "m"));
   lat.add_option("--n", o->n, "cells (or HCP sites/layers) along x y z")->expected(3)->delimiter(',');
   lat.add_option("--gap", o->gap, "surface gap between nearest neighbours, m (negative = overlap)")

@@ -12,13 +12,15 @@
 
 namespace gk {
 
-LatticeKind parse_lattice_kind(const std::string& name) {
-  if (name == "sc") return LatticeKind::SC;
-  if (name == "bcc") return LatticeKind::BCC;
-  if (name == "fcc") return LatticeKind::FCC;
-  if (name == "hcp") return LatticeKind::HCP;
-  throw InputError("", "lattice", "unknown lattice '" + name + "'", "use sc, bcc, fcc or hcp");
+const Choices<LatticeKind>& lattice_kind_choices() {
+  static const Choices<LatticeKind> c("lattice.kind", {{"sc", LatticeKind::SC, "simple cubic"},
+                                                      {"bcc", LatticeKind::BCC, "body-centred cubic"},
+                                                      {"fcc", LatticeKind::FCC, "face-centred cubic"},
+                                                      {"hcp", LatticeKind::HCP, "hexagonal close-packed"}});
+  return c;
 }
+
+LatticeKind parse_lattice_kind(const std::string& name) { return lattice_kind_choices().parse(name, ""); }
 
 namespace {
 

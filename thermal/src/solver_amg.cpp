@@ -46,6 +46,8 @@ class AmgSolver : public IterativeSolver {
  public:
   explicit AmgSolver(double tol) : tol_(tol) { ensure_mpi(); }
   ~AmgSolver() override { release(); }
+  // a literal: this module is loaded at run time and cannot call back into the executable
+  // (the name is checked against solver_choices() by Solvers.NamesAreTheRegistryNames)
   std::string name() const override { return "amg"; }
   void set_tolerance(double tol) override {
     tol_ = tol;

@@ -83,7 +83,7 @@ constexpr int kStaleFactorIterations = 40;
 class CholmodSolver : public LinearSolver {
  public:
   explicit CholmodSolver(size_t metis_above) : metis_above_(metis_above) { llt_.cholmod().print = 0; }
-  std::string name() const override { return "cholmod"; }
+  std::string name() const override { return solver_choices().name(SolverKind::Cholmod); }
   bool direct() const override { return true; }
   void set_tolerance(double tol) override { tolerance_ = tol; }
 

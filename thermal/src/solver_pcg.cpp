@@ -25,7 +25,7 @@ namespace {
 class PcgSolver : public IterativeSolver {
  public:
   explicit PcgSolver(double tol) : tol_(tol) {}
-  std::string name() const override { return "pcg"; }
+  std::string name() const override { return solver_choices().name(SolverKind::Pcg); }
 
  protected:
   // The full matrix by rows and where each row's diagonal sits in it.

@@ -3,12 +3,14 @@
 // answers for validation.
 #include <string>
 
+#include "gk/choices.hpp"
 #include "gk/packing.hpp"
 
 namespace gk {
 
 enum class LatticeKind { SC, BCC, FCC, HCP };
-LatticeKind parse_lattice_kind(const std::string& name);  // "sc", "bcc", "fcc", "hcp"
+const Choices<LatticeKind>& lattice_kind_choices();  // packer lattice --kind
+LatticeKind parse_lattice_kind(const std::string& name);
 
 struct LatticeSpec {
   LatticeKind kind = LatticeKind::SC;
