@@ -392,7 +392,7 @@ $(FEM_TABLE_DIR)/error_table.tsv: scripts/fem_error_table.py $(CHI_TABLE) config
 	@$(MPIRUN_ENV) /usr/bin/python3 scripts/fem_error_table.py --bin $(BIN) --out $(@D) --chi-table $(CHI_TABLE) \
 	  --unit-table configs/unit_table.h5 $(if $(filter 0,$(FEM_TABLE_RANDOM)),--no-random)
 $(FEM_TABLE_DIR)/fig_fem_error.png: $(FEM_TABLE_DIR)/error_table.tsv scripts/fig_fem_error.gp scripts/plot.sh scripts/common.gp
-	PLOT_RUN="make fem-table: thermal-fem cell against thermal tensor on periodic lattices; git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	PLOT_RUN="make fem-table: thermal-fem cell against thermal tensor on periodic lattices and random DEM cells; git $$(git rev-parse --short HEAD 2>/dev/null)" \
 	  scripts/plot.sh scripts/fig_fem_error.gp $@ $<
 fem-table-files: $(FEM_TABLE_DIR)/fig_fem_error.png
 .PHONY: fem-table fem-table-files

@@ -112,7 +112,7 @@ def main():
     ap.add_argument("--lattices", default="sc,bcc,fcc")
     ap.add_argument("--quick", action="store_true", help="one neck and one gap per lattice, one random cell (a smoke run)")
     ap.add_argument("--no-random", dest="random", action="store_false",
-                    help="lattices only (the random periodic cells of packer cell take ~45 min of the ~1 h)")
+                    help="lattices only (the eight random periodic cells of packer cell take ~1.3 h of the ~1.5 h)")
     ap.add_argument("--only-existing", action="store_true", help="tabulate only the cases whose FEM result exists")
     a = ap.parse_args()
     if a.chi_table and not os.path.exists(a.chi_table):

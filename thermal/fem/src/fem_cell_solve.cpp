@@ -267,7 +267,9 @@ CellSolve solve_cell_mesh(const CellMesh& file, const CellGeometry& g, const std
   out.min_jacobian_ratio = min_jacobian_ratio(mesh);
   out.check_s = seconds_since(t_check);
   if (!(out.min_jacobian_ratio > 0))
-    throw std::runtime_error(fmt::format("cell mesh: a curved tetrahedron folds (min det J ratio {:.3g}); not solved",
+    throw std::runtime_error(fmt::format("cell mesh: a tetrahedron is inverted or folds (min det J ratio {:.3g}: "
+                                         "-1 is an inverted element from the mesher, as HXT gives on rare runs); "
+                                         "not solved",
                                          out.min_jacobian_ratio));
   getfem::mesh_fem mf(mesh);
   mf.set_classical_finite_element(2);
