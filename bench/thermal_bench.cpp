@@ -256,21 +256,25 @@ std::vector<std::string> whole_process_cases(const std::string& thermal, const s
     }
     fmt::print("  {:<78} {:.3f} s; goal <= {:.3f} s: {}\n", c.name, *t, c.goal_s, *t <= c.goal_s ? "met" : "NOT met");
   }
-  // Issue 19's cost goal: a partitioned-bob pressure sweep at most twice the paper model's, in
-  // the same run (ratios, not times, survive these shared machines).
+  // Issue 19's cost goal: partitioned-bob at most twice the paper model's time, for a pressure
+  // sweep and for one pressure, in the same run (ratios, not times, survive these shared machines).
   if (failed.empty() || failed.back() != "thermal solve D40 (packer import)") {
     const std::vector<std::string> sweep = {thermal, "solve", d40, "--set", "packing.max_overlap=0.1", "--solver",
                                             "cholmod", "--pressures", "10,100,1000,10000,100000", "--out",
                                             "/tmp/gk_bench_d40_sweep.h5", "--quiet"};
-    std::vector<std::string> partitioned = sweep;
-    partitioned.insert(partitioned.end(), {"--set", "model.name=partitioned-bob"});
-    const std::optional<double> paper = median_run_s(sweep, 3), part = median_run_s(partitioned, 3);
-    if (!paper || !part) {
-      fmt::print(stderr, "thermal_bench: case \"D40 sweep, partitioned-bob against modified-bob\" cannot run\n");
-      failed.push_back("D40 sweep partitioned-bob");
-    } else {
+    std::vector<std::string> single = sweep;
+    single.erase(single.begin() + 7, single.begin() + 9);  // one pressure: the configured one
+    for (const auto& [name, argv] : {std::pair{"D40 5-pressure sweep", sweep}, std::pair{"D40 one pressure", single}}) {
+      std::vector<std::string> partitioned = argv;
+      partitioned.insert(partitioned.end(), {"--set", "model.name=partitioned-bob"});
+      const std::optional<double> paper = median_run_s(argv, 3), part = median_run_s(partitioned, 3);
+      if (!paper || !part) {
+        fmt::print(stderr, "thermal_bench: case \"{}, partitioned-bob against modified-bob\" cannot run\n", name);
+        failed.push_back(std::string(name) + " partitioned-bob");
+        continue;
+      }
       fmt::print("  {:<78} {:.3f} s against {:.3f} s: {:.1f}x; goal <= 2x: {}\n",
-                 "D40 5-pressure sweep, partitioned-bob against modified-bob (median of 3)", *part, *paper,
+                 fmt::format("{}, partitioned-bob against modified-bob (median of 3)", name), *part, *paper,
                  *part / *paper, *part <= 2 * *paper ? "met" : "NOT met");
     }
   }
