@@ -167,10 +167,7 @@ class PartitionedBobModel : public ConductanceModel {
   static FaceNodes tabulate_nodes(const FaceGeometry& fg, const face::TubeSides& t, double r_unit) {
     FaceNodes nodes;
     const double D = t.length();
-    auto gas_share = [&](double rho) {
-      const double s_i = face::tube_solid_length(t.r_i, t.d_i, rho), s_j = face::tube_solid_length(t.r_j, t.d_j, rho);
-      return float(((t.d_i - s_i) + (t.d_j - s_j)) / D);
-    };
+    auto gas_share = [&](double rho) { return float(face::tube_gas_share(t, rho)); };
     const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;
     const double inner = std::min(fg.polygon.inradius, r_unit);
     const double outer = fg.polygon.outradius, R = std::max(t.r_i, t.r_j);
@@ -206,44 +203,26 @@ class PartitionedBobModel : public ConductanceModel {
   // disc that lies inside this face.
   double pair_conductance(const FaceGeometry& fg, const face::TubeSides& t, const FaceNodes& nodes, double k_s,
                           double k_g, double c_share, double r_unit, bool contact, double r_cont, double gap) const {
-    const double D = t.length(), kd = k_s / D, kgd = k_g / D;
+    const double D = t.length(), kgd = k_g / D;
     const size_t n = nodes.gas_share.size(), n_inner = nodes.inner, n_disc = n_inner + nodes.disc_weight.size();
-    const float* gamma = nodes.gas_share.data();
     const float* a = nodes.face_weight.data();
     const float* b = nodes.disc_weight.data();
-    // tube conductance per area f = (k_s / D) / x (eq. P3), x = 1 + (alpha - 1) gamma; in a vacuum
-    // only the tubes through the neck conduct
-    const double am1 = k_g > 0 ? k_s / k_g - 1 : 0.0;
-    auto tube = [&](size_t k, double& x) {
-      if (k_g > 0) {
-        x = 1 + am1 * gamma[k];
-        return kd / x;
-      }
-      x = 1;
-      return gamma[k] > 1e-12f ? 0.0 : kd / (1 - gamma[k]);
-    };
     double t_disc = 0, t_face_disc = 0, t_face = 0;
     double q_face = 0;  // the face integral of the tubes' excess weighted as P4 wants
-    for (size_t k = 0; k < n_inner; ++k) {
-      double x;
-      const double f = tube(k, x);
-      t_face_disc += a[k] * f;
-      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
-    }
+    // node k's tube (eq. P3), its weighted excess added to q_face
+    auto tube = [&](size_t k) {
+      const face::TubeConductance c = face::tube_conductance(nodes.gas_share[k], D, k_s, k_g);
+      q_face += a[k] * (c.f - kgd) * face::twice_counted_solid_weight(c.x);
+      return c.f;
+    };
+    for (size_t k = 0; k < n_inner; ++k) t_face_disc += a[k] * tube(k);  // in the face and the disc
     t_disc = t_face_disc;
-    for (size_t k = n_inner; k < n_disc; ++k) {
-      double x;
-      const double f = tube(k, x);
+    for (size_t k = n_inner; k < n_disc; ++k) {  // the disc's own weights from here
+      const double f = tube(k);
       t_face_disc += a[k] * f;
       t_disc += b[k - n_inner] * f;
-      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
     }
-    for (size_t k = n_disc; k < n; ++k) {
-      double x;
-      const double f = tube(k, x);
-      t_face += a[k] * f;
-      q_face += a[k] * (f - kgd) * face::twice_counted_solid_weight(x);
-    }
+    for (size_t k = n_disc; k < n; ++k) t_face += a[k] * tube(k);  // the face beyond the disc
     t_face += t_face_disc + kgd * nodes.face_beyond;
     // the excess over the gas alone (k_g / D per area) on the disc and on face and disc
     const double x_disc = t_disc - kgd * M_PI * r_unit * r_unit;

@@ -60,13 +60,28 @@ inline double tube_solid_length(double r, double d, double rho) {
   return std::min(std::sqrt(r * r - rho * rho), d);
 }
 
-// Conductance per area of the tube at rho, 1 / sum over sides [s/k_s + (d - s)/k_g] (eq. P3);
-// in a vacuum (k_g = 0) only tubes through the neck conduct.
-inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho) {
+// The tube's gas share at rho: gamma = gas length / D, the gas of both sides over the tube's length.
+inline double tube_gas_share(const TubeSides& t, double rho) {
   const double s_i = tube_solid_length(t.r_i, t.d_i, rho), s_j = tube_solid_length(t.r_j, t.d_j, rho);
-  const double gas = (t.d_i - s_i) + (t.d_j - s_j), solid = s_i + s_j;
-  if (k_g <= 0) return gas > 1e-12 * t.length() ? 0.0 : k_s / solid;
-  return 1 / (solid / k_s + gas / k_g);
+  return ((t.d_i - s_i) + (t.d_j - s_j)) / t.length();
+}
+
+// Eq. P3 for a tube of length D and gas share gamma: its conductance per area
+// f = 1 / (D (1 - gamma) / k_s + D gamma / k_g) = (k_s / D) / x, with x = 1 + (k_s / k_g - 1) gamma
+// the tube's resistance over that of its solid alone (P4's weight takes x). In a vacuum (k_g = 0)
+// only tubes through the neck (gamma = 0) conduct, and x = 1.
+struct TubeConductance {
+  double f, x;
+};
+inline TubeConductance tube_conductance(double gamma, double D, double k_s, double k_g) {
+  if (k_g <= 0) return {gamma > 1e-12 ? 0.0 : k_s / (D * (1 - gamma)), 1.0};
+  const double x = 1 + (k_s / k_g - 1) * gamma;
+  return {k_s / (D * x), x};
+}
+
+// Eq. P3 at rho of the tube of sides t.
+inline double tube_conductance_per_area(const TubeSides& t, double k_s, double k_g, double rho) {
+  return tube_conductance(tube_gas_share(t, rho), t.length(), k_s, k_g).f;
 }
 
 // Eq. P4 (weight): the share of a tube's excess over the gas that P4's solid-sharing factor c
