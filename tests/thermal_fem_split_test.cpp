@@ -107,3 +107,18 @@ TEST(FemSplit, MissingThermalFemIsANamedErrorWithExitTwo) {
   EXPECT_EQ(help.code, 0) << help.output;
   fs::remove_all(dir);
 }
+
+// thermal-fem cell's named values come from one table each: a wrong one is refused with exit 2,
+// naming the option and every value, before any packing is read.
+TEST(FemSplit, CellRefusesUnknownNamedValues) {
+  const struct {
+    const char *option, *names;
+  } cases[] = {{"--method", "auto, mirror or periodic"}, {"--mesher", "delaunay or hxt"}, {"--geometry", "curved or straight"}};
+  for (const auto& c : cases) {
+    const RunResult r = run(bin("thermal/thermal-fem") + " cell missing.h5 " + c.option + " bent");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(std::string(c.option) + ": unknown value 'bent' (fix: use " + c.names + ")"),
+              std::string::npos)
+        << r.output;
+  }
+}

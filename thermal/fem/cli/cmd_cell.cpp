@@ -8,12 +8,43 @@
 
 #include "fem_cli.hpp"
 #include "gk/atomic_file.hpp"
+#include "gk/choices.hpp"
 #include "gk/cli_main.hpp"
 #include "gk/fem_cell.hpp"
 #include "gk/packing.hpp"
 #include "gk/path_guard.hpp"
 
 namespace gk::fem::cli {
+
+namespace {
+
+// The named values of three options: one row each for the parser and --help.
+const Choices<CellMethod>& method_choices() {
+  static const Choices<CellMethod> c("--method", {{"auto", CellMethod::Auto, "mirror cell where the packing has the planes"},
+                                                  {"mirror", CellMethod::Mirror, "mirror-symmetric cell"},
+                                                  {"periodic", CellMethod::Periodic, "periodic fluctuation"}});
+  return c;
+}
+const Choices<int>& mesher_choices() {  // gmsh's Mesh.Algorithm3D
+  static const Choices<int> c("--mesher", {{"delaunay", 1, "gmsh's Delaunay"}, {"hxt", 10, "gmsh's parallel HXT"}});
+  return c;
+}
+const Choices<bool>& geometry_choices() {  // CellMeshOptions::straight_edges
+  static const Choices<bool> c("--geometry",
+                               {{"curved", false, "P2 on curved tetrahedra"},
+                                {"straight", true, "straight-sided P2: no high-order optimiser, the spheres faceted"}});
+  return c;
+}
+
+// "name (description) | ..." for --help
+template <class E>
+std::string choices_help(const Choices<E>& c) {
+  std::string out;
+  for (const Choice<E>& r : c.rows()) out += fmt::format("{}{} ({})", out.empty() ? "" : " | ", r.name, r.description);
+  return out;
+}
+
+}  // namespace
 
 Run add_cell(CLI::App& cell) {
   struct Options {
@@ -27,7 +58,7 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("packing", o->packing, "fully periodic packing (packer lattice --periodic, periodic-box DEM)")->required();
   cell.add_option("--snapshot", o->snapshot, "index or label (default: last)");
   cell.add_option("--alphas", o->alphas, "k_s / k_g values (>= 1) or 'vacuum', comma separated")->delimiter(',');
-  cell.add_option("--method", o->method, "auto | mirror | periodic (auto: mirror cell where the packing has the planes)");
+  cell.add_option("--method", o->method, choices_help(method_choices()));
   cell.add_option("--axes", o->axes, "mirror cell: the diagonal entries to solve, e.g. z or xyz");
   cell.add_option("--tolerance", o->tolerance, "refine until every diagonal K changes by less than this (relative)");
   cell.add_option("--max-levels", o->max_levels, "meshes at most (each 0.75x the element size of the last)");
@@ -36,10 +67,8 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("--thickness-elements", o->mesh.thickness_elements, "elements per local gas-film thickness");
   cell.add_option("--growth", o->mesh.growth, "element size growth per unit distance from a film or neck ring");
   cell.add_option("--max-size", o->mesh.max_size, "largest element / mean radius");
-  cell.add_option("--mesher", o->mesher, "3-D mesher: delaunay (gmsh's Delaunay) | hxt (gmsh's parallel HXT)");
-  cell.add_option("--geometry", o->geometry,
-                  "curved (P2 on curved tetrahedra) | straight (straight-sided P2: no high-order optimiser, the "
-                  "spheres faceted)");
+  cell.add_option("--mesher", o->mesher, "3-D mesher: " + choices_help(mesher_choices()));
+  cell.add_option("--geometry", o->geometry, choices_help(geometry_choices()));
   cell.add_option("--json", o->json_path, "also write the JSON document here");
 
   return [o](int argc, char** argv) {
@@ -64,16 +93,9 @@ Run add_cell(CLI::App& cell) {
       alphas.push_back(v);
     }
     if (alphas.empty()) throw InputError(src, "--alphas", "no alpha given", "e.g. --alphas 10,vacuum");
-    if (o->method == "auto") o->mesh.method = CellMethod::Auto;
-    else if (o->method == "mirror") o->mesh.method = CellMethod::Mirror;
-    else if (o->method == "periodic") o->mesh.method = CellMethod::Periodic;
-    else throw InputError(src, "--method", "'" + o->method + "' is not a method", "auto | mirror | periodic");
-    if (o->mesher == "delaunay") o->mesh.algorithm3d = 1;
-    else if (o->mesher == "hxt") o->mesh.algorithm3d = 10;
-    else throw InputError(src, "--mesher", "'" + o->mesher + "' is not a mesher", "delaunay | hxt");
-    if (o->geometry == "curved") o->mesh.straight_edges = false;
-    else if (o->geometry == "straight") o->mesh.straight_edges = true;
-    else throw InputError(src, "--geometry", "'" + o->geometry + "' is not a geometry", "curved | straight");
+    o->mesh.method = method_choices().parse(o->method, src);
+    o->mesh.algorithm3d = mesher_choices().parse(o->mesher, src);
+    o->mesh.straight_edges = geometry_choices().parse(o->geometry, src);
     std::vector<int> axes;
     for (char c : o->axes) {
       const auto pos = std::string("xyz").find(c);
