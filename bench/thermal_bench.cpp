@@ -259,11 +259,10 @@ std::vector<std::string> whole_process_cases(const std::string& thermal, const s
   // Issue 19's cost goal: partitioned-bob at most twice the paper model's time, for a pressure
   // sweep and for one pressure, in the same run (ratios, not times, survive these shared machines).
   if (failed.empty() || failed.back() != "thermal solve D40 (packer import)") {
-    const std::vector<std::string> sweep = {thermal, "solve", d40, "--set", "packing.max_overlap=0.1", "--solver",
-                                            "cholmod", "--pressures", "10,100,1000,10000,100000", "--out",
-                                            "/tmp/gk_bench_d40_sweep.h5", "--quiet"};
-    std::vector<std::string> single = sweep;
-    single.erase(single.begin() + 7, single.begin() + 9);  // one pressure: the configured one
+    const std::vector<std::string> single = {thermal,   "solve",   d40,     "--set", "packing.max_overlap=0.1",
+                                             "--solver", "cholmod", "--out", "/tmp/gk_bench_d40_sweep.h5", "--quiet"};
+    std::vector<std::string> sweep = single;  // the same with five pressures
+    sweep.insert(sweep.end(), {"--pressures", "10,100,1000,10000,100000"});
     for (const auto& [name, argv] : {std::pair{"D40 5-pressure sweep", sweep}, std::pair{"D40 one pressure", single}}) {
       std::vector<std::string> partitioned = argv;
       partitioned.insert(partitioned.end(), {"--set", "model.name=partitioned-bob"});
