@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 DEBS := cmake g++ make pkg-config git \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libhdf5-dev libsuitesparse-dev libopenblas-dev libmetis-dev \
-  libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
+  libhypre-dev libopenmpi-dev openmpi-bin libcgal-dev libtbb-dev libgmp-dev libmpfr-dev libboost-dev \
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev \
   liggghts libliggghts-dev gnuplot-nox \
   libgmsh-dev libgetfem-dev python3 \

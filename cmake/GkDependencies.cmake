@@ -6,6 +6,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# TBB (libtbb-dev): CGAL's parallel regular triangulation and the per-grain loops of the radical
+# cells (geometry/src/voronoi_cgal.cpp); its tests set the thread count with a task_arena.
+find_package(TBB REQUIRED)
 
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 

@@ -1,10 +1,13 @@
 # Geometry shared by the stages (below structure and thermal): radical (power) cells and the
 # faces two grains share, from CGAL's regular triangulation, for any Domain.
 find_package(CGAL REQUIRED)
+# CGAL's parallel regular triangulation and the per-grain loops of voronoi_cgal.cpp run on TBB
+# (found in cmake/GkDependencies.cmake); their results do not depend on the thread count.
+include(CGAL_TBB_support)
 
 # CGAL is header-heavy: it lives in these translation units behind a plain interface.
 add_library(gk_geometry STATIC
   src/voronoi_cgal.cpp src/voronoi_periodic_cgal.cpp src/radical_cells.cpp)
 target_include_directories(gk_geometry PUBLIC include)
-target_link_libraries(gk_geometry PUBLIC gk_io PRIVATE CGAL::CGAL)
+target_link_libraries(gk_geometry PUBLIC gk_io PRIVATE CGAL::CGAL CGAL::TBB_support)
 set_target_properties(gk_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -2,9 +2,9 @@
 // neighbour query, the checks, the radical cells, the bond order S6, the per-grain fields),
 // then STRUCTURE.h5 written and phi_V / S6 mapped as `structure analyse` and `structure map`
 // do. Each size runs in a child process, so its peak resident memory and CPU time are its own.
-// At 10^6 grains it prints whether issue 13's goal is met: analyse_structure (the scope of the
-// 19.96 s measured before the one neighbour query: cells, neighbours, S6) below 20 s wall and
-// the child's peak below 1.5 GiB. Wall times depend on the machine's load (printed).
+// At 10^6 grains it prints whether issue 21's goal is met: analyse_structure (the one neighbour
+// query, the cells, S6) at most 10 s wall on 2 cores (issue 13's was 20 s) and the child's peak
+// below 1.5 GiB. Wall times depend on the machine's load (printed).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -33,7 +33,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr double kGoalSeconds = 20, kGoalMiB = 1.5 * 1024;
+constexpr double kGoalSeconds = 10, kGoalMiB = 1.5 * 1024;  // issue 21
 constexpr size_t kGoalGrains = 1000000;
 
 // FCC with about n grains, every centre displaced by up to 5 % of the radius.
@@ -107,12 +107,12 @@ int main(int argc, char** argv) {
   std::printf("phases in s; stage = analyse + write "
               "+ maps; CPU (user + sys) and peak of the whole child, packing generation included\n");
   std::printf(kHeader, "grains", "nbrs", "checks", "cells", "S6", "grain", "analyse", "write", "maps", "stage",
-              "CPU", "peak/MiB", "goal (10^6 grains: analyse < 20 s, peak < 1.5 GiB)");
+              "CPU", "peak/MiB", "goal (10^6 grains: analyse <= 10 s, peak < 1.5 GiB)");
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / fmt::format("structure_bench.{}", getpid());
   std::filesystem::create_directories(dir);
   int rc = 0;
-  std::string goal = "goal: below 20 s and 1.5 GiB at 10^6 grains: not measured (no size >= 10^6)";
+  std::string goal = "goal: at most 10 s and below 1.5 GiB at 10^6 grains: not measured (no size >= 10^6)";
   for (size_t n : sizes) {
     std::fflush(stdout);
     int fd[2];
@@ -142,12 +142,12 @@ int main(int argc, char** argv) {
     const double peak = ru.ru_maxrss / 1024.0;
     std::string verdict = "-";
     if (grains >= kGoalGrains) {
-      const bool time_ok = analyse < kGoalSeconds, memory_ok = peak < kGoalMiB;
+      const bool time_ok = analyse <= kGoalSeconds, memory_ok = peak < kGoalMiB;
       verdict = time_ok && memory_ok ? "met"
                                      : fmt::format("NOT met ({}{}{})", time_ok ? "" : "time",
                                                    time_ok || memory_ok ? "" : ", ", memory_ok ? "" : "memory");
       goal = fmt::format(
-          "goal: below 20 s ({}: analyse {:.2f} s wall, {:.2f} s CPU of all threads; stage {:.2f} s), "
+          "goal: at most 10 s ({}: analyse {:.2f} s wall, {:.2f} s CPU of all threads; stage {:.2f} s), "
           "below 1.5 GiB ({}: peak {:.3f} GiB)",
           time_ok ? "met" : "not met", analyse, analyse_cpu, stage, memory_ok ? "met" : "not met", peak / 1024);
     }

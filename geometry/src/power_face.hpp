@@ -46,12 +46,32 @@ struct End {
   bool wall;
 };
 
-inline void add_to_cell(PowerCells& out, const End& self, const End& other, double distance,
-                        double area, bool counted) {
+// A bounded face between sites a and b (ring = its vertices in order): their distance, its area
+// and whether it counts (not a degenerate sliver).
+struct Measure {
+  double distance;
+  double area;
+  bool counted;
+};
+
+inline Measure measure(const End& a, const End& b, const std::vector<Vec3>& ring) {
+  const Vec3 d = sub(b.centre, a.centre);
+  const double distance = std::sqrt(dot(d, d));
+  const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
+  const double area = polygon_area(ring, u);
+  return {distance, area, area > 1e-10 * std::max(a.weight, b.weight)};
+}
+
+// Self's share of the face: the pyramid with the face as base and the site as apex, V = h A / 3
+// (signed h).
+inline double pyramid(const End& self, const End& other, const Measure& f) {
+  return radical_plane_offset(f.distance, self.weight, other.weight) * f.area / 3;
+}
+
+inline void add_to_cell(PowerCells& out, const End& self, const End& other, const Measure& f) {
   if (self.grain < 0) return;
-  // Pyramid with the face as base and the site as apex: V = h A / 3 (signed h).
-  out.volume[self.grain] += radical_plane_offset(distance, self.weight, other.weight) * area / 3;
-  if (!counted) return;
+  out.volume[self.grain] += pyramid(self, other, f);
+  if (!f.counted) return;
   ++out.faces[self.grain];
   if (other.wall) out.flags[self.grain] |= kCellCutByWall;
 }
@@ -59,14 +79,10 @@ inline void add_to_cell(PowerCells& out, const End& self, const End& other, doub
 // Adds the bounded face between a and b (ring = its vertices in order) to their cells; returns
 // its area.
 inline double add_face(PowerCells& out, const End& a, const End& b, const std::vector<Vec3>& ring) {
-  const Vec3 d = sub(b.centre, a.centre);
-  const double distance = std::sqrt(dot(d, d));
-  const Vec3 u = {d[0] / distance, d[1] / distance, d[2] / distance};
-  const double area = polygon_area(ring, u);
-  const bool counted = area > 1e-10 * std::max(a.weight, b.weight);  // not a degenerate sliver
-  add_to_cell(out, a, b, distance, area, counted);
-  add_to_cell(out, b, a, distance, area, counted);
-  return area;
+  const Measure f = measure(a, b, ring);
+  add_to_cell(out, a, b, f);
+  add_to_cell(out, b, a, f);
+  return f.area;
 }
 
 }  // namespace gk::power_face

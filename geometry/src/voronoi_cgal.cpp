@@ -1,11 +1,21 @@
 // Power cells from a 3-D regular triangulation (CGAL; the periodic one: voronoi_periodic_cgal.cpp).
+// The triangulation is built in parallel (TBB) when CGAL is linked with it; its storage order
+// then changes from run to run, so nothing below depends on it: every cell's power centre is
+// computed from its vertices in site order, every face's ring starts and turns by site indices,
+// and every grain sums its faces in the order of the other site's index. The volumes are thus
+// the same bits for any thread count and any run.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_for.h>
+#endif
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,16 +33,54 @@ using WPoint = K::Weighted_point_3;
 struct CellInfo {
   Vec3 centre{0, 0, 0};
   uint8_t flags = 0;
-  size_t index = 0;  // position in storage order
 };
 
+#ifdef CGAL_LINKED_WITH_TBB
+using Concurrency = CGAL::Parallel_tag;
+#else
+using Concurrency = CGAL::Sequential_tag;
+#endif
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K, Vb0>;
 using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
                                                     CGAL::Discard_hidden_points>;
 using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, K, Cb0>;
-using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, Concurrency>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
+using Cell = Regular::Cell_handle;
+using Vertex = Regular::Vertex_handle;
+
+constexpr uint32_t kInfinite = std::numeric_limits<uint32_t>::max();
+
+// Grains per task of the per-grain loops: a fixed split, so the face list comes out in grain order.
+constexpr size_t kChunk = 2048;
+
+template <class Body>  // body(begin, end) over [0, n) in chunks of kChunk, in parallel when TBB is there
+void for_chunks(size_t n, Body body) {
+  const size_t chunks = (n + kChunk - 1) / kChunk;
+  const auto one = [&](size_t k) { body(k * kChunk, std::min(n, (k + 1) * kChunk)); };
+#ifdef CGAL_LINKED_WITH_TBB
+  tbb::parallel_for(size_t{0}, chunks, one);
+#else
+  for (size_t k = 0; k < chunks; ++k) one(k);
+#endif
+}
+
+// The cells around vertex v (a breadth-first walk over the cells that share a face with v).
+void incident_cells(Vertex v, std::vector<Cell>& cells) {
+  cells.clear();
+  cells.push_back(v->cell());
+  for (size_t k = 0; k < cells.size(); ++k) {
+    const Cell c = cells[k];
+    for (int f = 0; f < 4; ++f) {
+      if (c->vertex(f) == v) continue;  // the face opposite v does not hold v
+      const Cell nb = c->neighbor(f);
+      if (std::find(cells.begin(), cells.end(), nb) == cells.end()) cells.push_back(nb);
+    }
+  }
+}
+
+uint32_t site_of(const Regular& rt, Vertex v) { return rt.is_infinite(v) ? kInfinite : v->info(); }
 
 // The face between sites i and j (one of them real), of area `area`, in out.face_list, seen
 // from a real grain.
@@ -56,84 +104,157 @@ void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t 
   out.face_list.push_back(f);
 }
 
+// One face of grain i's cell: the other site, i's pyramid on it, and whether it counts.
+struct GrainFace {
+  uint32_t other;
+  double pyramid;
+  bool counted;
+};
+
 }  // namespace
 
 PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces) {
   const size_t n_all = sites.centre.size(), n = sites.n_real;
   std::vector<std::pair<WPoint, uint32_t>> points;
   points.reserve(n_all);
+  CGAL::Bbox_3 box;
   for (size_t i = 0; i < n_all; ++i) {
     const auto& p = sites.centre[i];
-    points.emplace_back(WPoint(K::Point_3(p[0], p[1], p[2]), sites.weight[i]),
-                        static_cast<uint32_t>(i));
+    points.emplace_back(WPoint(K::Point_3(p[0], p[1], p[2]), sites.weight[i]), static_cast<uint32_t>(i));
+    box += points.back().first.bbox();
   }
+#ifdef CGAL_LINKED_WITH_TBB
+  Regular::Lock_data_structure locks(box, 50);
+  Regular rt(points.begin(), points.end(), &locks);  // spatially sorted, parallel insertion
+  rt.set_lock_data_structure(nullptr);                // read only from here on
+#else
   Regular rt(points.begin(), points.end());  // spatially sorted insertion
+#endif
   points.clear();
   points.shrink_to_fit();
-
-  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
-    const auto w = rt.geom_traits().construct_weighted_circumcenter_3_object()(
-        c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
-        c->vertex(3)->point());
-    c->info().centre = {w.x(), w.y(), w.z()};
-    const auto& p0 = c->vertex(0)->point();
-    const double power = power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight());
-    c->info().flags = vertex_flags(c->info().centre, power);
-  }
 
   PowerCells out;
   out.volume.assign(n, 0.0);
   out.faces.assign(n, 0);
   out.flags.assign(n, kCellHidden);
+  std::vector<Vertex> vertex_of(n, Vertex());
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
-    if (v->info() < n) out.flags[v->info()] = 0;
+    if (v->info() < n) {
+      vertex_of[v->info()] = v;
+      out.flags[v->info()] = 0;
+    }
 
+  // Power centres, each cell by the lowest site among its vertices (every cell with a real
+  // vertex is reached; cells of images alone bound no grain), its vertices taken in site order.
+  for_chunks(n, [&](size_t begin, size_t end) {
+    std::vector<Cell> cells;
+    for (size_t i = begin; i < end; ++i) {
+      if (vertex_of[i] == Vertex()) continue;
+      incident_cells(vertex_of[i], cells);
+      for (const Cell c : cells) {
+        if (rt.is_infinite(c)) continue;
+        std::array<uint32_t, 4> order{0, 1, 2, 3};
+        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return c->vertex(a)->info() < c->vertex(b)->info(); });
+        if (c->vertex(order[0])->info() != i) continue;
+        const auto& p0 = c->vertex(order[0])->point();
+        const auto w = rt.geom_traits().construct_weighted_circumcenter_3_object()(
+            p0, c->vertex(order[1])->point(), c->vertex(order[2])->point(), c->vertex(order[3])->point());
+        c->info().centre = {w.x(), w.y(), w.z()};
+        const double power = power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight());
+        c->info().flags = vertex_flags(c->info().centre, power);
+      }
+    }
+  });
+
+  // The faces of every real grain i, one per neighbour site j: the ring of power centres around
+  // the edge (i, j) starts at the cell of the lowest pair of other vertices and turns towards the
+  // lower of its two neighbours, and the face is measured from the lower of i and j, so both
+  // grains of a face see the same area bits. i's volume sums its pyramids in the order of j.
   const size_t first_wall = n + sites.n_periodic;
-  auto end = [&](uint32_t k) -> power_face::End {
+  auto end_of = [&](uint32_t k) -> power_face::End {
     return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
   };
-  std::vector<Vec3> ring;
-  // Every finite edge once with the ring of cells around it, in the order of CGAL's
-  // finite_edges() (so the volumes add up in the same order, bit for bit): cells in storage
-  // order, edges (0,1) (0,2) (0,3) (1,2) (1,3) (2,3) of each, an edge taken at the incident
-  // cell first in storage. finite_edges() circulates around every edge of every cell to find
-  // that cell, and the ring needed a second circulation; here one circulation does both.
-  // "First" goes by storage index, not by address as Cell_handle's < does: the addresses of
-  // CGAL's blocks follow the heap (another order in a Python process than in the CLI's).
-  size_t next_index = 0;
-  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c) c->info().index = next_index++;
-  for (auto c = rt.all_cells_begin(); c != rt.all_cells_end(); ++c)
-    for (int a = 0; a < 3; ++a)
-      for (int b = a + 1; b < 4; ++b) {
-        const auto vi = c->vertex(a), vj = c->vertex(b);
-        if (rt.is_infinite(vi) || rt.is_infinite(vj)) continue;
-        const uint32_t i = vi->info(), j = vj->info();
-        if (i >= n && j >= n) continue;  // face between two images
-        ring.clear();
-        bool unbounded = false, first_cell = true;
-        uint8_t bad = 0;
-        auto cc = rt.incident_cells(c, a, b), done = cc;
-        do {
-          const Regular::Cell_handle h = cc;
-          if (h->info().index < c->info().index) {  // taken at that cell
-            first_cell = false;
-            break;
-          }
-          if (rt.is_infinite(h)) {
-            unbounded = true;
-          } else {
-            ring.push_back(h->info().centre);
-            bad |= h->info().flags;
-          }
-        } while (++cc != done);
-        if (!first_cell) continue;
-        if (unbounded) bad |= kCellUnbounded;
-        if (i < n) out.flags[i] |= bad;
-        if (j < n) out.flags[j] |= bad;
-        if (unbounded) continue;
-        const double area = power_face::add_face(out, end(i), end(j), ring);
-        if (record_faces) record_face(out, sites, i, j, ring, area);
+  const size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<PowerCells> recorded(record_faces ? chunks : 0);
+  for_chunks(n, [&](size_t begin, size_t end) {
+    std::vector<Cell> cells;
+    std::vector<std::pair<uint32_t, Cell>> neighbours;  // (site j, a cell holding i and j)
+    std::vector<std::pair<uint64_t, Cell>> keyed;
+    std::vector<Vec3> ring;
+    std::vector<GrainFace> faces;
+    for (size_t i = begin; i < end; ++i) {
+      const Vertex v = vertex_of[i];
+      if (v == Vertex()) continue;
+      incident_cells(v, cells);
+      uint8_t bad = 0;
+      neighbours.clear();
+      for (const Cell c : cells) {
+        if (rt.is_infinite(c)) {
+          bad |= kCellUnbounded;
+        } else {
+          bad |= c->info().flags;
+        }
+        for (int a = 0; a < 4; ++a) {
+          const Vertex w = c->vertex(a);
+          if (w == v || rt.is_infinite(w)) continue;
+          const uint32_t j = w->info();
+          if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& e) { return e.first == j; }))
+            neighbours.emplace_back(j, c);
+        }
       }
+      out.flags[i] |= bad;
+      if (bad & kCellUnbounded) continue;  // no volume: NaN below
+      std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      faces.clear();
+      PowerCells* rec = record_faces ? &recorded[begin / kChunk] : nullptr;
+      for (const auto& [j, c0] : neighbours) {
+        // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
+        keyed.clear();
+        const int ia = c0->index(v);
+        int ja = 0;
+        while (c0->vertex(ja) == v || site_of(rt, c0->vertex(ja)) != j) ++ja;
+        auto cc = rt.incident_cells(c0, ia, ja), done = cc;
+        do {
+          const Cell h = cc;  // finite: a grain with an infinite cell was left above
+          uint32_t other[2], k = 0;
+          for (int a = 0; a < 4; ++a) {
+            const uint32_t site = site_of(rt, h->vertex(a));
+            if (h->vertex(a) != v && site != j) other[k++] = site;
+          }
+          const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
+          keyed.emplace_back(uint64_t(lo) << 32 | hi, h);
+        } while (++cc != done);
+        const size_t m = keyed.size();
+        size_t first = 0;
+        for (size_t k = 1; k < m; ++k)
+          if (keyed[k].first < keyed[first].first) first = k;
+        const bool forward = keyed[(first + 1) % m].first < keyed[(first + m - 1) % m].first;
+        ring.clear();
+        for (size_t k = 0; k < m; ++k) ring.push_back(keyed[forward ? (first + k) % m : (first + m - k) % m].second->info().centre);
+        const uint32_t lo = std::min<uint32_t>(uint32_t(i), j), hi = std::max<uint32_t>(uint32_t(i), j);
+        const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
+        const power_face::End self = end_of(uint32_t(i)), other = end_of(j);
+        faces.push_back({j, power_face::pyramid(self, other, f), f.counted});
+        if (f.counted && other.wall) out.flags[i] |= kCellCutByWall;
+        if (rec && (j >= n || i < j)) record_face(*rec, sites, uint32_t(i), j, ring, f.area);
+      }
+      double volume = 0;
+      int32_t counted = 0;
+      for (const GrainFace& f : faces) {
+        volume += f.pyramid;
+        counted += f.counted;
+      }
+      out.volume[i] = volume;
+      out.faces[i] = counted;
+    }
+  });
+  if (record_faces)
+    for (PowerCells& r : recorded) {
+      const uint32_t offset = static_cast<uint32_t>(out.face_vertices.size());
+      for (CellFace& f : r.face_list) f.first_vertex += offset;
+      out.face_list.insert(out.face_list.end(), r.face_list.begin(), r.face_list.end());
+      out.face_vertices.insert(out.face_vertices.end(), r.face_vertices.begin(), r.face_vertices.end());
+    }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))
       out.volume[i] = std::numeric_limits<double>::quiet_NaN();

@@ -14,6 +14,6 @@ gtest_discover_tests(structure_periodic_test)
 
 # Radical cells pinned bit for bit (volumes, faces, flags) on every domain kind.
 add_executable(structure_cells_pin_test radical_cells_pin_test.cpp)
-target_link_libraries(structure_cells_pin_test PRIVATE gk_structure GTest::gtest_main)
+target_link_libraries(structure_cells_pin_test PRIVATE gk_structure TBB::tbb GTest::gtest_main)
 target_compile_definitions(structure_cells_pin_test PRIVATE GK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(structure_cells_pin_test)

@@ -1,6 +1,10 @@
-// Radical cells pinned to the bits of the volumes, faces and flags they had when the walled and
-// the periodic routes were made one path (issue 21): a digest per domain kind, so a change of a
-// single site, of the site order or of the summation order fails here.
+// Radical cells pinned to the bits of their volumes, faces and flags: a digest per domain kind, so
+// a change of a single site, of the site order or of the summation order fails here. The digests
+// are those of the canonical order (power centres from vertices in site order, rings started and
+// turned by site indices, faces summed by the other site's index; issue 21), which the parallel
+// triangulation needs: the values moved from those of the walled/periodic merge by round-off only
+// (volumes <= 1.1e-15 relative on these cases, 5.6e-14 on a 5000-grain cylinder), faces and
+// flags not at all. The same digests for 1, 2 and 4 threads (ThreadCount below).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +12,8 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+
+#include <tbb/task_arena.h>
 
 #include "gk/packing.hpp"
 #include "gk/voronoi.hpp"
@@ -91,27 +97,61 @@ void expect_pinned(const gk::Snapshot& s, uint64_t volumes_only, uint64_t with_f
 const double kA = 2e-3;  // lattice spacing, m
 
 TEST(RadicalCellsPinned, WalledBox) {
-  expect_pinned(grains(gk::Domain::box(0, 8 * kA, 0, 7 * kA, 0, 9 * kA), kA, 1), 0xfcf2a1d5e41288e5ull, 0x6a6a159e2f4e7198ull);
+  expect_pinned(grains(gk::Domain::box(0, 8 * kA, 0, 7 * kA, 0, 9 * kA), kA, 1), 0x2890b5f9e75cbe3bull, 0x1786abfb74457693ull);
 }
 
 TEST(RadicalCellsPinned, Cylinder) {
-  expect_pinned(grains(gk::Domain::cylinder(0.001, -0.002, 5 * kA, 0, 8 * kA), kA, 2), 0x20e1449dfccc3226ull, 0x26b2a7704129ece2ull);
+  expect_pinned(grains(gk::Domain::cylinder(0.001, -0.002, 5 * kA, 0, 8 * kA), kA, 2), 0x1c6aac4878028509ull, 0x682052bb00bbed54ull);
 }
 
 TEST(RadicalCellsPinned, LaterallyPeriodicBox) {
-  expect_pinned(grains(gk::Domain::laterally_periodic_box(-kA, 7 * kA, 0, 6 * kA, 0, 8 * kA), kA, 3), 0xc8eed50df911c025ull, 0x5b477ead1ffedea7ull);
+  expect_pinned(grains(gk::Domain::laterally_periodic_box(-kA, 7 * kA, 0, 6 * kA, 0, 8 * kA), kA, 3), 0xc168851003a734e9ull, 0xf29b4e6d34e69d6full);
 }
 
 TEST(RadicalCellsPinned, PeriodicBox) {
-  expect_pinned(grains(gk::Domain::periodic_box(0, 7 * kA, 0, 7 * kA, -kA, 6 * kA), kA, 4), 0x6ff0a806f16ab72aull, 0x1599622f3e5547e0ull);
+  expect_pinned(grains(gk::Domain::periodic_box(0, 7 * kA, 0, 7 * kA, -kA, 6 * kA), kA, 4), 0x6dfc304abcf7ca76ull, 0x9722516b6a9ec897ull);
 }
 
 // The stored regression packings (walled boxes), as the structure and thermal stages read them.
 TEST(RadicalCellsPinned, RegressionPackings) {
   const std::string data = GK_SOURCE_DIR "/data/regression/";
-  expect_pinned(gk::read_snapshot(data + "fcc_lattice.h5"), 0xec7257fc33fbef2full, 0x228b45ba8a9de488ull);
-  expect_pinned(gk::read_snapshot(data + "pebbles_cut.h5"), 0xb23a2aac4c734b39ull, 0xc61bc4a4bfefab50ull);
-  expect_pinned(gk::read_snapshot(data + "packer_small.h5"), 0x54674cf8c114c537ull, 0xf97ff783c4f46cfeull);
+  expect_pinned(gk::read_snapshot(data + "fcc_lattice.h5"), 0x771a7a5cc0b10ef2ull, 0x9ab6f42e19cefafaull);
+  expect_pinned(gk::read_snapshot(data + "pebbles_cut.h5"), 0x7f5254a34acef147ull, 0xac4a6f8c7699ab1dull);
+  expect_pinned(gk::read_snapshot(data + "packer_small.h5"), 0xe82dba16b0be18d3ull, 0xa650cc969a62b4d2ull);
+}
+
+// Thread count and repetition change no bit: 20^3 jittered grains (so CGAL's parallel insertion
+// and the per-grain loops split the work) and a perfect simple-cubic lattice of 16^3 (eight
+// co-spherical sites per cube, where the triangulation is decided by CGAL's symbolic
+// perturbation), on 1, 2 and 4 threads and twice on 2 in one process.
+TEST(RadicalCellsPinned, ThreadCountChangesNoBit) {
+  const gk::Snapshot jittered = grains(gk::Domain::box(0, 20 * kA, 0, 20 * kA, 0, 20 * kA), kA, 5);
+  ASSERT_GT(jittered.size(), 7000u);
+  gk::Snapshot lattice;
+  lattice.container = gk::Domain::box(0, 16 * kA, 0, 16 * kA, 0, 16 * kA);
+  for (int z = 0; z < 16; ++z)
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) {
+        lattice.position.push_back({(x + 0.5) * kA, (y + 0.5) * kA, (z + 0.5) * kA});
+        lattice.radius.push_back(0.45 * kA);
+        lattice.id.push_back(int64_t(lattice.size()));
+      }
+  for (const gk::Snapshot* s : {&jittered, static_cast<const gk::Snapshot*>(&lattice)}) {
+    const auto on = [&](int threads, bool faces) {
+      tbb::task_arena arena(threads);
+      uint64_t h = 0;
+      arena.execute([&] { h = digest(gk::radical_cells(*s, 3.0, faces)); });
+      return hex(h);
+    };
+    const std::string one = on(1, false), one_faces = on(1, true);
+    EXPECT_EQ(on(2, false), one);
+    EXPECT_EQ(on(2, false), one);
+    EXPECT_EQ(on(4, false), one);
+    EXPECT_EQ(on(4, true), one_faces);
+  }
+  // A lattice cell is the cube a^3 whatever the triangulation's choices.
+  const gk::PowerCells cells = gk::radical_cells(lattice, 3.0, false);
+  for (double v : cells.volume) ASSERT_NEAR(v, kA * kA * kA, 1e-12 * kA * kA * kA);
 }
 
 }  // namespace
