@@ -76,6 +76,52 @@ TEST(Checks, NetworkCountsGrainsByThePlatesTheirClusterReaches) {
   EXPECT_EQ(cut.grains_top_only, 3u);
 }
 
+// The one-pass layout of units in find_contact_units' order (by i, then increasing j > i) and
+// Eigen's triplets for any other order give the same matrix and right-hand side: a repeated pair
+// (periodic images: three units, the first inactive), plate units, a held grain at each end, an
+// excluded grain.
+TEST(Checks, NetworkLayoutDoesNotDependOnUnitOrder) {
+  using K = gk::UnitKind;
+  const std::vector<gk::ContactUnit> ordered = {
+      unit(0, gk::kBottomPlate, K::WallContact), unit(0, 1, K::PairContact), unit(0, 2, K::PairGap),
+      unit(1, 2, K::PairContact), unit(1, 2, K::PairGap), unit(1, 2, K::PairGap), unit(1, 4, K::PairContact),
+      unit(2, 3, K::PairContact), unit(3, 5, K::PairGap), unit(4, 5, K::PairContact),
+      unit(5, gk::kTopPlate, K::WallContact), unit(6, 7, K::PairContact)};
+  const std::vector<double> g = {2.0, 1.0, 0.5, 0.0, 0.25, 0.125, 3.0, 1.5, 0.75, 1.25, 4.0, 1.0};
+  std::vector<gk::HeldAt> held(8, gk::HeldAt::Free);
+  held[3] = gk::HeldAt::Top;
+  held[4] = gk::HeldAt::Bottom;
+  // The same units in another order: pairs (j, i) swapped and the list reversed.
+  std::vector<gk::ContactUnit> shuffled(ordered.rbegin(), ordered.rend());
+  std::vector<double> g_shuffled(g.rbegin(), g.rend());
+  for (gk::ContactUnit& u : shuffled)
+    if (!u.is_wall() && u.i == 1 && u.j == 4) std::swap(u.i, u.j);
+  gk::PlateTemperatures plates;
+  plates.bottom = 1;
+  plates.top = 0;
+  auto net_a = gk::build_reduced_network(8, ordered, g, held);
+  auto net_b = gk::build_reduced_network(8, shuffled, g_shuffled, held);
+  std::vector<double> rhs_a, rhs_b;
+  gk::assemble(net_a, ordered, g, plates, rhs_a);
+  gk::assemble(net_b, shuffled, g_shuffled, plates, rhs_b);
+  EXPECT_TRUE(net_a.one_pass_layout);
+  EXPECT_FALSE(net_b.one_pass_layout);
+  ASSERT_EQ(net_a.unknowns(), 4u);  // 0, 1, 2, 5 (3, 4 held; 6, 7 reach no boundary)
+  EXPECT_EQ(net_a.excluded_grains, 2u);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(net_a.matrix), b = Eigen::MatrixXd(net_b.matrix);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(rhs_a, rhs_b);
+  EXPECT_EQ(net_a.nonzeros(), net_b.nonzeros());
+  // By hand: unknowns 0, 1, 2, 5 are grains 0, 1, 2, 5. Grain 1's diagonal: 1.0 (0-1) + 0.25 +
+  // 0.125 (the active units of pair 1-2) + 3.0 (to held grain 4); pair 1-2 stored once, -0.375.
+  EXPECT_DOUBLE_EQ(a(1, 1), 4.375);
+  EXPECT_DOUBLE_EQ(a(2, 1), -0.375);
+  EXPECT_DOUBLE_EQ(a(0, 0), 3.5);              // plate 2.0, pairs 1.0 and 0.5
+  EXPECT_DOUBLE_EQ(rhs_a[0], 2.0);             // bottom plate at 1
+  EXPECT_DOUBLE_EQ(rhs_a[1], 3.0);             // held grain 4 at the bottom temperature
+  EXPECT_DOUBLE_EQ(rhs_a[3], 1.25 * 1 + 0.0);  // grain 5: held 4 (bottom) and the top plate at 0
+}
+
 TEST(Checks, SolutionsThatCannotBeRightAreRefused) {
   gk::SolveResult good;
   good.pressure = 1e3;

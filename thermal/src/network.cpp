@@ -32,6 +32,99 @@ int64_t value_slot(const SymmetricLower& a, int64_t row, int64_t col) {
   return std::lower_bound(rows + a.outerIndexPtr()[col], rows + a.outerIndexPtr()[col + 1], row) - rows;
 }
 
+// The unknown at the far end of a unit (-1: a plate, a held or an excluded grain).
+int64_t unknown_j(const ReducedNetwork& net, const ContactUnit& c) {
+  return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j];
+}
+
+// The lower triangle laid out column by column in one pass when the pair units come as
+// find_contact_units makes them, by grain i and then increasing j > i (unknowns keep the grain
+// order, so each column's rows arrive sorted): no triplets, no search for a slot. Returns false,
+// having changed nothing, for any other order.
+bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& units) {
+  const size_t m = net.unknowns();
+  std::vector<int64_t> outer(m + 1, 0);
+  for (size_t k = 0; k < m; ++k) outer[k + 1] = 1;  // the diagonal
+  // A pair (i, j) listed more than once (periodic images) has one entry, whichever of its units
+  // are active.
+  int32_t last_i = -1, last_j = -1;
+  bool entered = false;
+  for (size_t u = 0; u < units.size(); ++u) {
+    const ContactUnit& c = units[u];
+    if (c.is_wall()) continue;
+    if (c.j <= c.i || c.i < last_i || (c.i == last_i && c.j < last_j)) return false;
+    if (c.i != last_i || c.j != last_j) {
+      last_i = c.i;
+      last_j = c.j;
+      entered = false;
+    }
+    if (!net.active[u] || entered) continue;
+    const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
+    if (a >= 0 && b >= 0) {
+      ++outer[a + 1];
+      entered = true;
+    }
+  }
+  for (size_t k = 0; k < m; ++k) outer[k + 1] += outer[k];
+  net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
+  net.matrix.resizeNonZeros(outer[m]);
+  std::copy(outer.begin(), outer.end(), net.matrix.outerIndexPtr());
+  int64_t* rows = net.matrix.innerIndexPtr();
+  std::fill(net.matrix.valuePtr(), net.matrix.valuePtr() + outer[m], 0.0);
+  std::vector<int64_t> next(outer.begin(), outer.end() - 1);
+  for (size_t k = 0; k < m; ++k) rows[next[k]++] = static_cast<int64_t>(k);  // diagonal first
+  net.slot_diag_i.assign(units.size(), -1);
+  net.slot_diag_j.assign(units.size(), -1);
+  net.slot_off.assign(units.size(), -1);
+  last_i = last_j = -1;
+  int64_t slot = -1;  // the entry of the current pair, once made
+  for (size_t u = 0; u < units.size(); ++u) {
+    const ContactUnit& c = units[u];
+    if (!c.is_wall() && (c.i != last_i || c.j != last_j)) {
+      last_i = c.i;
+      last_j = c.j;
+      slot = -1;
+    }
+    if (!net.active[u]) continue;
+    const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
+    if (a >= 0) net.slot_diag_i[u] = outer[a];
+    if (b >= 0) net.slot_diag_j[u] = outer[b];
+    if (a >= 0 && b >= 0) {
+      if (slot < 0) {
+        slot = next[a]++;
+        rows[slot] = b;
+      }
+      net.slot_off[u] = slot;
+    }
+  }
+  return true;
+}
+
+// Any unit order: Eigen merges the triplets, and each unit's slots are found by search.
+void lay_out_by_triplets(ReducedNetwork& net, const std::vector<ContactUnit>& units) {
+  const size_t m = net.unknowns();
+  std::vector<Eigen::Triplet<double, int64_t>> entries;
+  entries.reserve(m + units.size());
+  for (size_t k = 0; k < m; ++k) entries.emplace_back(k, k, 0.0);
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!net.active[u]) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(net, units[u]);
+    if (a >= 0 && b >= 0) entries.emplace_back(std::max(a, b), std::min(a, b), 0.0);
+  }
+  net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
+  net.matrix.setFromTriplets(entries.begin(), entries.end());  // compressed, rows sorted
+  net.slot_diag_i.assign(units.size(), -1);
+  net.slot_diag_j.assign(units.size(), -1);
+  net.slot_off.assign(units.size(), -1);
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (!net.active[u]) continue;
+    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(net, units[u]);
+    if (a >= 0) net.slot_diag_i[u] = value_slot(net.matrix, a, a);
+    if (b >= 0) net.slot_diag_j[u] = value_slot(net.matrix, b, b);
+    if (a >= 0 && b >= 0) net.slot_off[u] = value_slot(net.matrix, std::max(a, b), std::min(a, b));
+  }
+}
+
 }  // namespace
 
 ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& units,
@@ -73,33 +166,13 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   }
 
   // Lower-triangle pattern: the diagonal of every unknown plus one entry per active pair of two
-  // unknowns (Eigen merges repeated pairs). A unit to a plate or a held grain adds to its
-  // unknown's diagonal only.
-  const size_t m = net.unknowns();
+  // unknowns (repeated pairs share it). A unit to a plate or a held grain adds to its unknown's
+  // diagonal only.
   net.active.assign(units.size(), 0);
-  auto unknown_j = [&](const ContactUnit& c) { return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j]; };
-  std::vector<Eigen::Triplet<double, int64_t>> entries;
-  entries.reserve(m + units.size());
-  for (size_t k = 0; k < m; ++k) entries.emplace_back(k, k, 0.0);
-  for (size_t u = 0; u < units.size(); ++u) {
-    if (!(g[u] > 0) || !net.kept(units[u].i)) continue;  // both ends share a cluster
-    net.active[u] = 1;
-    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
-    if (a >= 0 && b >= 0) entries.emplace_back(std::max(a, b), std::min(a, b), 0.0);
-  }
-  net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
-  net.matrix.setFromTriplets(entries.begin(), entries.end());  // compressed, rows sorted
-
-  net.slot_diag_i.assign(units.size(), -1);
-  net.slot_diag_j.assign(units.size(), -1);
-  net.slot_off.assign(units.size(), -1);
-  for (size_t u = 0; u < units.size(); ++u) {
-    if (!net.active[u]) continue;
-    const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(units[u]);
-    if (a >= 0) net.slot_diag_i[u] = value_slot(net.matrix, a, a);
-    if (b >= 0) net.slot_diag_j[u] = value_slot(net.matrix, b, b);
-    if (a >= 0 && b >= 0) net.slot_off[u] = value_slot(net.matrix, std::max(a, b), std::min(a, b));
-  }
+  for (size_t u = 0; u < units.size(); ++u)
+    if (g[u] > 0 && net.kept(units[u].i)) net.active[u] = 1;  // else both ends share a cluster
+  net.one_pass_layout = lay_out_in_unit_order(net, units);
+  if (!net.one_pass_layout) lay_out_by_triplets(net, units);
   return net;
 }
 

@@ -40,6 +40,8 @@ struct ReducedNetwork {
   // Slots of each unit's contributions in matrix.valuePtr() (-1 where none).
   std::vector<int64_t> slot_diag_i, slot_diag_j, slot_off;
   std::vector<uint8_t> active;  // unit linked in the network (conductance > 0, grains kept)
+  // The pattern was laid out in one pass (units in find_contact_units' order), not by triplets.
+  bool one_pass_layout = false;
   size_t unknowns() const { return grain_of_unknown.size(); }
   // Grain with a temperature: an unknown or a held grain (not excluded).
   bool kept(int32_t grain) const { return unknown_of_grain[grain] >= 0 || held[grain] != HeldAt::Free; }
