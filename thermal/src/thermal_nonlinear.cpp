@@ -138,12 +138,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
   // Initial guess: linear in height between the plates (the adiabatic one: the other's
   // temperature); a radiosity node starts at its grain's, a plate's at the plates' mean.
   std::vector<double> temperature(nodes);
-  const double z0 = s.container.z_bottom, height = s.container.height();
-  for (size_t i = 0; i < n; ++i) {
-    const double f = std::clamp((s.position[i][2] - z0) / height, 0.0, 1.0);
-    temperature[i] = c.initial_guess == InitialGuess::Uniform ? 0.5 * (plates.bottom + plates.top)
-                                             : plates.bottom + f * (plates.top - plates.bottom);
-  }
+  for (size_t i = 0; i < n; ++i) temperature[i] = start_temperature(s.position[i][2], plates);
   for (size_t i = 0; i < n; ++i)
     if (layers_.held[i] != HeldAt::Free) temperature[i] = plates.of(layers_.held[i]);
   for (size_t k = n; k < nodes; ++k) {
@@ -291,7 +286,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
         r.t_max = temperature[i];
         r.t_max_grain = static_cast<int64_t>(i);
       }
-    const double q_bed = r.power_generated / s.container.volume();
+    const double q_bed = r.power_generated / s.container.volume(), height = s.container.height();
     r.k_slab = adiabatic_top      ? slab_conductivity_for_peak(q_bed, height, r.t_max, plates.bottom, plates.bottom, true)
                : adiabatic_bottom ? slab_conductivity_for_peak(q_bed, height, r.t_max, plates.top, plates.top, true)
                                   : slab_conductivity_for_peak(q_bed, height, r.t_max, plates.bottom, plates.top, false);

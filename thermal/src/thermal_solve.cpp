@@ -40,6 +40,20 @@ void check_grain_layers(const GrainLayers& layers, size_t grains, const std::str
 }
 }  // namespace
 
+// solver.initial_guess: linear in height between the plates (the heat-conduction profile of a
+// uniform bed), or the plates' mean everywhere.
+double ThermalProblem::start_temperature(double z, const PlateTemperatures& plates) const {
+  if (config_.initial_guess == InitialGuess::Uniform) return 0.5 * (plates.bottom + plates.top);
+  const double f = std::clamp((z - snapshot_.container.z_bottom) / snapshot_.container.height(), 0.0, 1.0);
+  return plates.bottom + f * (plates.top - plates.bottom);
+}
+
+std::vector<double> ThermalProblem::linear_start(const ReducedNetwork& net, const PlateTemperatures& plates) const {
+  std::vector<double> x0(net.unknowns());
+  for (size_t k = 0; k < x0.size(); ++k) x0[k] = start_temperature(snapshot_.position[net.grain_of_unknown[k]][2], plates);
+  return x0;
+}
+
 ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::string packing_file)
     : snapshot_(std::move(snapshot)), config_(std::move(config)), packing_file_(std::move(packing_file)) {
   auto t0 = std::chrono::steady_clock::now();
@@ -103,6 +117,7 @@ std::vector<SolveResult> ThermalProblem::solve_linear(const std::vector<double>&
   std::vector<SolveResult> out;
   ReducedNetwork net;
   std::unique_ptr<LinearSolver> solver;
+  std::vector<double> last_x;
   const PlateTemperatures plates = plate_temperatures(snapshot_.container);
   for (double p : pressures) {
     SolveResult r;
@@ -144,7 +159,12 @@ std::vector<SolveResult> ThermalProblem::solve_linear(const std::vector<double>&
     assemble(net, units_, g, plates, rhs);
     r.assemble_s = seconds_since(t0);
     solver->factorize(net.matrix);
+    // An iterative solver starts from the last pressure's temperatures when the network is the
+    // same, else from solver.initial_guess: fewer iterations to the same tolerance (relative to
+    // the right-hand side; 22 -> 19 at 10^6 grains with the linear start).
+    if (!solver->direct()) solver->set_initial_guess(analysed ? linear_start(net, plates) : last_x);
     std::vector<double> x = solver->solve(rhs);
+    last_x = x;
 
     t0 = std::chrono::steady_clock::now();
     std::vector<double> temperature(snapshot_.size(), std::numeric_limits<double>::quiet_NaN());

@@ -102,6 +102,9 @@ class ThermalProblem {
   void post_process(const std::vector<ContactUnit>& units, const std::vector<double>& g,
                     const std::vector<double>& temperature, const PlateTemperatures& plates, double pressure,
                     SolveResult& r) const;
+  // solver.initial_guess at height z, and for every unknown of `net` (an iterative solver's start).
+  double start_temperature(double z, const PlateTemperatures& plates) const;
+  std::vector<double> linear_start(const ReducedNetwork& net, const PlateTemperatures& plates) const;
   // Today's linear solve: 1 K about gas.temperature, constant properties.
   std::vector<SolveResult> solve_linear(const std::vector<double>& pressures,
                                         const std::function<void(const std::string&)>& progress) const;
