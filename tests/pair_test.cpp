@@ -31,6 +31,17 @@ TEST(Pair, ThermalLinkCriterion) {
   EXPECT_FALSE(gk::thermally_linked(-1e-300, 1.0, 0.0)); // any gap, eps = 0: contacts only
 }
 
+// By hand: r_i = 1, r_max = 1.5, eps = 0.5: 1 + 1.5 + 0.5 * (2 * 1 * 1.5 / 2.5) = 3.1; a pair of
+// those radii that far apart is just linked, and no smaller partner reaches further.
+TEST(Pair, LinkReach) {
+  EXPECT_DOUBLE_EQ(gk::link_reach(1.0, 1.5, 0.5), 3.1);
+  EXPECT_DOUBLE_EQ(gk::link_reach(1.0, 1.0, 0.0), 2.0);  // contacts only
+  EXPECT_TRUE(gk::thermally_linked(gk::pair_overlap(1.0, 1.5, 3.1 - 1e-12), gk::effective_radius(1.0, 1.5), 0.5));
+  EXPECT_FALSE(gk::thermally_linked(gk::pair_overlap(1.0, 1.5, 3.1 + 1e-9), gk::effective_radius(1.0, 1.5), 0.5));
+  for (double r_j : {0.5, 1.0, 1.25})
+    EXPECT_FALSE(gk::thermally_linked(gk::pair_overlap(1.0, r_j, 3.1 - 1e-9), gk::effective_radius(1.0, r_j), 0.5));
+}
+
 TEST(Pair, HertzContactRadius) {
   expect_rel(gk::hertz_contact_radius(2.0, 0.25), 0.5);  // sqrt(2 * 0.25 / 2)
   expect_rel(gk::hertz_contact_radius(1e-3, 2e-6), std::sqrt(1e-9));

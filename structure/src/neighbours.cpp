@@ -9,11 +9,6 @@
 namespace gk {
 namespace {
 
-// Largest centre distance at which grain i can still be linked to any grain (radius <= r_max).
-double link_reach(double r_i, double r_max, double gap_epsilon) {
-  return r_i + r_max + gap_epsilon * effective_radius(r_i, r_max);
-}
-
 // Radius of a sphere holding `count` centres at the grains' mean density (bounding box widened
 // by a diameter, so a flat layer gives a finite value): a grid this coarse finds the 12 nearest
 // neighbours of an interior grain in its 27 cells.

@@ -68,9 +68,10 @@ void pair_units_of(const Snapshot& s, const NeighbourQuery& query, size_t i, dou
 std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff, bool plate_units) {
   const size_t n = s.size();
   const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
-  // Largest reach of any pair: r_i + r_j + eps r_ij <= 2 r_max (1 + eps).
-  const double reach = 2 * r_max * (1 + gap_cutoff);
-  const NeighbourQuery query(s.container, s.position, reach);
+  // Cells as wide as the largest reach of any pair; each grain searches only its own reach (with
+  // a 1e-12 margin: a pair exactly at the cutoff is decided by the exact test in pair_units_of).
+  const auto reach = [&](double r_i) { return link_reach(r_i, r_max, gap_cutoff) * (1 + 1e-12); };
+  const NeighbourQuery query(s.container, s.position, reach(r_max));
 
   // Grains are split into contiguous blocks, one per thread; concatenating the blocks in order
   // gives the same units, in the same order (i, then j), whatever the thread count.
@@ -85,7 +86,7 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
     try {
       std::vector<Neighbour> near;
       for (size_t i = n * b / blocks; i < n * (b + 1) / blocks; ++i)
-        pair_units_of(s, query, i, reach, gap_cutoff, near, part[b]);
+        pair_units_of(s, query, i, reach(s.radius[i]), gap_cutoff, near, part[b]);
     } catch (const InputError& e) {
       error[b] = e;
     }

@@ -24,6 +24,12 @@ inline bool thermally_linked(double overlap, double r_eff, double gap_epsilon) {
   return -overlap <= gap_epsilon * r_eff;
 }
 
+// Largest centre distance at which grain i can still be linked to any grain of radius <= r_max:
+// r_i + r_max + eps r_eff (r_eff grows with both radii).
+inline double link_reach(double r_i, double r_max, double gap_epsilon) {
+  return r_i + r_max + gap_epsilon * effective_radius(r_i, r_max);
+}
+
 // Hertz contact radius a = sqrt(r_ij d / 2) (sec. 2.1); 0 without overlap.
 inline double hertz_contact_radius(double r_ij, double overlap) {
   return std::sqrt(r_ij * std::max(overlap, 0.0) / 2);
