@@ -66,6 +66,26 @@ TEST(RunOrder, QuasiEquilibriumRuleOnTheRecordedRuns) {
   EXPECT_EQ(gk::s6_quasi_equilibrium({3.54, 6.04, 8.77, 9.00}, 0.05), gk::SteadyBy::Ordered);
 }
 
+// The runs of docs/results/vibration-rule-2026-12-24 under this rule with a 64 s cap: mean
+// interior S6 at 1, 2, ... s as the packer logged it (three decimals), and where each stopped.
+// D50 seed 2 needed 64 s because 16 -> 32 s changed S6 by 5.06 %; D30 seed 3 (a run stopped by
+// hand at 32 s) still gains 28 % per doubling at S6 2.5.
+const std::vector<RecordedSeries> kRecordedToTheRule = {
+    {"D40_H60 seed 1", {1.347, 1.731, 2.261, 4.847, 7.494, 7.597}, 5},
+    {"D40_H60 seed 2", {1.210, 1.468, 2.077, 4.039, 6.415, 8.398, 8.469}, 6},
+    {"D40_H60 seed 3", {1.259, 1.446, 2.500, 4.219, 6.902, 8.421, 8.574}, 6},
+    {"D50_H25 seed 1", {2.272, 3.541, 6.038, 8.768, 9.005}, 4},
+    {"D50_H25 seed 2", {1.767, 2.755, 4.367, 7.462, 8.633, 9.070, 9.473}, 6},
+    {"D50_H25 seed 3", {1.693, 3.167, 4.782, 8.048, 8.636, 8.611}, 5},
+    {"D30_H75 seed 3", {0.801, 0.990, 1.143, 1.721, 1.967, 2.527}, -1},
+};
+
+TEST(RunOrder, QuasiEquilibriumRuleWhereTheRunsStopped) {
+  for (const RecordedSeries& r : kRecordedToTheRule) EXPECT_EQ(first_stop(r.s6, 0.05), r.stops_at) << r.name;
+  EXPECT_FALSE(gk::s6_steady(8.633, 9.070, 0.05));  // +5.06 %
+  EXPECT_TRUE(gk::s6_steady(9.070, 9.473, 0.05));   // +4.44 %
+}
+
 // A bed that settles below the ordered level stops after two flat doublings, not one; an
 // ordered bed still rising does not stop; a series shorter than one doubling never does; a
 // series that never flattens runs to the cap (the caller's max_duration).
