@@ -240,7 +240,8 @@ TEST(Network, SweepEqualsSeparateSolves) {
 }
 
 // The iterative solvers against the direct one on the D40 packing, at a low pressure (gaps
-// 1e3x weaker than contacts: alpha ~ 500) and at 1e5 Pa; and for the contact-only model.
+// 1e3x weaker than contacts: alpha ~ 500) and at 1e5 Pa (started from the 10 Pa solution); and
+// for the contact-only model.
 TEST(Network, CholmodAmgAndPcgAgree) {
   auto s = gk::read_liggghts_dump("data/external/D40_glass_E5MPa_10kPa.dump").front();
   s.container = gk::Domain::cylinder(0, 0, 0.020, 0, 0.0410900972);
@@ -252,7 +253,12 @@ TEST(Network, CholmodAmgAndPcgAgree) {
       for (size_t k = 0; k < 2; ++k) {
         EXPECT_EQ(a[k].solver, "cholmod");
         EXPECT_EQ(b[k].solver, solver);
-        EXPECT_GT(b[k].timings.iterations, 0);
+        // The contact-only model's conductances do not depend on the pressure: the second solve
+        // starts from its own solution and has nothing left to do (hypre's PCG still takes one).
+        if (k == 0 || model == "modified-bob")
+          EXPECT_GT(b[k].timings.iterations, 1) << model << " " << solver;
+        else
+          EXPECT_LE(b[k].timings.iterations, 1) << model << " " << solver;
         EXPECT_NEAR(b[k].k_eff_flux / a[k].k_eff_flux, 1.0, 1e-8) << model << " " << solver;
         EXPECT_NEAR(b[k].k_eff_gradient / a[k].k_eff_gradient, 1.0, 1e-8) << model << " " << solver;
         EXPECT_LE(b[k].heat_balance, 1e-10) << model << " " << solver;

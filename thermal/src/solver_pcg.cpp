@@ -65,13 +65,25 @@ class PcgSolver : public IterativeSolver {
   Eigen::VectorXd solve_one(const Eigen::VectorXd& b) override {
     const double b_norm = b.norm();
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n_);
+    // A caller's start x0 (the last pressure's temperatures): the correction A e = b - A x0 is
+    // solved, to the same tolerance relative to b.
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n_);
+    const bool start = initial_guess_.size() == static_cast<size_t>(n_);
+    if (start) x0 = Eigen::Map<const Eigen::VectorXd>(initial_guess_.data(), n_);
+    initial_guess_.clear();
     if (b_norm == 0) return x;
-    // Transformed system P^-1 S A S P^-T y = P^-1 S b; x = S P^-T y. Its residual is
-    // P^-1 S (b - A x), so the stop test on it is confirmed on the true residual.
+    // Transformed system P^-1 S A S P^-T y = P^-1 S (b - A x0); x = x0 + S P^-T y. Its residual
+    // is P^-1 S (b - A x), so the stop test on it is confirmed on the true residual.
     Eigen::VectorXd y = Eigen::VectorXd::Zero(n_), r = scale_.cwiseProduct(b), q(n_), t(n_);
     forward(r);
+    double target = tol_ * tol_ * r.squaredNorm();
+    if (start) {
+      r = scale_.cwiseProduct(b - a_ * x0);
+      forward(r);
+    }
     Eigen::VectorXd p = r;
-    double rho = r.squaredNorm(), target = tol_ * tol_ * rho;
+    double rho = r.squaredNorm();
+    if (start && rho <= target && (b - a_ * x0).norm() <= tol_ * b_norm) return x0;  // nothing left to do
     const int max_iterations = std::max(1000, n_);
     double true_residual = std::numeric_limits<double>::infinity();  // until the proxy first passes
     int iterations = 0;
@@ -89,6 +101,7 @@ class PcgSolver : public IterativeSolver {
       ++iterations;
       if (rho_next <= target) {
         to_original(y, x);
+        x += x0;
         true_residual = (b - a_ * x).norm() / b_norm;
         if (true_residual <= tol_) break;
         target *= 0.25 * (tol_ / true_residual) * (tol_ / true_residual);  // the proxy was loose
@@ -99,6 +112,7 @@ class PcgSolver : public IterativeSolver {
     timings_.iterations = std::max(timings_.iterations, iterations);
     if (!(true_residual <= tol_)) {  // ran out of iterations
       to_original(y, x);
+      x += x0;
       true_residual = (b - a_ * x).norm() / b_norm;
       if (!(true_residual <= tol_))
         throw std::runtime_error("PCG did not converge: relative residual " + std::to_string(true_residual) +
