@@ -124,6 +124,13 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
     box += points.back().first.bbox();
   }
 #ifdef CGAL_LINKED_WITH_TBB
+  // The lock grid spans the sites, widened so that no axis is flat (the largest radius, or a
+  // millionth of the widest extent for weightless sites).
+  const double w_max = sites.weight.empty() ? 0.0 : *std::max_element(sites.weight.begin(), sites.weight.end());
+  const double extent = std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin(), 1.0});
+  const double margin = std::max(std::sqrt(std::max(w_max, 0.0)), 1e-6 * extent);
+  box = CGAL::Bbox_3(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin, box.xmax() + margin,
+                     box.ymax() + margin, box.zmax() + margin);
   Regular::Lock_data_structure locks(box, 50);
   Regular rt(points.begin(), points.end(), &locks);  // spatially sorted, parallel insertion
   rt.set_lock_data_structure(nullptr);                // read only from here on
