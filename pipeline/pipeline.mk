@@ -119,9 +119,10 @@ endif
 GEOMS := D30_H75 D40_H60 D50_H25
 FIG := $(PAPER)/figures
 # DEM seeds per geometry: case DIR = $(PAPER)/GEOM_seedN (claims.py groups cases by geometry).
-# Three for every geometry (issue 23). With the 64 s caps a 5000-grain run costs up to ~47 min on
-# one core (packer/README.md), so `make paper` no longer fits 2 h: PAPER_SEEDS_D30_H75=1 drops
-# two of its nine runs. PAPER_SEEDS="1 2 3" sets every geometry at once.
+# Three for every geometry (issue 23). With the quasi-equilibrium rule (64 s caps for D40 and D50,
+# 32 s for D30) a 5000-grain run costs 16-60 min on one core (packer/README.md), so `make paper`
+# no longer fits 2 h: PAPER_SEEDS_D30_H75=1 drops two of its nine runs. PAPER_SEEDS="1 2 3" sets
+# every geometry at once.
 PAPER_SEEDS_D30_H75 ?= 1 2 3
 PAPER_SEEDS_D40_H60 ?= 1 2 3
 PAPER_SEEDS_D50_H25 ?= 1 2 3

@@ -1,6 +1,6 @@
 # Fig. 5b: mean interior S6 of every seed against vibration duration, one panel per geometry,
 # each curve to the snapshot where its run stopped (the quasi-equilibrium rule or the cap,
-# X.run.json vibration.stop); error bars: the standard error of the mean over interior grains.
+# X.run.json vibration.stop).
 load scriptdir.'/common.gp'
 set multiplot layout 1,3
 set xlabel "vibration duration / s"

@@ -2,7 +2,8 @@
 // neighbour query, the checks, the radical cells, the bond order S6, the per-grain fields),
 // then STRUCTURE.h5 written and phi_V / S6 mapped as `structure analyse` and `structure map`
 // do. Each size runs in a child process, so its peak resident memory and CPU time are its own.
-// At 10^6 grains it prints whether issue 21's goal is met: analyse_structure (the one neighbour
+// Up to 2e5 grains it computes the radical cells twice in one process and fails unless the
+// volumes are the same bits. At 10^6 grains it prints whether issue 21's goal is met: analyse_structure (the one neighbour
 // query, the cells, S6) at most 10 s wall on 2 cores (issue 13's was 20 s) and the child's peak
 // below 1.5 GiB. Wall times depend on the machine's load (printed).
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -28,6 +30,7 @@
 #include "gk/statistics.hpp"
 #include "gk/structure.hpp"
 #include "gk/structure_io.hpp"
+#include "gk/voronoi.hpp"
 
 namespace {
 
@@ -85,10 +88,18 @@ int run_case(size_t n, const std::string& dir) {
   const double t_maps = gk::seconds_since(t0);
 
   const double stage = ph.total + t_write + t_maps;
+  // Up to 2e5 grains the radical cells are computed a second time in this process: the volumes
+  // must be the same bits (1: identical, 0: not, -1: not checked at this size).
+  int same_bits = -1;
+  if (s.size() <= 200000) {
+    const gk::PowerCells again = gk::radical_cells(s, gk::StructureOptions{}.image_depth_diameters);
+    same_bits = again.volume.size() == r.grains.volume.size() &&
+                std::memcmp(again.volume.data(), r.grains.volume.data(), again.volume.size() * sizeof(double)) == 0;
+  }
   std::printf("%10zu %6.2f %6.2f %7.2f %6.2f %6.2f %8.2f %6.2f %6.2f %8.2f", s.size(), ph.neighbours,
               ph.checks, ph.cells, ph.bond_order, ph.per_grain, ph.total, t_write, t_maps, stage);
   std::fflush(stdout);
-  const std::string report = fmt::format("{} {:.6f} {:.6f} {:.6f}\n", s.size(), ph.total, stage, analyse_cpu);
+  const std::string report = fmt::format("{} {:.6f} {:.6f} {:.6f} {}\n", s.size(), ph.total, stage, analyse_cpu, same_bits);
   return write(3, report.data(), report.size()) == ssize_t(report.size()) ? 0 : 1;
 }
 
@@ -112,6 +123,7 @@ int main(int argc, char** argv) {
       std::filesystem::temp_directory_path() / fmt::format("structure_bench.{}", getpid());
   std::filesystem::create_directories(dir);
   int rc = 0;
+  std::string bits;  // the bit-identity lines of the sizes that check it
   std::string goal = "goal: at most 10 s and below 1.5 GiB at 10^6 grains: not measured (no size >= 10^6)";
   for (size_t n : sizes) {
     std::fflush(stdout);
@@ -137,7 +149,13 @@ int main(int argc, char** argv) {
     }
     size_t grains = 0;
     double analyse = 0, stage = 0, analyse_cpu = 0;
-    std::sscanf(buf, "%zu %lf %lf %lf", &grains, &analyse, &stage, &analyse_cpu);
+    int same_bits = -1;
+    std::sscanf(buf, "%zu %lf %lf %lf %d", &grains, &analyse, &stage, &analyse_cpu, &same_bits);
+    if (same_bits >= 0) {
+      bits = fmt::format("{}two calls of the radical cells in one process ({} grains): volumes {}\n", bits, grains,
+                         same_bits ? "bit-identical" : "NOT bit-identical");
+      if (!same_bits) rc = 1;
+    }
     const double cpu = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
     const double peak = ru.ru_maxrss / 1024.0;
     std::string verdict = "-";
@@ -155,7 +173,7 @@ int main(int argc, char** argv) {
   }
   double load_end[1] = {0};
   getloadavg(load_end, 1);
-  std::printf("load average %.2f at the end\n%s\n", load_end[0], goal.c_str());
+  std::printf("load average %.2f at the end\n%s%s\n", load_end[0], bits.c_str(), goal.c_str());
   std::filesystem::remove_all(dir);
   return rc;
 }
