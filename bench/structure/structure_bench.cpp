@@ -3,9 +3,10 @@
 // then STRUCTURE.h5 written and phi_V / S6 mapped as `structure analyse` and `structure map`
 // do. Each size runs in a child process, so its peak resident memory and CPU time are its own.
 // Up to 2e5 grains it computes the radical cells twice in one process and fails unless the
-// volumes are the same bits. At 10^6 grains it prints whether issue 21's goal is met: analyse_structure (the one neighbour
-// query, the cells, S6) at most 10 s wall on 2 cores (issue 13's was 20 s) and the child's peak
-// below 1.5 GiB. Wall times depend on the machine's load (printed).
+// volumes are the same bits. At 10^6 grains it prints whether issue 21's goal is met:
+// analyse_structure (the one neighbour query, the cells, S6) at most 10 s wall on 2 cores
+// (issue 13's was 20 s) and the child's peak below 1.5 GiB. Wall times depend on the machine's
+// load (printed).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/resource.h>
