@@ -8,7 +8,6 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
-#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/parallel_for.h>
@@ -29,12 +28,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using WPoint = K::Weighted_point_3;
 
-// Power centre of a tetrahedron and the CellFlag bits it sets on the cells it is a vertex of.
-struct CellInfo {
-  Vec3 centre{0, 0, 0};
-  uint8_t flags = 0;
-};
-
 #ifdef CGAL_LINKED_WITH_TBB
 using Concurrency = CGAL::Parallel_tag;
 #else
@@ -42,15 +35,15 @@ using Concurrency = CGAL::Sequential_tag;
 #endif
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K, Vb0>;
-using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
-                                                    CGAL::Discard_hidden_points>;
-using Cb = CGAL::Triangulation_cell_base_with_info_3<CellInfo, K, Cb0>;
+// No cell info: a grain computes the power centres of its own cells (each is then computed by each
+// of its four vertices, in the same way, so to the same bits), which keeps the triangulation
+// small and every grain's work in cells it has just read.
+using Cb = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
+                                                   CGAL::Discard_hidden_points>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, Concurrency>;
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 using Cell = Regular::Cell_handle;
 using Vertex = Regular::Vertex_handle;
-
-constexpr uint32_t kInfinite = std::numeric_limits<uint32_t>::max();
 
 // Grains per task of the per-grain loops: a fixed split, so the face list comes out in grain order.
 constexpr size_t kChunk = 2048;
@@ -79,8 +72,6 @@ void incident_cells(Vertex v, std::vector<Cell>& cells) {
     }
   }
 }
-
-uint32_t site_of(const Regular& rt, Vertex v) { return rt.is_infinite(v) ? kInfinite : v->info(); }
 
 // The face between sites i and j (one of them real), of area `area`, in out.face_list, seen
 // from a real grain.
@@ -151,62 +142,64 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
       out.flags[v->info()] = 0;
     }
 
-  // Power centres, each cell by the lowest site among its vertices (every cell with a real
-  // vertex is reached; cells of images alone bound no grain), its vertices taken in site order.
-  for_chunks(n, [&](size_t begin, size_t end) {
-    std::vector<Cell> cells;
-    for (size_t i = begin; i < end; ++i) {
-      if (vertex_of[i] == Vertex()) continue;
-      incident_cells(vertex_of[i], cells);
-      for (const Cell c : cells) {
-        if (rt.is_infinite(c)) continue;
-        std::array<uint32_t, 4> order{0, 1, 2, 3};
-        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return c->vertex(a)->info() < c->vertex(b)->info(); });
-        if (c->vertex(order[0])->info() != i) continue;
-        const auto& p0 = c->vertex(order[0])->point();
-        const auto w = rt.geom_traits().construct_weighted_circumcenter_3_object()(
-            p0, c->vertex(order[1])->point(), c->vertex(order[2])->point(), c->vertex(order[3])->point());
-        c->info().centre = {w.x(), w.y(), w.z()};
-        const double power = power_face::power(c->info().centre, {p0.x(), p0.y(), p0.z()}, p0.weight());
-        c->info().flags = vertex_flags(c->info().centre, power);
-      }
-    }
-  });
-
   // The faces of every real grain i, one per neighbour site j: the ring of power centres around
   // the edge (i, j) starts at the cell of the lowest pair of other vertices and turns towards the
   // lower of its two neighbours, and the face is measured from the lower of i and j, so both
   // grains of a face see the same area bits. i's volume sums its pyramids in the order of j.
+  // Grains are visited in the triangulation's vertex order (neighbours' cells lie near each
+  // other in memory), or in grain order when faces are recorded (the face list comes out in
+  // grain order); no grain's result depends on the order.
+  std::vector<uint32_t> visit;
+  visit.reserve(n);
+  if (record_faces) {
+    for (uint32_t i = 0; i < n; ++i) visit.push_back(i);
+  } else {
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
+      if (v->info() < n) visit.push_back(v->info());
+  }
   const size_t first_wall = n + sites.n_periodic;
   auto end_of = [&](uint32_t k) -> power_face::End {
     return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
   };
-  const size_t chunks = (n + kChunk - 1) / kChunk;
+  const auto weighted_circumcentre = rt.geom_traits().construct_weighted_circumcenter_3_object();
+  const size_t chunks = (visit.size() + kChunk - 1) / kChunk;
   std::vector<PowerCells> recorded(record_faces ? chunks : 0);
-  for_chunks(n, [&](size_t begin, size_t end) {
+  for_chunks(visit.size(), [&](size_t begin, size_t end) {
     std::vector<Cell> cells;
-    std::vector<std::pair<uint32_t, Cell>> neighbours;  // (site j, a cell holding i and j)
-    std::vector<std::pair<uint64_t, Cell>> keyed;
+    std::vector<Vec3> centre;                           // of cells[k]
+    std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
+    std::vector<std::pair<uint64_t, size_t>> keyed;
     std::vector<Vec3> ring;
     std::vector<GrainFace> faces;
-    for (size_t i = begin; i < end; ++i) {
+    for (size_t k_visit = begin; k_visit < end; ++k_visit) {
+      const uint32_t i = visit[k_visit];
       const Vertex v = vertex_of[i];
-      if (v == Vertex()) continue;
+      if (v == Vertex()) continue;  // hidden
       incident_cells(v, cells);
+      centre.assign(cells.size(), Vec3{0, 0, 0});
       uint8_t bad = 0;
       neighbours.clear();
-      for (const Cell c : cells) {
+      for (size_t m = 0; m < cells.size(); ++m) {
+        const Cell c = cells[m];
         if (rt.is_infinite(c)) {
           bad |= kCellUnbounded;
-        } else {
-          bad |= c->info().flags;
+          continue;
         }
-        for (int a = 0; a < 4; ++a) {
-          const Vertex w = c->vertex(a);
-          if (w == v || rt.is_infinite(w)) continue;
-          const uint32_t j = w->info();
+        // The power centre from the vertices in site order (a sorting network of four).
+        Vertex w[4] = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
+        const auto swap_if = [&](int a, int b) {
+          if (w[b]->info() < w[a]->info()) std::swap(w[a], w[b]);
+        };
+        swap_if(0, 1), swap_if(2, 3), swap_if(0, 2), swap_if(1, 3), swap_if(1, 2);
+        const auto& p0 = w[0]->point();
+        const auto x = weighted_circumcentre(p0, w[1]->point(), w[2]->point(), w[3]->point());
+        centre[m] = {x.x(), x.y(), x.z()};
+        bad |= vertex_flags(centre[m], power_face::power(centre[m], {p0.x(), p0.y(), p0.z()}, p0.weight()));
+        for (const Vertex u : w) {
+          if (u == v) continue;
+          const uint32_t j = u->info();
           if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& e) { return e.first == j; }))
-            neighbours.emplace_back(j, c);
+            neighbours.emplace_back(j, m);
         }
       }
       out.flags[i] |= bad;
@@ -214,22 +207,23 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
       std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       faces.clear();
       PowerCells* rec = record_faces ? &recorded[begin / kChunk] : nullptr;
-      for (const auto& [j, c0] : neighbours) {
+      for (const auto& [j, m0] : neighbours) {
         // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
         keyed.clear();
+        const Cell c0 = cells[m0];
         const int ia = c0->index(v);
         int ja = 0;
-        while (c0->vertex(ja) == v || site_of(rt, c0->vertex(ja)) != j) ++ja;
+        while (c0->vertex(ja) == v || c0->vertex(ja)->info() != j) ++ja;
         auto cc = rt.incident_cells(c0, ia, ja), done = cc;
         do {
           const Cell h = cc;  // finite: a grain with an infinite cell was left above
           uint32_t other[2], k = 0;
           for (int a = 0; a < 4; ++a) {
-            const uint32_t site = site_of(rt, h->vertex(a));
-            if (h->vertex(a) != v && site != j) other[k++] = site;
+            const Vertex u = h->vertex(a);
+            if (u != v && u->info() != j) other[k++] = u->info();
           }
           const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
-          keyed.emplace_back(uint64_t(lo) << 32 | hi, h);
+          keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(std::find(cells.begin(), cells.end(), h) - cells.begin()));
         } while (++cc != done);
         const size_t m = keyed.size();
         size_t first = 0;
@@ -237,7 +231,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
           if (keyed[k].first < keyed[first].first) first = k;
         const bool forward = keyed[(first + 1) % m].first < keyed[(first + m - 1) % m].first;
         ring.clear();
-        for (size_t k = 0; k < m; ++k) ring.push_back(keyed[forward ? (first + k) % m : (first + m - k) % m].second->info().centre);
+        for (size_t k = 0; k < m; ++k) ring.push_back(centre[keyed[forward ? (first + k) % m : (first + m - k) % m].second]);
         const uint32_t lo = std::min<uint32_t>(uint32_t(i), j), hi = std::max<uint32_t>(uint32_t(i), j);
         const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
         const power_face::End self = end_of(uint32_t(i)), other = end_of(j);
