@@ -284,17 +284,22 @@ def ordering_claims(st):
     out.append(f"- **D50 orders at least as well as D30 (sec. 4.2):** {bold(*verdict)} — last snapshot mean S6: D50 "
                f"{pm(d50, '.2f')}, D30 {pm(d30, '.2f')} (seeds: mean ± sd; no only when the 95 % seed intervals "
                "(one seed: its value) are disjoint with D30 above)")
-    text, steady = [], []
+    text, steady, per_geom = [], [], []
     for g in GEOMS:
+        mine = []
         for c in st.cases[g]:
             ch = last_doubling_change(st, c)
             T = st.get(c, st.last(c), 1e5, "vibration_s")
             ok = finite(ch) and ch < STEADY_TOLERANCE
-            steady.append(value_verdict(ok, ch))
+            mine.append(value_verdict(ok, ch))
             text.append(f"{c} {'steady' if ok else 'not steady'} at {fmt(T, 'g')} s (S6 change over the last doubling "
                         f"{fmt(100 * ch if finite(ch) else ch, '.1f')} %)")
+        steady += mine
+        if mine:
+            per_geom.append(f"{g} {bold(combine(mine))} ({sum(v[0] == YES for v in mine)} of {len(mine)})")
     out.append(f"- **Quasi-equilibrium reached (S6 changes by < {100 * STEADY_TOLERANCE:.0f} % over the last doubling of the "
-               f"vibration time; runs stop there or at the cap):** {bold(combine(steady))} — " + "; ".join(text))
+               f"vibration time; runs stop there or at the cap):** {bold(combine(steady))}; per geometry "
+               + ", ".join(per_geom) + " — " + "; ".join(text))
     return "\n".join(out) + "\n"
 
 

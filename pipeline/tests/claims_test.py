@@ -111,6 +111,8 @@ class Ordering(unittest.TestCase):
         self.assertIn("D40_H60 S6 6.30 ± 0.28", text)  # mean and sd of 6.5, 6.1
         # D40 S6 change 6.5 / 6.0 - 1 = 8.3 % over the last doubling: not steady
         self.assertIn("D40_H60_seed1 not steady at 16 s (S6 change over the last doubling 8.3 %)", text)
+        # seed 2: 6.1 / 6.0 - 1 = 1.7 %, steady; D50 16.7 % and 10.0 %: neither
+        self.assertIn("per geometry D30_H75 **no** (1 of 2), D40_H60 **no** (1 of 2), D50_H25 **no** (0 of 2) —", text)
         # one seed below half ordered: no
         rows[1] = row("D40_H60_seed1", "v16", 16, 6.5, 0.49)
         self.assertIn("every seed):** **no**", C.ordering_claims(C.Study(rows)))
