@@ -350,7 +350,8 @@ $(CHI_TABLE): $(THERMAL_SRC) | $(THERMAL)
 	@$(MPIRUN_ENV) $(THERMAL) chi-table --out $@ > $(CHI_DIR)/chi_table.log 2>&1 || { tail -n 20 $(CHI_DIR)/chi_table.log; exit 1; }
 	@grep '^fit\|^paper\|units in' $(CHI_DIR)/chi_table.log
 $(CHI_DIR)/fig3_fem_units.png: $(CHI_TABLE) scripts/fig3_fem_units.gp scripts/plot.sh
-	scripts/plot.sh scripts/fig3_fem_units.gp $@ $(CHI_DIR)/chi_table.units.tsv
+	PLOT_RUN="make chi: thermal chi-table over the paper's grid; git $$(git rev-parse --short HEAD 2>/dev/null)" \
+	  scripts/plot.sh scripts/fig3_fem_units.gp $@ $(CHI_DIR)/chi_table.units.tsv
 chi-files: $(CHI_DIR)/fig3_fem_units.png
 # make chi: just the FEM chi table and Fig. 3 (no packings needed).
 chi: build

@@ -5,6 +5,7 @@ set multiplot layout 1,2
 f = data.'/tables/artificial.tsv'
 set xlabel "packing fraction (container)"; set ylabel "k_eff eq. 2-14 / k_s"
 set logscale y
+set key right bottom  # k_eff rises with phi: the lower right is free
 do for [a in "1000 10"] {
   set title "artificial media, alpha = ".a
   plot for [g in geoms] for [st in "disorder order"] f using (strcol('case') eq g.'_'.st.'_a'.a ? column('phi_container') : NaN):(column('k_eff_gradient') / ks) smooth unique w lp pt (st eq 'order' ? 7 : 6) t g.' '.st

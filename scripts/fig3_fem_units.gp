@@ -10,6 +10,8 @@ set datafile separator "\t"
 set datafile columnheaders
 set datafile missing "nan"
 set grid
+# What was run (plot.sh passes PLOT_RUN), at the foot, with room kept for it (as common.gp does).
+if (exists("run") && strlen(run) > 0) set label 999 run at screen 0.005, 0.012 left font ",9" front; set bmargin 5
 units = data
 fits = data[1:strlen(data) - strlen('.units.tsv')].'.fit.tsv'
 alphas = "4 10 100 1000 10000 1000000"
@@ -35,7 +37,7 @@ plot for [i=1:words(alphas)] units using (is('contact', word(alphas,i)+0) ? colu
 set title "(b) separated: H_FEM (points), H_BOB (lines)"
 set xlabel "h / r_c"
 set format x "%.0e"
-set key right top
+set key left bottom maxrows 3 font ",9"  # below the lowest curve, in two columns
 plot for [i=1:words(alphas)] units using (is('gap', word(alphas,i)+0) ? column('geometry') : NaN):(column('H_FEM')) w p pt 7 lc i t "alpha=".word(alphas,i), \
      for [i=1:words(alphas)] units using (is('gap', word(alphas,i)+0) ? column('geometry') : NaN):(column('H_BOB')) w l lc i notitle
 unset logscale y

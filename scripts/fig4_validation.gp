@@ -22,7 +22,8 @@ plot v using (strcol('case') eq 'glass_air' ? column('load_Pa') : NaN):(column('
      ZG_mean w l dt 2 t "Zehner-Schluender glass, phi = 0.60", ZT_mean w l dt 3 t "Zehner-Schluender steel, phi = 0.60"
 set xrange [*:*]
 set xlabel "helium pressure / Pa"; set title "Li4SiO4 pebble bed in helium"
+set key right bottom  # k_eff rises with pressure: the lower right is free
 plot v using (strcol('case') eq 'li4sio4_helium' ? column('pressure_Pa') : NaN):(column('k_eff_flux')) smooth unique w lp pt 7 t "ours (2-13)", \
      ref using (strcol('case') eq 'li4sio4_helium' ? column('x') : NaN):((column('k_low') + column('k_high')) / 2):(column('k_low')):(column('k_high')) w yerrorbars pt 6 t "band (unverified)", \
-     ZL_mean w l dt 2 t "Zehner-Schluender, phi = 0.60, k_g at 1 bar (no Smoluchowski)"
+     ZL_mean w l dt 2 t "Zehner-Schluender, phi = 0.60, k_g at 1 bar"
 unset multiplot

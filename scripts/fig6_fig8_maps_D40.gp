@@ -6,13 +6,23 @@ set terminal pngcairo size 1800,1400 font ",10" noenhanced
 set output out
 set datafile separator ","
 ns = words(snaps)
-set multiplot layout 4,ns
+# one height for every panel (a vibrated bed is lower), room on the right for the last colour bar
+zmax = 0; rmax = 0
+do for [s in snaps] {
+  stats data.'/'.d40.'/s'.s.'/map.csv' using (column('z_hi') * 1000):(column('r_hi') * 1000) name "Z" nooutput
+  zmax = (Z_max_x > zmax) ? Z_max_x : zmax; rmax = (Z_max_y > rmax) ? Z_max_y : rmax
+}
+set yrange [0:zmax]
+set xrange [0:rmax]
+set format cb "%.2g"
+# a snapshot's label (compressed, vibrated_1.00s, ...) from its snapshot.json
+label_of(s) = system(sprintf("sed -n 's/.*\"label\":\"\\([^\"]*\\)\".*/\\1/p' '%s/%s/s%s/snapshot.json'", data, d40, s))
+set multiplot layout 4,ns margins 0.03,0.96,0.05,0.97 spacing 0.055,0.07
 unset key; set size ratio -1
 set xlabel "radial distance (or x) / mm"; set ylabel "z / mm"
 set palette rgbformulae 33,13,10
 fields = "S6_mean k_zz_mean theta_z_mean H_flow_mean"
 names = "S6 k_zz/k_s theta_z H_flow/W"
-set xrange [0:*]
 do for [i = 1:4] {
   fld = word(fields, i)
   # one colour scale per row, so the evolution across snapshots is visible
@@ -24,7 +34,7 @@ do for [i = 1:4] {
   set cbrange [lo:hi]
   do for [s in snaps] {
     m = data.'/'.d40.'/s'.s.'/map.csv'
-    set title sprintf("%s, snapshot %s", word(names, i), s)
+    set title sprintf("%s, %s", word(names, i), label_of(s))
     plot m using (($1 + $2) / 2 * 1000):((column('z_lo') + column('z_hi')) / 2 * 1000):(($1 - $2) / 2 * 1000):((column('z_hi') - column('z_lo')) / 2 * 1000):(fld eq 'k_zz_mean' ? column(fld) / ks : column(fld)) with boxxyerror fs solid 1.0 noborder fc palette
   }
 }
