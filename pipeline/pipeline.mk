@@ -22,9 +22,9 @@ DB := configs/materials.toml configs/gases.toml
 # gk_io), so outputs depend on a hash of each stage's sources instead, rewritten only when it
 # changes. A stamp made for the first time gets an old date, so existing outputs are adopted.
 STAMPS := $(BIN)/pipeline_stamps
-STAMP_SRC_packer := io packer/src packer/include structure/src structure/include  # the packer links gk_structure (S6 per snapshot)
-STAMP_SRC_thermal := io thermal  # thermal/src, thermal/include and the FEM side thermal/fem
-STAMP_SRC_structure := io structure/src structure/include
+STAMP_SRC_packer := io geometry packer/src packer/include structure/src structure/include  # the packer links gk_structure (S6 per snapshot)
+STAMP_SRC_thermal := io geometry thermal  # thermal/src, thermal/include, the FEM side thermal/fem; partitioned-bob reads the radical cells
+STAMP_SRC_structure := io geometry structure/src structure/include  # the radical cells live in geometry/
 STAMP_SRC_gkpipe := io pipeline/src pipeline/include
 PACKER_SRC := $(STAMPS)/packer.sha
 THERMAL_SRC := $(STAMPS)/thermal.sha
