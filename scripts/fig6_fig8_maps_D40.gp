@@ -17,7 +17,7 @@ set xrange [0:rmax]
 set format cb "%.2g"
 # a snapshot's label (compressed, vibrated_1.00s, ...) from its snapshot.json
 label_of(s) = system(sprintf("sed -n 's/.*\"label\":\"\\([^\"]*\\)\".*/\\1/p' '%s/%s/s%s/snapshot.json'", data, d40, s))
-set multiplot layout 4,ns margins 0.03,0.96,0.05,0.97 spacing 0.055,0.07
+set multiplot layout 4,ns margins 0.03,0.96,0.07,0.97 spacing 0.055,0.07
 unset key; set size ratio -1
 set xlabel "radial distance (or x) / mm"; set ylabel "z / mm"
 set palette rgbformulae 33,13,10
