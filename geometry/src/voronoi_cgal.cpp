@@ -95,13 +95,6 @@ void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t 
   out.face_list.push_back(f);
 }
 
-// One face of grain i's cell: the other site, i's pyramid on it, and whether it counts.
-struct GrainFace {
-  uint32_t other;
-  double pyramid;
-  bool counted;
-};
-
 }  // namespace
 
 PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces) {
@@ -170,7 +163,6 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
     std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
     std::vector<std::pair<uint64_t, size_t>> keyed;
     std::vector<Vec3> ring;
-    std::vector<GrainFace> faces;
     for (size_t k_visit = begin; k_visit < end; ++k_visit) {
       const uint32_t i = visit[k_visit];
       const Vertex v = vertex_of[i];
@@ -205,7 +197,6 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
       out.flags[i] |= bad;
       if (bad & kCellUnbounded) continue;  // no volume: NaN below
       std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      faces.clear();
       PowerCells* rec = record_faces ? &recorded[begin / kChunk] : nullptr;
       for (const auto& [j, m0] : neighbours) {
         // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
@@ -234,19 +225,10 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
         for (size_t k = 0; k < m; ++k) ring.push_back(centre[keyed[forward ? (first + k) % m : (first + m - k) % m].second]);
         const uint32_t lo = std::min<uint32_t>(uint32_t(i), j), hi = std::max<uint32_t>(uint32_t(i), j);
         const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
-        const power_face::End self = end_of(uint32_t(i)), other = end_of(j);
-        faces.push_back({j, power_face::pyramid(self, other, f), f.counted});
-        if (f.counted && other.wall) out.flags[i] |= kCellCutByWall;
+        // only grain i's entries: each grain is written by the one task that visits it
+        power_face::add_to_cell(out, end_of(uint32_t(i)), end_of(j), f);
         if (rec && (j >= n || i < j)) record_face(*rec, sites, uint32_t(i), j, ring, f.area);
       }
-      double volume = 0;
-      int32_t counted = 0;
-      for (const GrainFace& f : faces) {
-        volume += f.pyramid;
-        counted += f.counted;
-      }
-      out.volume[i] = volume;
-      out.faces[i] = counted;
     }
   });
   if (record_faces)

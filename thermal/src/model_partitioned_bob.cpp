@@ -166,7 +166,6 @@ class PartitionedBobModel : public ConductanceModel {
   // `t`: the face's tube sides, relaxed to the unit's neck.
   static FaceNodes tabulate_nodes(const FaceGeometry& fg, const face::TubeSides& t, double r_unit) {
     FaceNodes nodes;
-    const double D = t.length();
     auto gas_share = [&](double rho) { return float(face::tube_gas_share(t, rho)); };
     const double neck = t.d_i < t.r_i ? std::sqrt(t.r_i * t.r_i - t.d_i * t.d_i) : 0.0;
     const double inner = std::min(fg.polygon.inradius, r_unit);

@@ -77,13 +77,16 @@ class PcgSolver : public IterativeSolver {
     Eigen::VectorXd y = Eigen::VectorXd::Zero(n_), r = scale_.cwiseProduct(b), q(n_), t(n_);
     forward(r);
     double target = tol_ * tol_ * r.squaredNorm();
+    double start_residual = std::numeric_limits<double>::infinity();  // of x0, relative to b
     if (start) {
-      r = scale_.cwiseProduct(b - a_ * x0);
+      const Eigen::VectorXd r0 = b - a_ * x0;
+      start_residual = r0.norm() / b_norm;
+      r = scale_.cwiseProduct(r0);
       forward(r);
     }
     Eigen::VectorXd p = r;
     double rho = r.squaredNorm();
-    if (start && rho <= target && (b - a_ * x0).norm() <= tol_ * b_norm) return x0;  // nothing left to do
+    if (rho <= target && start_residual <= tol_) return x0;  // the start is the solution already
     const int max_iterations = std::max(1000, n_);
     double true_residual = std::numeric_limits<double>::infinity();  // until the proxy first passes
     int iterations = 0;

@@ -164,7 +164,7 @@ std::vector<SolveResult> ThermalProblem::solve_linear(const std::vector<double>&
     // the right-hand side; 22 -> 19 at 10^6 grains with the linear start).
     if (!solver->direct()) solver->set_initial_guess(analysed ? linear_start(net, plates) : last_x);
     std::vector<double> x = solver->solve(rhs);
-    last_x = x;
+    if (!solver->direct()) last_x = x;
 
     t0 = std::chrono::steady_clock::now();
     std::vector<double> temperature(snapshot_.size(), std::numeric_limits<double>::quiet_NaN());

@@ -27,6 +27,11 @@ struct ChoiceFamily {
     for (const std::string& n : names) out += (out.empty() ? "" : " | ") + n;
     return other.empty() ? out : out + " | " + other;
   }
+  std::string described() const {  // "a (what a is) | b (what b is)"
+    std::string out;
+    for (size_t k = 0; k < names.size(); ++k) out += (k == 0 ? "" : " | ") + names[k] + " (" + descriptions[k] + ")";
+    return other.empty() ? out : out + " | " + other;
+  }
   std::string listed() const {  // "a, b or c"
     std::vector<std::string> all = names;
     if (!other.empty()) all.push_back(other);

@@ -36,14 +36,6 @@ const Choices<bool>& geometry_choices() {  // CellMeshOptions::straight_edges
   return c;
 }
 
-// "name (description) | ..." for --help
-template <class E>
-std::string choices_help(const Choices<E>& c) {
-  std::string out;
-  for (const Choice<E>& r : c.rows()) out += fmt::format("{}{} ({})", out.empty() ? "" : " | ", r.name, r.description);
-  return out;
-}
-
 }  // namespace
 
 Run add_cell(CLI::App& cell) {
@@ -58,7 +50,7 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("packing", o->packing, "fully periodic packing (packer lattice --periodic, periodic-box DEM)")->required();
   cell.add_option("--snapshot", o->snapshot, "index or label (default: last)");
   cell.add_option("--alphas", o->alphas, "k_s / k_g values (>= 1) or 'vacuum', comma separated")->delimiter(',');
-  cell.add_option("--method", o->method, choices_help(method_choices()));
+  cell.add_option("--method", o->method, method_choices().family().described());
   cell.add_option("--axes", o->axes, "mirror cell: the diagonal entries to solve, e.g. z or xyz");
   cell.add_option("--tolerance", o->tolerance, "refine until every diagonal K changes by less than this (relative)");
   cell.add_option("--max-levels", o->max_levels, "meshes at most (each 0.75x the element size of the last)");
@@ -67,8 +59,8 @@ Run add_cell(CLI::App& cell) {
   cell.add_option("--thickness-elements", o->mesh.thickness_elements, "elements per local gas-film thickness");
   cell.add_option("--growth", o->mesh.growth, "element size growth per unit distance from a film or neck ring");
   cell.add_option("--max-size", o->mesh.max_size, "largest element / mean radius");
-  cell.add_option("--mesher", o->mesher, "3-D mesher: " + choices_help(mesher_choices()));
-  cell.add_option("--geometry", o->geometry, choices_help(geometry_choices()));
+  cell.add_option("--mesher", o->mesher, "3-D mesher: " + mesher_choices().family().described());
+  cell.add_option("--geometry", o->geometry, geometry_choices().family().described());
   cell.add_option("--json", o->json_path, "also write the JSON document here");
 
   return [o](int argc, char** argv) {
