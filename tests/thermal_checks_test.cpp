@@ -1,6 +1,7 @@
 // Results that cannot be right are refused: bad conductances, spanning-path counts, solution
 // checks (residual, heat direction, slope sign) and the gas database's validation.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <filesystem>
@@ -80,14 +81,18 @@ TEST(Checks, NetworkCountsGrainsByThePlatesTheirClusterReaches) {
 // Eigen's triplets for any other order give the same matrix and right-hand side: a repeated pair
 // (periodic images: three units, the first inactive), plate units, a held grain at each end, an
 // excluded grain.
-TEST(Checks, NetworkLayoutDoesNotDependOnUnitOrder) {
+// Eight grains' units in find_contact_units' order, with their conductances.
+std::pair<std::vector<gk::ContactUnit>, std::vector<double>> layout_block() {
   using K = gk::UnitKind;
-  const std::vector<gk::ContactUnit> ordered = {
-      unit(0, gk::kBottomPlate, K::WallContact), unit(0, 1, K::PairContact), unit(0, 2, K::PairGap),
-      unit(1, 2, K::PairContact), unit(1, 2, K::PairGap), unit(1, 2, K::PairGap), unit(1, 4, K::PairContact),
-      unit(2, 3, K::PairContact), unit(3, 5, K::PairGap), unit(4, 5, K::PairContact),
-      unit(5, gk::kTopPlate, K::WallContact), unit(6, 7, K::PairContact)};
-  const std::vector<double> g = {2.0, 1.0, 0.5, 0.0, 0.25, 0.125, 3.0, 1.5, 0.75, 1.25, 4.0, 1.0};
+  return {{unit(0, gk::kBottomPlate, K::WallContact), unit(0, 1, K::PairContact), unit(0, 2, K::PairGap),
+           unit(1, 2, K::PairContact), unit(1, 2, K::PairGap), unit(1, 2, K::PairGap), unit(1, 4, K::PairContact),
+           unit(2, 3, K::PairContact), unit(3, 5, K::PairGap), unit(4, 5, K::PairContact),
+           unit(5, gk::kTopPlate, K::WallContact), unit(6, 7, K::PairContact)},
+          {2.0, 1.0, 0.5, 0.0, 0.25, 0.125, 3.0, 1.5, 0.75, 1.25, 4.0, 1.0}};
+}
+
+TEST(Checks, NetworkLayoutDoesNotDependOnUnitOrder) {
+  const auto [ordered, g] = layout_block();
   std::vector<gk::HeldAt> held(8, gk::HeldAt::Free);
   held[3] = gk::HeldAt::Top;
   held[4] = gk::HeldAt::Bottom;
@@ -120,6 +125,76 @@ TEST(Checks, NetworkLayoutDoesNotDependOnUnitOrder) {
   EXPECT_DOUBLE_EQ(rhs_a[0], 2.0);             // bottom plate at 1
   EXPECT_DOUBLE_EQ(rhs_a[1], 3.0);             // held grain 4 at the bottom temperature
   EXPECT_DOUBLE_EQ(rhs_a[3], 1.25 * 1 + 0.0);  // grain 5: held 4 (bottom) and the top plate at 0
+}
+
+// Above the parallel threshold the one-pass layout splits the units among threads where grain i
+// changes: 1, 2 and 3 threads (3: a cut that would fall inside a grain's units moves on) and the
+// triplets of the reversed list give the same matrix, right-hand side and slots. The 8-grain block
+// of the test above, repeated 40000 times (480 000 units), its plate units where they were.
+TEST(Checks, NetworkLayoutIsTheSameOnEveryThreadCount) {
+  const auto [block, g_block] = layout_block();
+  const int copies = 40000;
+  std::vector<gk::ContactUnit> units;
+  std::vector<double> g;
+  std::vector<gk::HeldAt> held(8 * copies, gk::HeldAt::Free);
+  for (int c = 0; c < copies; ++c) {
+    for (size_t k = 0; k < block.size(); ++k) {
+      gk::ContactUnit u = block[k];
+      u.i += 8 * c;
+      if (!u.is_wall()) u.j += 8 * c;
+      units.push_back(u);
+      g.push_back(g_block[k] * (1 + 1e-3 * (c % 7)));
+    }
+    held[8 * c + 3] = gk::HeldAt::Top;
+    held[8 * c + 4] = gk::HeldAt::Bottom;
+  }
+  gk::PlateTemperatures plates;
+  plates.bottom = 1;
+  plates.top = 0;
+  const int threads_before = omp_get_max_threads();
+  std::vector<gk::ReducedNetwork> nets;
+  std::vector<std::vector<double>> rhs;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    nets.push_back(gk::build_reduced_network(held.size(), units, g, held));
+    rhs.emplace_back();
+    gk::assemble(nets.back(), units, g, plates, rhs.back());
+    EXPECT_TRUE(nets.back().one_pass_layout) << threads << " threads";
+  }
+  omp_set_num_threads(threads_before);
+  std::vector<gk::ContactUnit> reversed(units.rbegin(), units.rend());
+  std::vector<double> g_reversed(g.rbegin(), g.rend());
+  auto by_triplets = gk::build_reduced_network(held.size(), reversed, g_reversed, held);
+  std::vector<double> rhs_triplets;
+  gk::assemble(by_triplets, reversed, g_reversed, plates, rhs_triplets);
+  EXPECT_FALSE(by_triplets.one_pass_layout);
+  ASSERT_EQ(nets[0].unknowns(), 4u * copies);
+  ASSERT_EQ(nets[0].nonzeros(), 7u * copies);  // 4 diagonals, pairs 0-1, 0-2, 1-2 per block
+  auto same_matrix = [](const gk::SymmetricLower& a, const gk::SymmetricLower& b) {
+    if (a.nonZeros() != b.nonZeros() || a.rows() != b.rows()) return false;
+    return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
+           std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()) &&
+           std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+  };
+  for (size_t k = 1; k < nets.size(); ++k) {
+    EXPECT_TRUE(same_matrix(nets[0].matrix, nets[k].matrix)) << k + 1 << " threads";
+    EXPECT_EQ(rhs[0], rhs[k]);
+    EXPECT_EQ(nets[0].slot_diag_i, nets[k].slot_diag_i);
+    EXPECT_EQ(nets[0].slot_diag_j, nets[k].slot_diag_j);
+    EXPECT_EQ(nets[0].slot_off, nets[k].slot_off);
+  }
+  // The triplets sum each entry in the reversed order: the same pattern, values to round-off.
+  const gk::SymmetricLower& t = by_triplets.matrix;
+  ASSERT_EQ(t.nonZeros(), nets[0].matrix.nonZeros());
+  EXPECT_TRUE(std::equal(t.innerIndexPtr(), t.innerIndexPtr() + t.nonZeros(), nets[0].matrix.innerIndexPtr()));
+  for (Eigen::Index k = 0; k < t.nonZeros(); ++k)
+    ASSERT_NEAR(t.valuePtr()[k], nets[0].matrix.valuePtr()[k], 1e-14) << "entry " << k;
+  ASSERT_EQ(rhs_triplets.size(), rhs[0].size());
+  for (size_t k = 0; k < rhs[0].size(); ++k) ASSERT_NEAR(rhs_triplets[k], rhs[0][k], 1e-14) << "unknown " << k;
+  // The last block's grain 1, worked by hand as in the test above, scaled by its factor.
+  const double f = 1 + 1e-3 * ((copies - 1) % 7);
+  const Eigen::Index last = 4 * copies - 3;  // unknowns 4c .. 4c+3 are grains 8c+0, 1, 2, 5
+  EXPECT_NEAR(nets[2].matrix.coeff(last, last), 4.375 * f, 1e-12);
 }
 
 TEST(Checks, SolutionsThatCannotBeRightAreRefused) {

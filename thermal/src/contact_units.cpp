@@ -80,9 +80,14 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
                          : std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(n / 2000) + 1));
   std::vector<std::vector<ContactUnit>> part(blocks);
   std::vector<std::optional<InputError>> error(blocks);  // exceptions must not leave a thread
+  // Room reserved is address space only until written: the first block reserves room for all
+  // the units (and plate units), so the others are appended to it without a reallocation.
+  // Dense packings have ~6 pair units per grain (j > i); 8 leaves a margin.
+  const size_t per_grain = 8;
+  part[0].reserve(n * per_grain + n / 4);
 #pragma omp parallel for num_threads(blocks) schedule(static, 1)
   for (int b = 0; b < blocks; ++b) {
-    part[b].reserve(n / blocks * 6);  // dense packings: ~5 pair units per grain (j > i)
+    if (b > 0) part[b].reserve(n / blocks * per_grain);
     try {
       std::vector<Neighbour> near;
       for (size_t i = n * b / blocks; i < n * (b + 1) / blocks; ++i)
@@ -96,8 +101,11 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   size_t total = 0;
   for (const auto& p : part) total += p.size();
   std::vector<ContactUnit> units = std::move(part[0]);
-  units.reserve(total + n / 4);
-  for (int b = 1; b < blocks; ++b) units.insert(units.end(), part[b].begin(), part[b].end());
+  units.reserve(total + n / 4);  // a no-op unless a block outgrew its room
+  for (int b = 1; b < blocks; ++b) {
+    units.insert(units.end(), part[b].begin(), part[b].end());
+    std::vector<ContactUnit>().swap(part[b]);  // freed at once: the peak holds one copy of each
+  }
   if (!plate_units || !s.container.has_plates()) return units;
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {

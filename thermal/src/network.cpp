@@ -1,6 +1,9 @@
 #include "gk/network.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -37,33 +40,69 @@ int64_t unknown_j(const ReducedNetwork& net, const ContactUnit& c) {
   return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j];
 }
 
-// The lower triangle laid out column by column in one pass when the pair units come as
-// find_contact_units makes them, by grain i and then increasing j > i (unknowns keep the grain
-// order, so each column's rows arrive sorted): no triplets, no search for a slot. Returns false,
-// having changed nothing, for any other order.
+// Unit ranges for threads, each boundary moved forward to where grain i changes (or a plate
+// unit is reached), so that every column of the pattern is written by one range only.
+std::vector<size_t> unit_ranges(const std::vector<ContactUnit>& units) {
+  const size_t count = units.size();
+  const int threads = count > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1;
+  std::vector<size_t> cut{0};
+  for (int t = 1; t < threads; ++t) {
+    size_t u = std::max(cut.back(), count * t / threads);
+    while (u > 0 && u < count && !units[u].is_wall() && !units[u - 1].is_wall() && units[u].i == units[u - 1].i) ++u;
+    cut.push_back(u);
+  }
+  cut.push_back(count);
+  return cut;
+}
+
+// The lower triangle laid out column by column when the pair units come as find_contact_units
+// makes them, by grain i and then increasing j > i (unknowns keep the grain order, so each
+// column's rows arrive sorted): no triplets, no search for a slot, and each thread's range of
+// units fills its own columns. Returns false, having changed nothing, for any other order.
 bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& units) {
   const size_t m = net.unknowns();
+  const std::vector<size_t> cut = unit_ranges(units);
+  const int ranges = static_cast<int>(cut.size()) - 1;
   std::vector<int64_t> outer(m + 1, 0);
   for (size_t k = 0; k < m; ++k) outer[k + 1] = 1;  // the diagonal
+  // Per range: its pair units in order, and the first and last pair it holds (-1: none).
+  std::vector<uint8_t> ordered(ranges, 1);
+  std::vector<std::array<int32_t, 4>> ends(ranges, {-1, -1, -1, -1});
   // A pair (i, j) listed more than once (periodic images) has one entry, whichever of its units
   // are active.
-  int32_t last_i = -1, last_j = -1;
-  bool entered = false;
-  for (size_t u = 0; u < units.size(); ++u) {
-    const ContactUnit& c = units[u];
-    if (c.is_wall()) continue;
-    if (c.j <= c.i || c.i < last_i || (c.i == last_i && c.j < last_j)) return false;
-    if (c.i != last_i || c.j != last_j) {
-      last_i = c.i;
-      last_j = c.j;
-      entered = false;
+#pragma omp parallel for num_threads(ranges) schedule(static, 1)
+  for (int t = 0; t < ranges; ++t) {
+    int32_t last_i = -1, last_j = -1;
+    bool entered = false;
+    for (size_t u = cut[t]; u < cut[t + 1]; ++u) {
+      const ContactUnit& c = units[u];
+      if (c.is_wall()) continue;
+      if (c.j <= c.i || c.i < last_i || (c.i == last_i && c.j < last_j)) {
+        ordered[t] = 0;
+        break;
+      }
+      if (ends[t][0] < 0) ends[t][0] = c.i, ends[t][1] = c.j;
+      if (c.i != last_i || c.j != last_j) {
+        last_i = c.i;
+        last_j = c.j;
+        entered = false;
+      }
+      if (!net.active[u] || entered) continue;
+      const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
+      if (a >= 0 && b >= 0) {
+        ++outer[a + 1];
+        entered = true;
+      }
     }
-    if (!net.active[u] || entered) continue;
-    const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
-    if (a >= 0 && b >= 0) {
-      ++outer[a + 1];
-      entered = true;
-    }
+    ends[t][2] = last_i;
+    ends[t][3] = last_j;
+  }
+  int32_t last_i = -1;
+  for (int t = 0; t < ranges; ++t) {
+    if (!ordered[t]) return false;
+    if (ends[t][0] < 0) continue;
+    if (ends[t][0] <= last_i) return false;  // ranges part where i changes: i must grow across them
+    last_i = ends[t][2];
   }
   for (size_t k = 0; k < m; ++k) outer[k + 1] += outer[k];
   net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
@@ -76,25 +115,28 @@ bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& 
   net.slot_diag_i.assign(units.size(), -1);
   net.slot_diag_j.assign(units.size(), -1);
   net.slot_off.assign(units.size(), -1);
-  last_i = last_j = -1;
-  int64_t slot = -1;  // the entry of the current pair, once made
-  for (size_t u = 0; u < units.size(); ++u) {
-    const ContactUnit& c = units[u];
-    if (!c.is_wall() && (c.i != last_i || c.j != last_j)) {
-      last_i = c.i;
-      last_j = c.j;
-      slot = -1;
-    }
-    if (!net.active[u]) continue;
-    const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
-    if (a >= 0) net.slot_diag_i[u] = outer[a];
-    if (b >= 0) net.slot_diag_j[u] = outer[b];
-    if (a >= 0 && b >= 0) {
-      if (slot < 0) {
-        slot = next[a]++;
-        rows[slot] = b;
+#pragma omp parallel for num_threads(ranges) schedule(static, 1)
+  for (int t = 0; t < ranges; ++t) {
+    int32_t last_i = -1, last_j = -1;
+    int64_t slot = -1;  // the entry of the current pair, once made
+    for (size_t u = cut[t]; u < cut[t + 1]; ++u) {
+      const ContactUnit& c = units[u];
+      if (!c.is_wall() && (c.i != last_i || c.j != last_j)) {
+        last_i = c.i;
+        last_j = c.j;
+        slot = -1;
       }
-      net.slot_off[u] = slot;
+      if (!net.active[u]) continue;
+      const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
+      if (a >= 0) net.slot_diag_i[u] = outer[a];
+      if (b >= 0) net.slot_diag_j[u] = outer[b];
+      if (a >= 0 && b >= 0) {
+        if (slot < 0) {
+          slot = next[a]++;
+          rows[slot] = b;
+        }
+        net.slot_off[u] = slot;
+      }
     }
   }
   return true;
