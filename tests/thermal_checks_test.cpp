@@ -179,8 +179,6 @@ TEST(Checks, NetworkLayoutIsTheSameOnEveryThreadCount) {
   for (size_t k = 1; k < nets.size(); ++k) {
     EXPECT_TRUE(same_matrix(nets[0].matrix, nets[k].matrix)) << k + 1 << " threads";
     EXPECT_EQ(rhs[0], rhs[k]);
-    EXPECT_EQ(nets[0].slot_diag_i, nets[k].slot_diag_i);
-    EXPECT_EQ(nets[0].slot_diag_j, nets[k].slot_diag_j);
     EXPECT_EQ(nets[0].slot_off, nets[k].slot_off);
   }
   // The triplets sum each entry in the reversed order: the same pattern, values to round-off.

@@ -112,8 +112,6 @@ bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& 
   std::fill(net.matrix.valuePtr(), net.matrix.valuePtr() + outer[m], 0.0);
   std::vector<int64_t> next(outer.begin(), outer.end() - 1);
   for (size_t k = 0; k < m; ++k) rows[next[k]++] = static_cast<int64_t>(k);  // diagonal first
-  net.slot_diag_i.assign(units.size(), -1);
-  net.slot_diag_j.assign(units.size(), -1);
   net.slot_off.assign(units.size(), -1);
 #pragma omp parallel for num_threads(ranges) schedule(static, 1)
   for (int t = 0; t < ranges; ++t) {
@@ -128,8 +126,6 @@ bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& 
       }
       if (!net.active[u]) continue;
       const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
-      if (a >= 0) net.slot_diag_i[u] = outer[a];
-      if (b >= 0) net.slot_diag_j[u] = outer[b];
       if (a >= 0 && b >= 0) {
         if (slot < 0) {
           slot = next[a]++;
@@ -155,14 +151,10 @@ void lay_out_by_triplets(ReducedNetwork& net, const std::vector<ContactUnit>& un
   }
   net.matrix.resize(static_cast<int64_t>(m), static_cast<int64_t>(m));
   net.matrix.setFromTriplets(entries.begin(), entries.end());  // compressed, rows sorted
-  net.slot_diag_i.assign(units.size(), -1);
-  net.slot_diag_j.assign(units.size(), -1);
   net.slot_off.assign(units.size(), -1);
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
     const int64_t a = net.unknown_of_grain[units[u].i], b = unknown_j(net, units[u]);
-    if (a >= 0) net.slot_diag_i[u] = value_slot(net.matrix, a, a);
-    if (b >= 0) net.slot_diag_j[u] = value_slot(net.matrix, b, b);
     if (a >= 0 && b >= 0) net.slot_off[u] = value_slot(net.matrix, std::max(a, b), std::min(a, b));
   }
 }
@@ -235,17 +227,19 @@ void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
   net.matrix.coeffs().setZero();
   double* values = net.matrix.valuePtr();
   rhs.assign(net.unknowns(), 0.0);
+  const int64_t* diagonal = net.matrix.outerIndexPtr();  // each column's first entry
   for (size_t u = 0; u < units.size(); ++u) {
     if (!net.active[u]) continue;
     const ContactUnit& c = units[u];
-    if (net.slot_diag_i[u] >= 0) values[net.slot_diag_i[u]] += g[u];
-    if (net.slot_diag_j[u] >= 0) values[net.slot_diag_j[u]] += g[u];
+    const int64_t a = net.unknown_of_grain[c.i], b = unknown_j(net, c);
+    if (a >= 0) values[diagonal[a]] += g[u];
+    if (b >= 0) values[diagonal[b]] += g[u];
     if (net.slot_off[u] >= 0) {
       values[net.slot_off[u]] -= g[u];
-    } else if (net.slot_diag_i[u] >= 0) {  // j is a plate or a held grain
+    } else if (a >= 0) {  // j is a plate or a held grain
       const double t_j = c.is_wall() ? (c.j == kBottomPlate ? plates.bottom : plates.top) : plates.of(net.held[c.j]);
       rhs[net.unknown_of_grain[c.i]] += g[u] * t_j;
-    } else if (net.slot_diag_j[u] >= 0) {  // i is a held grain
+    } else if (b >= 0) {  // i is a held grain
       rhs[net.unknown_of_grain[c.j]] += g[u] * plates.of(net.held[c.i]);
     }
   }

@@ -37,8 +37,9 @@ struct ReducedNetwork {
   size_t grains_bottom_only = 0, grains_top_only = 0, grains_spanning = 0;
   // The reduced Laplacian; its pattern is fixed here, assemble() rewrites only its values.
   SymmetricLower matrix;
-  // Slots of each unit's contributions in matrix.valuePtr() (-1 where none).
-  std::vector<int64_t> slot_diag_i, slot_diag_j, slot_off;
+  // Slot of each unit's off-diagonal entry in matrix.valuePtr() (-1 where none). A diagonal
+  // entry is the first of its column: matrix.outerIndexPtr()[unknown].
+  std::vector<int64_t> slot_off;
   std::vector<uint8_t> active;  // unit linked in the network (conductance > 0, grains kept)
   // The pattern was laid out in one pass (units in find_contact_units' order), not by triplets.
   bool one_pass_layout = false;
