@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -59,16 +60,76 @@ void for_chunks(size_t n, Body body) {
 #endif
 }
 
-// The cells around vertex v (a breadth-first walk over the cells that share a face with v).
-void incident_cells(Vertex v, std::vector<Cell>& cells) {
+// Positions of cells in one grain's list, by address: an open-addressing table whose slots carry
+// the stamp of the grain that wrote them, so starting the next grain clears nothing. Replaces a
+// linear search of the list (a seventh of the walk's time at 10^6 grains).
+class CellIndex {
+ public:
+  void reset() {
+    if (++stamp_ == 0) {  // wrapped: old stamps could match again
+      std::fill(slots_.begin(), slots_.end(), Slot{});
+      stamp_ = 1;
+    }
+    size_ = 0;
+  }
+  // The position of c, inserting it at `position` when it is not there; `inserted` tells which.
+  uint32_t find_or_insert(const void* c, uint32_t position, bool& inserted) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    Slot& s = probe(c);
+    inserted = s.stamp != stamp_;
+    if (inserted) {
+      s = {c, position, stamp_};
+      ++size_;
+    }
+    return s.position;
+  }
+  uint32_t find(const void* c) {
+    const Slot& s = probe(c);
+    if (s.stamp != stamp_) throw std::logic_error("power_cells: a ring cell is not among the grain's cells");
+    return s.position;
+  }
+
+ private:
+  struct Slot {
+    const void* key = nullptr;
+    uint32_t position = 0, stamp = 0;
+  };
+  Slot& probe(const void* c) {
+    const size_t mask = slots_.size() - 1;
+    size_t h = (reinterpret_cast<uintptr_t>(c) >> 4) * 0x9E3779B97F4A7C15ull >> 20;
+    while (true) {
+      Slot& s = slots_[h & mask];
+      if (s.stamp != stamp_ || s.key == c) return s;
+      ++h;
+    }
+  }
+  void grow() {
+    std::vector<Slot> old;
+    old.swap(slots_);
+    slots_.assign(std::max<size_t>(64, 2 * old.size()), Slot{});
+    for (const Slot& s : old)
+      if (s.stamp == stamp_) probe(s.key) = s;
+  }
+  std::vector<Slot> slots_;
+  uint32_t stamp_ = 0;
+  size_t size_ = 0;
+};
+
+// The cells around vertex v (a breadth-first walk over the cells that share a face with v),
+// each indexed by its position in `cells`.
+void incident_cells(Vertex v, std::vector<Cell>& cells, CellIndex& index) {
   cells.clear();
+  index.reset();
+  bool inserted = false;
   cells.push_back(v->cell());
+  index.find_or_insert(&*v->cell(), 0, inserted);
   for (size_t k = 0; k < cells.size(); ++k) {
     const Cell c = cells[k];
     for (int f = 0; f < 4; ++f) {
       if (c->vertex(f) == v) continue;  // the face opposite v does not hold v
       const Cell nb = c->neighbor(f);
-      if (std::find(cells.begin(), cells.end(), nb) == cells.end()) cells.push_back(nb);
+      index.find_or_insert(&*nb, static_cast<uint32_t>(cells.size()), inserted);
+      if (inserted) cells.push_back(nb);
     }
   }
 }
@@ -159,6 +220,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
   std::vector<PowerCells> recorded(record_faces ? chunks : 0);
   for_chunks(visit.size(), [&](size_t begin, size_t end) {
     std::vector<Cell> cells;
+    CellIndex index;
     std::vector<Vec3> centre;                           // of cells[k]
     std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
     std::vector<std::pair<uint64_t, size_t>> keyed;
@@ -167,7 +229,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
       const uint32_t i = visit[k_visit];
       const Vertex v = vertex_of[i];
       if (v == Vertex()) continue;  // hidden
-      incident_cells(v, cells);
+      incident_cells(v, cells, index);
       centre.assign(cells.size(), Vec3{0, 0, 0});
       uint8_t bad = 0;
       neighbours.clear();
@@ -214,7 +276,7 @@ PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags,
             if (u != v && u->info() != j) other[k++] = u->info();
           }
           const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
-          keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(std::find(cells.begin(), cells.end(), h) - cells.begin()));
+          keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(index.find(&*h)));
         } while (++cc != done);
         const size_t m = keyed.size();
         size_t first = 0;
