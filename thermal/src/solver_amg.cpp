@@ -46,7 +46,8 @@ void ensure_mpi() {
 
 class AmgSolver : public IterativeSolver {
  public:
-  explicit AmgSolver(double tol) : tol_(tol) { ensure_mpi(); }
+  // MPI starts on the first analyse, so that its cost is the solver's, not the network's.
+  explicit AmgSolver(double tol) : tol_(tol) {}
   ~AmgSolver() override { release(); }
   // a literal: this module is loaded at run time and cannot call back into the executable
   // (the name is checked against solver_choices() by Solvers.NamesAreTheRegistryNames)
@@ -58,7 +59,10 @@ class AmgSolver : public IterativeSolver {
 
  protected:
   // The pattern says nothing hypre keeps: it copies each matrix afresh.
-  void do_analyse(const SymmetricLower& a) override { n_ = static_cast<HYPRE_BigInt>(a.rows()); }
+  void do_analyse(const SymmetricLower& a) override {
+    ensure_mpi();
+    n_ = static_cast<HYPRE_BigInt>(a.rows());
+  }
 
   void do_factorize(const SymmetricLower& a) override {
     release();
@@ -104,6 +108,7 @@ class AmgSolver : public IterativeSolver {
   // the order hypre's IJ assembly gave, without its per-row copies. One pass over the lower
   // triangle: when column c is reached, every entry of row c left of the diagonal is in place.
   void load(const SymmetricLower& a) {
+    ensure_mpi();
     const int64_t* outer = a.outerIndexPtr();
     const int64_t* inner = a.innerIndexPtr();
     const double* value = a.valuePtr();
