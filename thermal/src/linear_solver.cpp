@@ -15,7 +15,8 @@ namespace gk {
 void LinearSolver::analyse(const SymmetricLower& a) {
   const auto t0 = std::chrono::steady_clock::now();
   do_analyse(a);
-  timings_.analyse_s = seconds_since(t0);
+  timings_.analyse_s = seconds_since(t0) + start_s_;
+  start_s_ = 0;
 }
 
 void LinearSolver::factorize(const SymmetricLower& a) {
@@ -109,8 +110,13 @@ const Choices<SolverKind>& solver_choices() {
 
 std::unique_ptr<LinearSolver> make_linear_solver(SolverKind kind, size_t unknowns, size_t amg_above, double tolerance) {
   if (kind == SolverKind::Auto) kind = unknowns <= amg_above ? SolverKind::Cholmod : SolverKind::Amg;
+  const auto t0 = std::chrono::steady_clock::now();
   for (const SolverRow& r : kSolvers)
-    if (r.choice.value == kind) return r.make(tolerance);
+    if (r.choice.value == kind) {
+      std::unique_ptr<LinearSolver> solver = r.make(tolerance);
+      solver->add_start_time(seconds_since(t0));
+      return solver;
+    }
   throw std::logic_error("make_linear_solver: a solver without a row");
 }
 

@@ -185,7 +185,7 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
     bool fresh = false;  // the solver sets up this iteration's matrix afresh
     if (!solver || !same_active_set(net, units, g)) {
       t0 = std::chrono::steady_clock::now();
-      net = build_reduced_network(nodes, units, g, held);
+      net.replace_with(build_reduced_network(nodes, units, g, held));
       if (!r.heated && !net.boundaries_joined)
         throw InputError(packing_file_, "position",
                          fmt::format("no thermal path from the hot to the cold boundary at {:g} Pa", pressure),
@@ -203,9 +203,9 @@ SolveResult ThermalProblem::solve_operating_point(double pressure, double mean_t
       // auto: a radiosity network's long links fill a Cholesky factor (D40, 35 000 nodes and 760 000
       // radiation units: 12 s per factorisation against 0.7 s per AMG solve), so it takes amg
       const bool dense = rad && net.nonzeros() > 10 * net.unknowns();
+      r.pattern_s += seconds_since(t0);
       solver = make_linear_solver(c.solver, net.unknowns(), dense ? 0 : static_cast<size_t>(c.auto_amg_above),
                                   c.amg_tolerance);
-      r.pattern_s += seconds_since(t0);
       solver->analyse(net.matrix);
       r.timings.analyse_s = solver->timings().analyse_s;
       fresh = true;

@@ -128,7 +128,7 @@ std::vector<SolveResult> ThermalProblem::solve_linear(const std::vector<double>&
     bool analysed = false;
     if (!solver || !same_active_set(net, units_, g)) {
       t0 = std::chrono::steady_clock::now();
-      net = build_reduced_network(snapshot_.size(), units_, g, layers_.held);
+      net.replace_with(build_reduced_network(snapshot_.size(), units_, g, layers_.held));
       if (!net.boundaries_joined) {  // every temperature would be a boundary value and no heat flow
         const bool plates = config_.boundary == BoundaryKind::Plates;
         throw InputError(packing_file_, "position",

@@ -14,6 +14,8 @@
 namespace gk {
 
 struct SolverTimings {
+  // analyse_s of a solver's first analyse includes making it (make_linear_solver: loading the
+  // AMG module; MPI starts in that analyse), so that no solver's start-up counts as network build.
   double analyse_s = 0, factorize_s = 0, solve_s = 0;
   int iterations = 0;  // 0 for a direct solve; the most any right-hand side of the last solve took
 };
@@ -49,6 +51,8 @@ class LinearSolver {
   // works. Returns false for a solver that cannot reuse (then call factorize).
   bool update_values(const SymmetricLower& a);
   int reuses() const { return reuses_; }  // update_values calls that kept the preconditioner, since construction
+  // Seconds make_linear_solver took to make this solver: added to the first analyse.
+  void add_start_time(double seconds) { start_s_ += seconds; }
 
  protected:
   virtual void do_analyse(const SymmetricLower& a) = 0;
@@ -61,6 +65,7 @@ class LinearSolver {
 
  private:
   int factorizations_ = 0, reuses_ = 0;
+  double start_s_ = 0;
 };
 
 // An iterative solver: one run per right-hand side, on one set-up. Defined here in full: the

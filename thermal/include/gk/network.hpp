@@ -53,6 +53,14 @@ struct ReducedNetwork {
     return out;
   }
   size_t nonzeros() const { return static_cast<size_t>(matrix.nonZeros()); }
+  // `*this = std::move(fresh)` without copying the matrix: Eigen 3.4's SparseMatrix has no move
+  // assignment, and its copy of a named value costs ~0.1 s at 10^6 grains.
+  void replace_with(ReducedNetwork&& fresh) {
+    SymmetricLower m;
+    m.swap(fresh.matrix);
+    *this = std::move(fresh);  // copies an empty matrix
+    matrix.swap(m);
+  }
 };
 
 // Pattern from the units whose conductance is positive; `held` (empty: none) marks the grains
