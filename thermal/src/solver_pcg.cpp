@@ -30,7 +30,7 @@ class PcgSolver : public IterativeSolver {
  protected:
   // The full matrix by rows and where each row's diagonal sits in it.
   void do_analyse(const SymmetricLower& lower) override {
-    a_ = full_by_rows<int>(lower);
+    take_full(lower);
     n_ = static_cast<int>(a_.rows());
     diag_.resize(n_);
     const int *ptr = a_.outerIndexPtr(), *col = a_.innerIndexPtr();
@@ -38,7 +38,7 @@ class PcgSolver : public IterativeSolver {
   }
 
   void do_factorize(const SymmetricLower& lower) override {
-    a_ = full_by_rows<int>(lower);
+    take_full(lower);
     const int *ptr = a_.outerIndexPtr(), *col = a_.innerIndexPtr();
     const double* a = a_.valuePtr();
     // DIC pivots. Dropped fill could leave a non-positive pivot on a matrix that is not an
@@ -151,6 +151,11 @@ class PcgSolver : public IterativeSolver {
 
   double tol_;
   int n_ = 0;
+  // a_ = full_by_rows(lower), swapped in: Eigen 3.4's SparseMatrix assignment would copy it.
+  void take_full(const SymmetricLower& lower) {
+    Eigen::SparseMatrix<double, Eigen::RowMajor, int> full = full_by_rows<int>(lower);
+    a_.swap(full);
+  }
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> a_;  // A, both triangles
   std::vector<int> diag_;                                // position of a_ii in row i
   std::vector<double> s_;                                // scaled values (pattern of a_), K on the diagonal
