@@ -479,6 +479,31 @@ std::vector<std::string> split(const std::string& s) {
 
 }  // namespace
 
+// Issue 21's goals at 10^6 grains (AMG, 10^5 Pa): total <= 5 s, build <= 1 s, peak <= 1.3 GiB,
+// as medians of the row just printed and two more runs, each in its own process.
+void amg_goal_line(const gk::Snapshot& s, const Row& first, std::vector<std::string>& failed) {
+  const double load = load_average();
+  std::vector<Row> runs = {first};
+  for (int k = 0; k < 2; ++k) {
+    runs.push_back(in_child([&] { return direct(s, "amg"); }));
+    if (!runs.back().ok) {
+      failed.push_back("tiled box 1e6 amg (goal runs)");
+      return;
+    }
+  }
+  auto median = [&](double Row::*field) {
+    std::vector<double> v;
+    for (const Row& r : runs) v.push_back(r.*field);
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double total = median(&Row::total), build = median(&Row::build), peak = median(&Row::peak_mb);
+  const auto verdict = [](bool met) { return met ? "met" : "NOT met"; };
+  fmt::print("  goal (issue 21; median of 3, load average {:.2f} at the start): total {:.2f} s <= 5 s: {}; "
+             "build {:.2f} s <= 1 s: {}; peak {:.0f} MB <= 1331 MB: {}\n",
+             load, total, verdict(total <= 5), build, verdict(build <= 1), peak, verdict(peak <= 1331));
+}
+
 int main(int argc, char** argv) {
   std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "tensor", "radiation", "nonlinear"}, solvers = {"cholmod", "amg", "explicit"};
   std::string thermal = "build/thermal/thermal", packer = "build/packer/packer";
@@ -571,6 +596,7 @@ int main(int argc, char** argv) {
       fmt::print("{:<16} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.0f} {:>7} {:>10.6f} {:>8.1e} {:>8}\n",
                  name, solver, r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total,
                  r.peak_mb, iters, r.keff, r.balance, ratio);
+      if (size == "1e6" && solver == "amg") amg_goal_line(s, r, failed);
     }
   }
   if (header)
