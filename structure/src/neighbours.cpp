@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 #include "gk/neighbour_query.hpp"
 #include "gk/parallel.hpp"
@@ -41,19 +43,25 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
       std::max(link_reach(r_max, r_max, gap_epsilon), sphere_radius_holding(3 * kQuery / 2, position, r_max));
   const NeighbourQuery query(domain, position, cell);
 
-  std::vector<std::vector<uint32_t>> linked(n);
+  // Each thread's grains write their sorted links to one list of its own (no vector per grain);
+  // the lists are joined in grain order.
+  t.linked_offset.assign(n + 1, 0);
+  std::mutex joined;
+  std::map<size_t, std::vector<uint32_t>> chunk_links;  // by the chunk's first grain
   parallel_for(n, [&](size_t begin, size_t end) {
     std::vector<Neighbour> near;
+    std::vector<uint32_t> links;
+    links.reserve((end - begin) * 8);
     for (size_t i = begin; i < end; ++i) {
       query.nearest(i, kQuery, near);
       for (int a = 0; a < k; ++a) {
         t.nearest[i * k + a] = near[a].j;
         t.nearest_dist[i * k + a] = std::sqrt(near[a].d2);
       }
-      auto& li = linked[i];
+      const size_t first = links.size();
       auto link = [&](uint32_t j, double d2) {
         if (thermally_linked(pair_overlap(radius[i], radius[j], std::sqrt(d2)), effective_radius(radius[i], radius[j]), gap_epsilon))
-          li.push_back(j);
+          links.push_back(j);
       };
       const double reach = link_reach(radius[i], r_max, gap_epsilon);
       if (near.size() == n - 1 || near.back().d2 > reach * reach) {  // every candidate is in hand
@@ -61,15 +69,17 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
       } else {
         query.for_each_within(i, reach, [&](uint32_t j, const Vec3&, double d2) { link(j, d2); });
       }
-      std::sort(li.begin(), li.end());  // independent of the cell layout
+      std::sort(links.begin() + first, links.end());  // independent of the cell layout
+      t.linked_offset[i + 1] = links.size() - first;
     }
+    const std::lock_guard<std::mutex> lock(joined);
+    chunk_links[begin] = std::move(links);
   });
-  t.linked_offset.assign(n + 1, 0);
-  for (size_t i = 0; i < n; ++i) t.linked_offset[i + 1] = t.linked_offset[i] + linked[i].size();
+  for (size_t i = 0; i < n; ++i) t.linked_offset[i + 1] += t.linked_offset[i];
   t.linked.reserve(t.linked_offset[n]);
-  for (auto& li : linked) {
-    t.linked.insert(t.linked.end(), li.begin(), li.end());
-    std::vector<uint32_t>().swap(li);
+  for (auto& [begin, links] : chunk_links) {
+    t.linked.insert(t.linked.end(), links.begin(), links.end());
+    std::vector<uint32_t>().swap(links);
   }
   return t;
 }
