@@ -477,8 +477,6 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
 // Issue 21's goals at 10^6 grains (AMG, 10^5 Pa): total <= 5 s, build <= 1 s, peak <= 1.3 GiB,
 // as medians of the row just printed and two more runs, each in its own process.
 void amg_goal_line(const gk::Snapshot& s, const Row& first, std::vector<std::string>& failed) {
@@ -503,6 +501,8 @@ void amg_goal_line(const gk::Snapshot& s, const Row& first, std::vector<std::str
              "build {:.2f} s <= 1 s: {}; peak {:.0f} MB <= 1331 MB: {}\n",
              load, total, verdict(total <= 5), build, verdict(build <= 1), peak, verdict(peak <= 1331));
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "tensor", "radiation", "nonlinear"}, solvers = {"cholmod", "amg", "explicit"};

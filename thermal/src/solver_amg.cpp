@@ -107,8 +107,7 @@ class AmgSolver : public IterativeSolver {
   // diagonal first (hypre's smoothers read it there), then its columns in increasing order,
   // the order hypre's IJ assembly gave, without its per-row copies. One pass over the lower
   // triangle: when column c is reached, every entry of row c left of the diagonal is in place.
-  void load(const SymmetricLower& a) {
-    ensure_mpi();
+  void load(const SymmetricLower& a) {  // after do_analyse, which started MPI
     const int64_t* outer = a.outerIndexPtr();
     const int64_t* inner = a.innerIndexPtr();
     const double* value = a.valuePtr();
