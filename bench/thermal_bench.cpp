@@ -17,15 +17,18 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "gk/elapsed.hpp"
 #include "gk/import.hpp"
 #include "gk/lattice.hpp"
+#include "gk/linear_solver.hpp"
 #include "gk/network.hpp"
 #include "gk/radiation_network.hpp"
 #include "gk/packing.hpp"
@@ -172,6 +175,52 @@ Row in_child(F f) {
   if (read(fd[0], &r, sizeof r) != sizeof r) r.ok = false;  // the child threw or died: its message is on stderr
   close(fd[0]);
   waitpid(pid, nullptr, 0);
+  return r;
+}
+
+// The row's fields as one line on stdout, for the process that started this one under mpirun.
+void print_row_line(const Row& r) {
+  fmt::print("gk_bench_row {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {}\n",
+             r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total, r.keff, r.balance,
+             r.peak_mb, r.iterations);
+  std::fflush(stdout);
+}
+
+// Runs case `size` `solver` on `ranks` MPI ranks: `mpirun -np ranks --bind-to none` of this
+// bench with --row, whose rank 0 prints the row (its peak memory: all ranks' summed).
+Row in_mpirun(const std::string& size, const std::string& solver, int ranks) {
+  std::error_code ec;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  int fd[2];
+  if (ec || pipe(fd) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    dup2(fd[1], 1);
+    if (geteuid() == 0) {  // Open MPI refuses root without these (the bench starts mpirun itself)
+      setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+      setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+    }
+    const std::string np = std::to_string(ranks);
+    execlp("mpirun", "mpirun", "-np", np.c_str(), "--bind-to", "none", self.c_str(), "--row", size.c_str(),
+           solver.c_str(), static_cast<char*>(nullptr));
+    fmt::print(stderr, "error: cannot run mpirun: {}\n", std::strerror(errno));
+    _exit(127);
+  }
+  close(fd[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t got; (got = read(fd[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(got));
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  Row r{};
+  const size_t at = out.find("gk_bench_row ");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || at == std::string::npos) return r;
+  std::istringstream line(out.substr(at + 13));
+  line >> r.geometry >> r.conductance >> r.pattern >> r.build >> r.analyse >> r.factor >> r.solve >> r.total >> r.keff >>
+      r.balance >> r.peak_mb >> r.iterations;
+  r.ok = static_cast<bool>(line);
   return r;
 }
 
@@ -477,15 +526,17 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-// Issue 21's goals at 10^6 grains (AMG, 10^5 Pa): total <= 5 s, build <= 1 s, peak <= 1.3 GiB,
-// as medians of the row just printed and two more runs, each in its own process.
-void amg_goal_line(const gk::Snapshot& s, const Row& first, std::vector<std::string>& failed) {
+// Issue 21's goals at 10^6 grains (AMG, 10^5 Pa): total <= 5 s, build <= 1 s, peak <= 1.3 GiB
+// (all ranks), as medians of the row just printed and two more runs by `again`, each in its own
+// process(es).
+template <class Again>
+void amg_goal_line(const Row& first, int ranks, Again again, std::vector<std::string>& failed) {
   const double load = load_average();
   std::vector<Row> runs = {first};
   for (int k = 0; k < 2; ++k) {
-    runs.push_back(in_child([&] { return direct(s, "amg"); }));
+    runs.push_back(again());
     if (!runs.back().ok) {
-      failed.push_back("tiled box 1e6 amg (goal runs)");
+      failed.push_back(fmt::format("tiled box 1e6 amg on {} rank(s) (goal runs)", ranks));
       return;
     }
   }
@@ -497,27 +548,75 @@ void amg_goal_line(const gk::Snapshot& s, const Row& first, std::vector<std::str
   };
   const double total = median(&Row::total), build = median(&Row::build), peak = median(&Row::peak_mb);
   const auto verdict = [](bool met) { return met ? "met" : "NOT met"; };
-  fmt::print("  goal (issue 21; median of 3, load average {:.2f} at the start): total {:.2f} s <= 5 s: {}; "
+  fmt::print("  goal (issue 21; {} rank(s), median of 3, load average {:.2f} at the start): total {:.2f} s <= 5 s: {}; "
              "build {:.2f} s <= 1 s: {}; peak {:.0f} MB <= 1331 MB: {}\n",
-             load, total, verdict(total <= 5), build, verdict(build <= 1), peak, verdict(peak <= 1331));
+             ranks, load, total, verdict(total <= 5), build, verdict(build <= 1), peak, verdict(peak <= 1331));
+}
+
+// The packing of a size case ("5000", "1e5", "1e6"), its table name and explicit-stepping budget.
+std::optional<gk::Snapshot> size_case(const std::string& size, std::string& name, double& budget) {
+  budget = 120;
+  if (size == "5000") {
+    name = "D40 dump 5000";
+    return d40();
+  }
+  if (size == "1e5") {
+    name = "tiled box 1e5";
+    return tiled(5, 1, 1);
+  }
+  if (size == "1e6") {
+    name = "tiled box 1e6";
+    budget = 60;
+    return tiled(5, 5, 2);
+  }
+  return std::nullopt;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // under mpirun (--row): ranks 1.. serve rank 0's AMG solves and stop here
+  const auto start = clk::now();
+  if (const int solver_rank_status = gk::join_solver_ranks(); solver_rank_status >= 0) return solver_rank_status;
+  const double mpi_start_s = gk::seconds_since(start);  // counted as the solver's, as on one rank
+  if (argc == 4 && std::strcmp(argv[1], "--row") == 0) {  // one case in this process, its row on stdout
+    std::string name;
+    double budget = 0;
+    const std::optional<gk::Snapshot> s = size_case(argv[2], name, budget);
+    if (!s) return 2;
+    try {
+      Row r = direct(*s, argv[3]);
+      r.analyse += mpi_start_s;
+      r.total += mpi_start_s;
+      r.peak_mb = peak_mb() + gk::solver_ranks_peak_mb();
+      print_row_line(r);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return 1;
+    }
+    return 0;
+  }
   std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "tensor", "radiation", "nonlinear"}, solvers = {"cholmod", "amg", "explicit"};
+  std::vector<int> amg_ranks = {1, 2};
   std::string thermal = "build/thermal/thermal", packer = "build/packer/packer";
+  bool usage = argc % 2 == 0;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a];
     if (k == "--sizes") sizes = split(argv[a + 1]);
     else if (k == "--solvers") solvers = split(argv[a + 1]);
     else if (k == "--thermal") thermal = argv[a + 1];
     else if (k == "--packer") packer = argv[a + 1];
-    else {
-      fmt::print(stderr, "usage: thermal_bench [--sizes cli,5000,1e5,1e6,tensor,radiation,nonlinear] [--solvers cholmod,amg,explicit] "
-                         "[--thermal BIN] [--packer BIN]\n");
-      return 2;
+    else if (k == "--amg-ranks") {
+      amg_ranks.clear();
+      for (const std::string& r : split(argv[a + 1])) amg_ranks.push_back(std::atoi(r.c_str()));
+    } else {
+      usage = true;
     }
+  }
+  if (usage || amg_ranks.empty() || std::any_of(amg_ranks.begin(), amg_ranks.end(), [](int r) { return r < 1; })) {
+    fmt::print(stderr, "usage: thermal_bench [--sizes cli,5000,1e5,1e6,tensor,radiation,nonlinear] [--solvers cholmod,amg,explicit] "
+                       "[--amg-ranks 1,2] [--thermal BIN] [--packer BIN]\n");
+    return 2;
   }
   std::vector<std::string> failed;
   bool header = false;
@@ -551,26 +650,21 @@ int main(int argc, char** argv) {
                  "peak/MB", "iters", "k_eff", "balance", "speedup");
       header = true;
     }
-    gk::Snapshot s;
     std::string name;
-    double budget = 120;
-    if (size == "5000") {
-      s = d40();
-      name = "D40 dump 5000";
-    } else if (size == "1e5") {
-      s = tiled(5, 1, 1);
-      name = "tiled box 1e5";
-    } else if (size == "1e6") {
-      s = tiled(5, 5, 2);
-      name = "tiled box 1e6";
-      budget = 60;
-    } else {
+    double budget = 0;
+    const std::optional<gk::Snapshot> case_packing = size_case(size, name, budget);
+    if (!case_packing) {
       fmt::print(stderr, "unknown size {} (cli, 5000, 1e5, 1e6, tensor, radiation, nonlinear)\n", size);
       return 2;
     }
+    const gk::Snapshot& s = *case_packing;
     std::vector<std::pair<std::string, Row>> rows;
     for (const auto& solver : solvers) {
-      if (solver == "explicit")
+      if (solver == "amg")  // on one rank in a child, on more through mpirun
+        for (const int ranks : amg_ranks)
+          rows.push_back({ranks == 1 ? solver : fmt::format("amg/{}r", ranks),
+                          ranks == 1 ? in_child([&] { return direct(s, solver); }) : in_mpirun(size, solver, ranks)});
+      else if (solver == "explicit")
         rows.push_back({solver, in_child([&] {
                           auto cfg = gk::load_thermal_config("", {"material.name=SiO2", "packing.max_overlap=0.1"},
                                                              gk::default_database_dir());
@@ -596,13 +690,18 @@ int main(int argc, char** argv) {
       fmt::print("{:<16} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.0f} {:>7} {:>10.6f} {:>8.1e} {:>8}\n",
                  name, solver, r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total,
                  r.peak_mb, iters, r.keff, r.balance, ratio);
-      if (size == "1e6" && solver == "amg") amg_goal_line(s, r, failed);
+      if (size == "1e6" && solver.rfind("amg", 0) == 0) {
+        const int ranks = solver == "amg" ? 1 : std::atoi(solver.c_str() + 4);
+        amg_goal_line(r, ranks, [&] { return ranks == 1 ? in_child([&] { return direct(s, "amg"); }) : in_mpirun(size, "amg", ranks); },
+                      failed);
+      }
     }
   }
   if (header)
     fmt::print("build = geometry + conductances + pattern + assembly; explicit: Euler steps at the largest stable\n"
                "step dt = C / max A_ii to |H_in - H_out| / H_in < 1e-6 ('+': stopped at the time budget, balance shown);\n"
-               "speedup = explicit total / solver total\n");
+               "speedup = explicit total / solver total; amg/Nr: the amg solves on N MPI ranks (mpirun -np N\n"
+               "--bind-to none; rank 0 builds the network on every core), peak summed over the ranks\n");
   if (!failed.empty()) {
     std::string names;
     for (const auto& f : failed) names += (names.empty() ? "" : ", ") + f;

@@ -132,3 +132,9 @@ gtest_discover_tests(toml_reader_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROP
 add_executable(pair_test pair_test.cpp)
 target_link_libraries(pair_test PRIVATE gk_io GTest::gtest_main)
 gtest_discover_tests(pair_test)
+
+# Issue 21: AMG solves spread over mpirun's ranks (rank 0 runs the command).
+add_executable(thermal_ranks_test thermal_ranks_test.cpp)
+target_link_libraries(thermal_ranks_test PRIVATE gk_packer nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(thermal_ranks_test thermal gk_amg)
+gtest_discover_tests(thermal_ranks_test WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES ENVIRONMENT "GK_BIN=${CMAKE_BINARY_DIR}")

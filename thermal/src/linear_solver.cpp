@@ -1,8 +1,13 @@
 #include "gk/linear_solver.hpp"
 
 #include <dlfcn.h>
+#include <sched.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
@@ -51,38 +56,75 @@ namespace {
 
 constexpr const char* kAmgModuleName = "libgk_amg.so";
 
-// The amg module's factory (solver_amg.cpp), found once per process.
-using CreateAmg = LinearSolver* (*)(double tolerance);
-
-CreateAmg load_amg_module() {
-  std::vector<std::string> tried;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  std::vector<std::string> candidates;
-  if (!ec) candidates.push_back((exe.parent_path() / kAmgModuleName).string());
-  if (candidates.empty() || candidates.front() != GK_AMG_MODULE) candidates.push_back(GK_AMG_MODULE);
-  for (const std::string& path : candidates) {
-    if (!std::filesystem::exists(path)) {
-      tried.push_back(path + ": missing");
-      continue;
+// The amg module (solver_amg.cpp), loaded once per process.
+void* amg_module() {
+  static void* const handle = [] {
+    std::vector<std::string> tried;
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    std::vector<std::string> candidates;
+    if (!ec) candidates.push_back((exe.parent_path() / kAmgModuleName).string());
+    if (candidates.empty() || candidates.front() != GK_AMG_MODULE) candidates.push_back(GK_AMG_MODULE);
+    for (const std::string& path : candidates) {
+      if (!std::filesystem::exists(path)) {
+        tried.push_back(path + ": missing");
+        continue;
+      }
+      // Never unloaded: MPI and hypre are finalised at exit by code in the module.
+      void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+      if (h && dlsym(h, "gk_amg_solver_create")) return h;
+      tried.push_back(path + ": " + dlerror());
     }
-    // Never unloaded: MPI and hypre are finalised at exit by code in the module.
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
-    void* create = handle ? dlsym(handle, "gk_amg_solver_create") : nullptr;
-    if (create) return reinterpret_cast<CreateAmg>(create);
-    tried.push_back(path + ": " + dlerror());
-  }
-  std::string why;
-  for (const std::string& t : tried) why += (why.empty() ? "" : "; ") + t;
-  throw std::runtime_error("solver amg: cannot load its module " + std::string(kAmgModuleName) + " (" + why +
-                           "); build it with make build, or use solver.name = cholmod or pcg");
+    std::string why;
+    for (const std::string& t : tried) why += (why.empty() ? "" : "; ") + t;
+    throw std::runtime_error("solver amg: cannot load its module " + std::string(kAmgModuleName) + " (" + why +
+                             "); build it with make build, or use solver.name = cholmod or pcg");
+  }();
+  return handle;
+}
+
+template <class F>
+F amg_symbol(const char* name) {
+  void* f = dlsym(amg_module(), name);
+  if (!f) throw std::runtime_error(std::string("solver amg: its module lacks ") + name + "; rebuild it with make build");
+  return reinterpret_cast<F>(f);
 }
 
 }  // namespace
 
+int job_ranks() {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  return size ? std::max(1, std::atoi(size)) : 1;
+}
+
 std::unique_ptr<LinearSolver> make_amg_solver(double tolerance) {
-  static const CreateAmg create = load_amg_module();
+  static const auto create = amg_symbol<LinearSolver* (*)(double)>("gk_amg_solver_create");
   return std::unique_ptr<LinearSolver>(create(tolerance));
+}
+
+int join_solver_ranks() {
+  if (job_ranks() == 1) return -1;
+  const int status = amg_symbol<int (*)()>("gk_amg_join_ranks")();
+  if (status < 0) {  // rank 0: say when mpirun's binding leaves the network build one core
+    cpu_set_t mask;
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (sched_getaffinity(0, sizeof mask, &mask) == 0 && CPU_COUNT(&mask) < cores)
+      std::fprintf(stderr,
+                   "note: rank 0 may use %d of this machine's %ld cores for the network build (mpirun binds each "
+                   "rank to a core); run mpirun --bind-to none to give it all\n",
+                   CPU_COUNT(&mask), cores);
+  }
+  return status;
+}
+
+bool extra_rank() {
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  return job_ranks() > 1 && rank && std::atoi(rank) > 0;
+}
+
+double solver_ranks_peak_mb() {
+  if (job_ranks() == 1) return 0;
+  return static_cast<double>(amg_symbol<long (*)()>("gk_amg_solver_ranks_peak_kib")()) / 1024.0;
 }
 
 namespace {

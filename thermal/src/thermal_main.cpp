@@ -12,6 +12,7 @@
 
 #include "gk/cli_main.hpp"
 #include "gk/fem_commands.hpp"
+#include "gk/linear_solver.hpp"
 #include "gk/thermal_options.hpp"
 #include "thermal_cli.hpp"
 
@@ -48,8 +49,10 @@ std::string named_values_help() {
 int main(int argc, char** argv) {
   if (argc > 1)
     for (const gk::fem::CommandInfo& c : gk::fem::kCommands)
-      if (std::strcmp(argv[1], c.name) == 0) return forward_to_fem(argc, argv);
+      if (std::strcmp(argv[1], c.name) == 0) return gk::extra_rank() ? 0 : forward_to_fem(argc, argv);  // FEM: one rank
   return gk::guarded_main([&]() -> int {
+    // under mpirun, ranks 1.. serve rank 0's AMG solves and stop here
+    if (const int solver_rank_status = gk::join_solver_ranks(); solver_rank_status >= 0) return solver_rank_status;
     CLI::App app{"thermal: effective conductivity of a packing (modified Batchelor & O'Brien network)"};
     app.footer(named_values_help());
     std::vector<gk::Subcommand> commands{

@@ -10,6 +10,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
+#include "gk/linear_solver.hpp"
 #include "gk/number_text.hpp"
 #include "gk/provenance.hpp"
 #include "gk/thermal_result.hpp"
@@ -177,6 +178,7 @@ void write_result_provenance(hid_t file, const ThermalConfig& config, const Resu
   h5::set_attr(pg.id(), "packing_config_text", prov.packing_config_text);
   h5::set_attr(pg.id(), "tool_versions", thermal_tool_versions());
   h5::set_attr(pg.id(), "git_revision", git_revision());
+  h5::set_attr(pg.id(), "mpi_ranks", static_cast<int64_t>(job_ranks()));  // the AMG solves' ranks
   h5::set_attr(pg.id(), "created", now_utc_iso());
 }
 
@@ -223,6 +225,7 @@ std::string summary_json(const ThermalProblem& p, const std::vector<SolveResult>
   if (p.config().boundary == BoundaryKind::GrainLayers)
     j["held_grains"] = {{"bottom", p.layers().bottom}, {"top", p.layers().top}};
   j["git_revision"] = git_revision();
+  j["mpi_ranks"] = job_ranks();
   for (const auto& r : results) {
     j["solves"].push_back({{"pressure", r.pressure},
                            {"k_eff_flux", r.k_eff_flux},

@@ -8,6 +8,7 @@
 
 #include "gk/atomic_file.hpp"
 #include "gk/h5.hpp"
+#include "gk/linear_solver.hpp"
 #include "gk/number_text.hpp"
 #include "gk/provenance.hpp"
 #include "gk/thermal_tensor.hpp"
@@ -145,6 +146,7 @@ std::string tensor_json(const ThermalProblem& p, const std::vector<TensorResult>
   j["gas"] = p.config().gas.name;
   j["model"] = model_choices().name(p.config().model);
   j["git_revision"] = git_revision();
+  j["mpi_ranks"] = job_ranks();
   for (const TensorResult& r : results) {
     nlohmann::json t;
     t["cell"] = cell_name(r.cell);

@@ -87,6 +87,17 @@ std::unique_ptr<LinearSolver> make_cholmod_solver(size_t metis_above = 20000);
 // hypre and Open MPI (issue 21: start-up); looked for beside the executable, then where the
 // build put it. Throws std::runtime_error when it cannot be loaded.
 std::unique_ptr<LinearSolver> make_amg_solver(double tolerance);
+// Ranks (`mpirun -np P --bind-to none thermal ...`): rank 0 runs the program, ranks 1..P-1 only
+// take part in its AMG solves, which spread the matrix's rows over all P. Call first in main:
+// returns -1 on rank 0 and outside mpirun (then it loads nothing), or, on a solver rank, the
+// exit status once rank 0 is done. Rank 0 finalises MPI at exit and so releases the others.
+int join_solver_ranks();
+// P: the ranks of the mpirun job, from its environment (1 outside mpirun; MPI not started).
+int job_ranks();
+// True on ranks 1..P-1 of an mpirun job, read from its environment (MPI not started).
+bool extra_rank();
+// The solver ranks' summed peak resident memory in MB (0 on one rank); rank 0's is its own.
+double solver_ranks_peak_mb();
 // Conjugate gradients preconditioned by a diagonal incomplete Cholesky factor (DIC, Eisenstat's
 // trick), to a true relative residual `tolerance`; throws when it cannot get there.
 std::unique_ptr<LinearSolver> make_pcg_solver(double tolerance);
