@@ -19,6 +19,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -553,7 +554,9 @@ void amg_goal_line(const Row& first, int ranks, Again again, std::vector<std::st
              ranks, load, total, verdict(total <= 5), build, verdict(build <= 1), peak, verdict(peak <= 1331));
 }
 
-// The packing of a size case ("5000", "1e5", "1e6"), its table name and explicit-stepping budget.
+// The packing of a size case ("5000", "1e5", "1e6", "1e6-shuffled"), its table name and
+// explicit-stepping budget. "1e6-shuffled" is the 1e6 bed with its grains in a random order,
+// as in a DEM code's insertion order (our packer's files have it): amg rows only.
 std::optional<gk::Snapshot> size_case(const std::string& size, std::string& name, double& budget) {
   budget = 120;
   if (size == "5000") {
@@ -568,6 +571,19 @@ std::optional<gk::Snapshot> size_case(const std::string& size, std::string& name
     name = "tiled box 1e6";
     budget = 60;
     return tiled(5, 5, 2);
+  }
+  if (size == "1e6-shuffled") {
+    name = "1e6, shuffled";
+    budget = 60;
+    gk::Snapshot s = tiled(5, 5, 2), out = s;
+    std::vector<size_t> order(s.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(1));
+    for (size_t k = 0; k < order.size(); ++k) {
+      out.position[k] = s.position[order[k]];
+      out.radius[k] = s.radius[order[k]];
+    }
+    return out;
   }
   return std::nullopt;
 }
@@ -596,7 +612,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "tensor", "radiation", "nonlinear"}, solvers = {"cholmod", "amg", "explicit"};
+  std::vector<std::string> sizes = {"cli", "5000", "1e5", "1e6", "1e6-shuffled", "tensor", "radiation", "nonlinear"}, solvers = {"cholmod", "amg", "explicit"};
   std::vector<int> amg_ranks = {1, 2};
   std::string thermal = "build/thermal/thermal", packer = "build/packer/packer";
   bool usage = argc % 2 == 0;
@@ -614,7 +630,7 @@ int main(int argc, char** argv) {
     }
   }
   if (usage || amg_ranks.empty() || std::any_of(amg_ranks.begin(), amg_ranks.end(), [](int r) { return r < 1; })) {
-    fmt::print(stderr, "usage: thermal_bench [--sizes cli,5000,1e5,1e6,tensor,radiation,nonlinear] [--solvers cholmod,amg,explicit] "
+    fmt::print(stderr, "usage: thermal_bench [--sizes cli,5000,1e5,1e6,1e6-shuffled,tensor,radiation,nonlinear] [--solvers cholmod,amg,explicit] "
                        "[--amg-ranks 1,2] [--thermal BIN] [--packer BIN]\n");
     return 2;
   }
@@ -654,12 +670,13 @@ int main(int argc, char** argv) {
     double budget = 0;
     const std::optional<gk::Snapshot> case_packing = size_case(size, name, budget);
     if (!case_packing) {
-      fmt::print(stderr, "unknown size {} (cli, 5000, 1e5, 1e6, tensor, radiation, nonlinear)\n", size);
+      fmt::print(stderr, "unknown size {} (cli, 5000, 1e5, 1e6, 1e6-shuffled, tensor, radiation, nonlinear)\n", size);
       return 2;
     }
     const gk::Snapshot& s = *case_packing;
     std::vector<std::pair<std::string, Row>> rows;
     for (const auto& solver : solvers) {
+      if (size == "1e6-shuffled" && solver != "amg") continue;
       if (solver == "amg")  // on one rank in a child, on more through mpirun
         for (const int ranks : amg_ranks)
           rows.push_back({ranks == 1 ? solver : fmt::format("amg/{}r", ranks),

@@ -15,6 +15,7 @@
 
 #include "cli_run.hpp"
 #include "gk/import.hpp"
+#include "gk/lattice.hpp"
 #include "gk/packing.hpp"
 #include "gk/provenance.hpp"
 
@@ -50,6 +51,24 @@ const std::string& d40() {
   return path;
 }
 
+// A simple-cubic lattice of 8 x 8 x 20 grains, x fastest: its order is compact (neighbours
+// at most 64 apart), so the AMG module keeps it; the D40 dump's file order it renumbers.
+const std::string& lattice() {
+  static const std::string path = [] {
+    gk::LatticeSpec spec;
+    spec.radius = 1e-3;
+    spec.nx = spec.ny = 8;
+    spec.nz = 20;
+    gk::PackingFile f;
+    f.provenance = gk::make_provenance("test", "");
+    f.snapshots.push_back(gk::make_lattice(spec));
+    const std::string p = dir() + "/lattice.h5";
+    gk::write_packing(p, f);
+    return p;
+  }();
+  return path;
+}
+
 // `mpirun -np ranks` of thermal (ranks 0: no mpirun), with a time limit: a rank left waiting
 // would hang the job. Test machines may run as root, which mpirun refuses unless told.
 gk::test::RunResult thermal(int ranks, const std::string& args) {
@@ -58,9 +77,10 @@ gk::test::RunResult thermal(int ranks, const std::string& args) {
   return run("timeout 120 " + launch + bin("thermal/thermal") + " " + args);
 }
 
-nlohmann::json solve(int ranks, const std::string& name, const std::string& extra) {
+nlohmann::json solve(int ranks, const std::string& name, const std::string& extra, const std::string& packing = "") {
   const std::string out = dir() + "/" + name + ".h5";
-  const auto r = thermal(ranks, "solve " + d40() + " --set packing.max_overlap=0.1 --quiet --out " + out + " " + extra);
+  const std::string input = packing.empty() ? d40() + " --set packing.max_overlap=0.1" : packing;
+  const auto r = thermal(ranks, "solve " + input + " --quiet --out " + out + " " + extra);
   EXPECT_EQ(r.code, 0) << r.output;
   std::ifstream in(dir() + "/" + name + ".json");
   nlohmann::json j;
@@ -85,11 +105,16 @@ std::vector<double> temperatures(const std::string& name, int solve_index) {
   return t;
 }
 
-TEST(Ranks, TwoRanksSolveWhatOneRankAndCholmodSolve) {
+// Both packings: the D40 dump (renumbered for hypre) and the lattice (kept in its order).
+class RanksOn : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RanksOn, TwoRanksSolveWhatOneRankAndCholmodSolve) {
+  const std::string which = GetParam(), packing = which == "d40" ? "" : lattice();
+  const size_t grains = which == "d40" ? 5000 : 1280;
   const std::string sweep = "--pressures 10,1000,100000";
-  const nlohmann::json direct = solve(0, "cholmod", "--solver cholmod " + sweep);
-  const nlohmann::json one = solve(0, "amg1", "--solver amg " + sweep);
-  const nlohmann::json two = solve(2, "amg2", "--solver amg " + sweep);
+  const nlohmann::json direct = solve(0, which + "_cholmod", "--solver cholmod " + sweep, packing);
+  const nlohmann::json one = solve(0, which + "_amg1", "--solver amg " + sweep, packing);
+  const nlohmann::json two = solve(2, which + "_amg2", "--solver amg " + sweep, packing);
   ASSERT_EQ(two["solves"].size(), 3u);
   EXPECT_EQ(one["mpi_ranks"], 1);
   EXPECT_EQ(two["mpi_ranks"], 2);
@@ -99,14 +124,19 @@ TEST(Ranks, TwoRanksSolveWhatOneRankAndCholmodSolve) {
     EXPECT_LT(two["solves"][k]["heat_balance"].get<double>(), 1e-10);
     EXPECT_GT(two["solves"][k]["iterations"].get<int>(), 0);  // it did run AMG-PCG
     // every grain's temperature, not only the flux through the plates
-    const std::vector<double> t1 = temperatures("amg1", static_cast<int>(k)), t2 = temperatures("amg2", static_cast<int>(k));
-    ASSERT_EQ(t1.size(), 5000u);
+    const std::vector<double> t0 = temperatures(which + "_cholmod", static_cast<int>(k)),
+                              t1 = temperatures(which + "_amg1", static_cast<int>(k)),
+                              t2 = temperatures(which + "_amg2", static_cast<int>(k));
+    ASSERT_EQ(t1.size(), grains);
+    ASSERT_EQ(t0.size(), grains);
     ASSERT_EQ(t2.size(), t1.size());
     double worst = 0;
-    for (size_t i = 0; i < t1.size(); ++i) worst = std::max(worst, std::abs(t2[i] - t1[i]));
+    for (size_t i = 0; i < t1.size(); ++i) worst = std::max({worst, std::abs(t2[i] - t1[i]), std::abs(t2[i] - t0[i])});
     EXPECT_LT(worst, 1e-9) << "pressure " << k;  // plates at 0 and 1
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Packings, RanksOn, ::testing::Values("d40", "lattice"));
 
 TEST(Ranks, TwoRanksGiveTheSameBitsTwice) {
   const nlohmann::json a = solve(2, "again_a", "--solver amg"), b = solve(2, "again_b", "--solver amg");

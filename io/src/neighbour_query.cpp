@@ -66,6 +66,8 @@ NeighbourQuery::NeighbourQuery(const Domain& domain, const std::vector<Vec3>& p,
   members_.resize(p.size());
   std::vector<int64_t> fill(start_.begin(), start_.end() - 1);
   for (size_t i = 0; i < p.size(); ++i) members_[fill[flat[i]]++] = static_cast<uint32_t>(i);
+  member_position_.resize(p.size());
+  for (size_t m = 0; m < p.size(); ++m) member_position_[m] = p[members_[m]];
 }
 
 int64_t NeighbourQuery::coord(double x, int k) const {
@@ -138,9 +140,9 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   for (int64_t reach = 1;; ++reach) {
     const double c = covered_radius(i, reach), c2 = c * c;
     sure.clear();
-    for_each_in_block(i, reach, [&](uint32_t j) {
+    for_each_in_block(i, reach, [&](uint32_t j, const Vec3& p_j) {
       if (j == i) return;
-      const Vec3 d = domain_.displacement(p, p_[j]);
+      const Vec3 d = domain_.displacement(p, p_j);
       const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
       if (d2 <= c2) sure.push_back({d2, j});
     });

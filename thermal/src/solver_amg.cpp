@@ -102,22 +102,28 @@ struct Rows {
   HypreArray<double> value;
 };
 
-// Rows [lo, hi) of the symmetric matrix whose lower triangle is `a`: columns below `hi` give
-// rows in range their diagonal and right part (column c itself) and left part (row r > c).
-Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi) {
+// Rows [lo, hi) of P A P^T, where A is the symmetric matrix whose lower triangle is `a` and
+// P renumbers unknown u as new_index[u] (empty: unchanged). Each stored entry (r, c) of A gives
+// row new(c) its column new(r) and row new(r) its column new(c); without renumbering only
+// columns below `hi` matter, and each row's columns come out increasing.
+Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi, const std::vector<HYPRE_BigInt>& new_index) {
   const int64_t* outer = a.outerIndexPtr();
   const int64_t* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
+  const bool renumbered = !new_index.empty();
+  const auto to_new = [&](int64_t u) { return renumbered ? new_index[u] : static_cast<HYPRE_BigInt>(u); };
   Rows out;
   out.n = static_cast<HYPRE_BigInt>(a.rows());
   out.lo = lo;
   out.hi = hi;
-  const HYPRE_BigInt rows = hi - lo;
+  const HYPRE_BigInt rows = hi - lo, scanned = renumbered ? out.n : hi;
+  const auto mine = [&](HYPRE_BigInt r) { return r >= lo && r < hi; };
   std::vector<int64_t> count(rows + 1, 0);
-  for (HYPRE_BigInt c = 0; c < hi; ++c) {
-    if (c >= lo) count[c - lo + 1] += outer[c + 1] - outer[c];
+  for (HYPRE_BigInt c = 0; c < scanned; ++c) {
+    const HYPRE_BigInt nc = to_new(c);
+    if (mine(nc)) count[nc - lo + 1] += outer[c + 1] - outer[c];
     for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k)
-      if (inner[k] >= lo && inner[k] < hi) ++count[inner[k] - lo + 1];
+      if (const HYPRE_BigInt nr = to_new(inner[k]); mine(nr)) ++count[nr - lo + 1];
   }
   for (HYPRE_BigInt r = 0; r < rows; ++r) count[r + 1] += count[r];
   if (count[rows] > std::numeric_limits<HYPRE_Int>::max())
@@ -128,29 +134,96 @@ Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi) {
   out.value = HypreArray<double>(count[rows]);
   std::vector<HYPRE_Int> next(rows);  // each row's next free slot, behind its diagonal
   for (HYPRE_BigInt r = 0; r < rows; ++r) next[r] = out.start[r] + 1;
-  // One pass in column order: when column c is reached, every entry of row c left of the
-  // diagonal is in place, so each row's columns come out increasing.
-  for (HYPRE_BigInt c = 0; c < hi; ++c) {
+  for (HYPRE_BigInt c = 0; c < scanned; ++c) {
     if (outer[c] == outer[c + 1] || inner[outer[c]] != c)
       throw std::logic_error("the network matrix lacks a diagonal entry");
-    const bool own = c >= lo;
-    if (own) {
-      out.col[out.start[c - lo]] = c;
-      out.value[out.start[c - lo]] = value[outer[c]];
+    const HYPRE_BigInt nc = to_new(c);
+    const bool own = mine(nc);
+    if (own) {  // the diagonal first: hypre's smoothers read it there
+      out.col[out.start[nc - lo]] = nc;
+      out.value[out.start[nc - lo]] = value[outer[c]];
     }
     for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) {
-      const auto r = static_cast<HYPRE_BigInt>(inner[k]);
-      if (own) {  // row c, right of its diagonal
-        out.col[next[c - lo]] = r;
-        out.value[next[c - lo]++] = value[k];
+      const HYPRE_BigInt nr = to_new(inner[k]);
+      if (own) {
+        out.col[next[nc - lo]] = nr;
+        out.value[next[nc - lo]++] = value[k];
       }
-      if (r >= lo && r < hi) {  // row r, left of its diagonal
-        out.col[next[r - lo]] = c;
-        out.value[next[r - lo]++] = value[k];
+      if (mine(nr)) {
+        out.col[next[nr - lo]] = nc;
+        out.value[next[nr - lo]++] = value[k];
       }
     }
   }
   return out;
+}
+
+// Whether the unknowns' order is scattered in space: more than 5 % of the couplings join
+// unknowns over min(65 536, n / 16) apart (a grain order from a DEM code's insertion, as in our
+// packer's files, 88 % for a 5000-grain bed). The 10^6-grain tiled bench bed, tile after tile,
+// has 1.2 %; the same bed shuffled, 88 %; the D40 LIGGGHTS dump in its file order, 7 %.
+bool scattered(const SymmetricLower& a) {
+  const int64_t near = std::min<int64_t>(65536, a.cols() / 16);
+  const int64_t* outer = a.outerIndexPtr();
+  const int64_t* inner = a.innerIndexPtr();
+  int64_t far = 0;
+  for (int64_t c = 0; c < a.cols(); ++c)
+    for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) far += inner[k] - c > near;
+  return far > (a.nonZeros() - a.cols()) / 20;
+}
+
+// A breadth-first numbering of the unknowns (new_index[u]), from a far end of each connected
+// part: neighbours get near numbers, so each rank's block of rows is a compact region whose
+// cut to the next block is one front of the search, and the rows' data sit close in memory.
+// The grains' own order (a DEM code's insertion order) can be random in space: then one
+// rank's set-up and solve took 2.5x as long, and two ranks shared nearly every row's columns.
+std::vector<HYPRE_BigInt> breadth_first_numbering(const SymmetricLower& a) {
+  const int64_t n = a.rows();
+  const int64_t* outer = a.outerIndexPtr();
+  const int64_t* inner = a.innerIndexPtr();
+  // the full pattern without the diagonal, by rows
+  std::vector<int64_t> start(n + 1, 0);
+  for (int64_t c = 0; c < n; ++c)
+    for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) ++start[c + 1], ++start[inner[k] + 1];
+  for (int64_t r = 0; r < n; ++r) start[r + 1] += start[r];
+  std::vector<int32_t> adjacent(start[n]);
+  {
+    std::vector<int64_t> next(start.begin(), start.end() - 1);
+    for (int64_t c = 0; c < n; ++c)
+      for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) {
+        adjacent[next[c]++] = static_cast<int32_t>(inner[k]);
+        adjacent[next[inner[k]]++] = static_cast<int32_t>(c);
+      }
+  }
+  std::vector<HYPRE_BigInt> new_index(n, -1);
+  std::vector<int32_t> queue(n);
+  std::vector<uint8_t> seen(n, 0);
+  // From `root`, numbers its part from `first` on (queue[first...]); returns the part's end.
+  const auto search = [&](int32_t root, int64_t first, std::vector<uint8_t>& mark, uint8_t stamp) {
+    int64_t head = first, tail = first;
+    queue[tail++] = root;
+    mark[root] = stamp;
+    while (head < tail) {
+      const int32_t u = queue[head++];
+      for (int64_t k = start[u]; k < start[u + 1]; ++k)
+        if (mark[adjacent[k]] != stamp) {
+          mark[adjacent[k]] = stamp;
+          queue[tail++] = adjacent[k];
+        }
+    }
+    return tail;
+  };
+  int64_t numbered = 0;
+  for (int64_t u = 0; u < n; ++u) {
+    if (seen[u]) continue;
+    // a far end: the last grain reached from u (a pseudo-peripheral node after one sweep)
+    const int64_t end = search(static_cast<int32_t>(u), numbered, seen, 1);
+    const int32_t far = queue[end - 1];
+    search(far, numbered, seen, 2);
+    for (int64_t k = numbered; k < end; ++k) new_index[queue[k]] = k;
+    numbered = end;
+  }
+  return new_index;
 }
 
 // Starts sending `rows` to rank `to`; `rows` must live until the requests complete.
@@ -458,6 +531,10 @@ class AmgSolver : public IterativeSolver {
       local_ = std::make_unique<RankSolver>(tol_);
     }
     n_ = static_cast<HYPRE_BigInt>(a.rows());
+    new_index_.clear();
+    if (scattered(a)) new_index_ = breadth_first_numbering(a);
+    old_index_.resize(new_index_.size());
+    for (size_t u = 0; u < new_index_.size(); ++u) old_index_[new_index_[u]] = static_cast<HYPRE_BigInt>(u);
   }
 
   void do_factorize(const SymmetricLower& a) override {
@@ -492,6 +569,8 @@ class AmgSolver : public IterativeSolver {
   // PCG iterations on an old hierarchy before setting up a new one.
   static constexpr HYPRE_Int kStaleHierarchyIterations = 60;
 
+  HYPRE_BigInt old_of(HYPRE_BigInt k) const { return old_index_.empty() ? k : old_index_[k]; }
+
   // Sends each solver rank its rows of `a` (they load theirs while rank 0 makes its own);
   // returns rank 0's.
   Rows distribute(const SymmetricLower& a) const {
@@ -499,32 +578,38 @@ class AmgSolver : public IterativeSolver {
     sent.reserve(g_ranks);
     std::vector<MPI_Request> requests;
     for (int r = 1; r < g_ranks; ++r) {
-      sent.push_back(rows_of(a, first_row(r, n_), first_row(r + 1, n_)));
+      sent.push_back(rows_of(a, first_row(r, n_), first_row(r + 1, n_), new_index_));
       const std::vector<MPI_Request> more = send_rows(sent.back(), r);
       requests.insert(requests.end(), more.begin(), more.end());
     }
-    Rows own = rows_of(a, 0, first_row(1, n_));
+    Rows own = rows_of(a, 0, first_row(1, n_), new_index_);
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
     return own;
   }
 
   // nullopt when PCG stops short of the tolerance and `throw_if_unconverged` is false.
   std::optional<Eigen::VectorXd> pcg_solve(const Eigen::VectorXd& rhs, bool throw_if_unconverged) {
-    // the caller's start (a nonlinear loop's last iterate), else zero
+    // the caller's start (a nonlinear loop's last iterate), else zero; both in the new numbering
     const bool started = initial_guess_.size() == static_cast<size_t>(rhs.size());
+    std::vector<double> b(n_), x0(started ? n_ : 0);
+    for (HYPRE_BigInt k = 0; k < n_; ++k) b[k] = rhs[old_of(k)];
+    if (started)
+      for (HYPRE_BigInt k = 0; k < n_; ++k) x0[k] = initial_guess_[old_of(k)];
     send_command({Op::Solve, id_, started ? 1 : 0});
     for (int r = 1; r < g_ranks; ++r) {
       const HYPRE_BigInt lo = first_row(r, n_), count = first_row(r + 1, n_) - lo;
-      MPI_Send(rhs.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD);
-      if (started) MPI_Send(initial_guess_.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD);
+      MPI_Send(b.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD);
+      if (started) MPI_Send(x0.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD);
     }
-    const SolveOutcome out = local_->solve(rhs.data(), started ? initial_guess_.data() : nullptr);
-    Eigen::VectorXd x(rhs.size());
-    std::copy(out.x.begin(), out.x.end(), x.data());
+    SolveOutcome out = local_->solve(b.data(), started ? x0.data() : nullptr);
+    std::vector<double>& x_new = b;  // b is spent
+    std::copy(out.x.begin(), out.x.end(), x_new.begin());
     for (int r = 1; r < g_ranks; ++r) {
       const HYPRE_BigInt lo = first_row(r, n_), count = first_row(r + 1, n_) - lo;
-      MPI_Recv(x.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Recv(x_new.data() + lo, static_cast<int>(count), MPI_DOUBLE, r, kDataTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     }
+    Eigen::VectorXd x(rhs.size());
+    for (HYPRE_BigInt k = 0; k < n_; ++k) x[old_of(k)] = x_new[k];
     timings_.iterations = std::max(timings_.iterations, out.iterations);
     if (!(out.residual <= tol_ * 10)) {
       if (!throw_if_unconverged) return std::nullopt;
@@ -538,6 +623,8 @@ class AmgSolver : public IterativeSolver {
   double tol_;
   int32_t id_ = -1;
   HYPRE_BigInt n_ = 0;
+  // the unknowns' numbering in hypre (breadth_first_numbering) and its inverse
+  std::vector<HYPRE_BigInt> new_index_, old_index_;
   std::unique_ptr<RankSolver> local_;  // made on the first analyse
   bool stale_ = false;
 };
