@@ -33,7 +33,6 @@ int main(int argc, char** argv) {
     u.j = wall ? gk::kBottomPlate : 1;
     u.r_i = r;
     u.r_j = wall ? 0 : r;
-    u.r_eff = r_ij;
     u.overlap = overlap;
     u.kind = wall ? (overlap > 0 ? gk::UnitKind::WallContact : gk::UnitKind::WallGap)
                   : (overlap > 0 ? gk::UnitKind::PairContact : gk::UnitKind::PairGap);

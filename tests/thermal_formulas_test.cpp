@@ -251,7 +251,6 @@ struct OneUnit {
       u.j = wall ? gk::kBottomPlate : 1;
       u.r_i = r;
       u.r_j = wall ? 0 : r;
-      u.r_eff = wall ? 2 * r : r;
       u.overlap = d[k];
       u.kind = wall ? (d[k] > 0 ? gk::UnitKind::WallContact : gk::UnitKind::WallGap)
                     : (d[k] > 0 ? gk::UnitKind::PairContact : gk::UnitKind::PairGap);

@@ -15,9 +15,9 @@
 
 #include "cli_run.hpp"
 #include "gk/import.hpp"
-#include "gk/lattice.hpp"
 #include "gk/packing.hpp"
 #include "gk/provenance.hpp"
+#include "sc_lattice.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,13 +55,9 @@ const std::string& d40() {
 // at most 64 apart), so the AMG module keeps it; the D40 dump's file order it renumbers.
 const std::string& lattice() {
   static const std::string path = [] {
-    gk::LatticeSpec spec;
-    spec.radius = 1e-3;
-    spec.nx = spec.ny = 8;
-    spec.nz = 20;
     gk::PackingFile f;
     f.provenance = gk::make_provenance("test", "");
-    f.snapshots.push_back(gk::make_lattice(spec));
+    f.snapshots.push_back(gk::test::sc_lattice(8, 8, 20, 0, 0));  // touching, as the lattice default
     const std::string p = dir() + "/lattice.h5";
     gk::write_packing(p, f);
     return p;

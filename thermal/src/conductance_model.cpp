@@ -80,7 +80,7 @@ HertzRescaling hertz_rescaling(const ThermalConfig& cfg, const Snapshot& snapsho
 double unit_contact_radius(const ContactUnit& c, bool lens, double hertz_factor) {
   if (!c.is_contact()) return 0.0;
   if (lens) return c.is_wall() ? plane_lens_contact_radius(c.r_i, c.overlap) : lens_contact_radius(c.r_i, c.r_j, c.overlap);
-  return hertz_factor * hertz_contact_radius(c.r_eff, c.overlap);
+  return hertz_factor * hertz_contact_radius(c.r_eff(), c.overlap);
 }
 
 double unit_gas_conductivity(const ThermalConfig& cfg, double gamma, const ContactUnit& c,

@@ -22,7 +22,6 @@ ContactUnit wall_unit(const Snapshot& s, int32_t i, int32_t plate) {
   u.i = i;
   u.j = plate;
   u.r_i = r;
-  u.r_eff = plate_effective_radius(r);
   u.overlap = plate_overlap(r, dist);
   u.kind = u.overlap > 0 ? UnitKind::WallContact : UnitKind::WallGap;
   u.normal = {0, 0, plate == kBottomPlate ? -1.0 : 1.0};
@@ -55,7 +54,6 @@ void pair_units_of(const Snapshot& s, const NeighbourQuery& query, size_t i, dou
     u.j = static_cast<int32_t>(j);
     u.r_i = r_i;
     u.r_j = r_j;
-    u.r_eff = r_ij;
     u.overlap = overlap;
     u.kind = overlap > 0 ? UnitKind::PairContact : UnitKind::PairGap;
     u.normal = {nb.delta[0] / dist, nb.delta[1] / dist, nb.delta[2] / dist};
@@ -110,7 +108,7 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {
       ContactUnit u = wall_unit(s, static_cast<int32_t>(i), plate);
-      if (thermally_linked(u.overlap, u.r_eff, gap_cutoff)) units.push_back(u);
+      if (thermally_linked(u.overlap, u.r_eff(), gap_cutoff)) units.push_back(u);
     }
   return units;
 }

@@ -46,14 +46,14 @@ class ModifiedBobModel : public ConductanceModel {
                                                    props ? props->temperature[u] : cfg_.temperature);
         alpha = k_s / k_gas;
         const double f = c.is_contact()
-                             ? bob::contact_factor(alpha, bob::contact_beta(alpha, r_cont, c.r_eff))
-                             : bob::gap_factor(alpha, c.gap(), c.r_eff);
-        resistance = 1.0 / (M_PI * k_gas * c.r_eff * f);  // eq. 2-1 / 2-2
+                             ? bob::contact_factor(alpha, bob::contact_beta(alpha, r_cont, c.r_eff()))
+                             : bob::gap_factor(alpha, c.gap(), c.r_eff());
+        resistance = 1.0 / (M_PI * k_gas * c.r_eff() * f);  // eq. 2-1 / 2-2
         sum_alpha += alpha;
       }
       // The unit's geometry in units of r_ij, for chi = fem.
       const double chi = use_cylinders(alpha)
-                             ? chi_->chi(alpha, c.is_contact(), (c.is_contact() ? r_cont : c.gap()) / c.r_eff)
+                             ? chi_->chi(alpha, c.is_contact(), (c.is_contact() ? r_cont : c.gap()) / c.r_eff())
                              : INFINITY;
       if (std::isfinite(chi)) {  // infinite: no cylinders (off, or the FEM table says none fit)
         const double r_min = c.is_wall() ? c.r_i : std::min(c.r_i, c.r_j);

@@ -89,7 +89,7 @@ class PartitionedBobModel : public ConductanceModel {
       // face plane, at the unit's temperature): twice that pair's conductance.
       const double c_share = c.is_wall() ? solid_share_[size_t(c.i)]
                                          : 0.5 * (solid_share_[size_t(c.i)] + solid_share_[size_t(c.j)]);
-      const double r_unit = c.is_wall() ? c.r_i : c.r_eff;
+      const double r_unit = c.is_wall() ? c.r_i : c.r_eff();
       const double gap_unit = c.is_wall() ? 2 * c.gap() : c.gap();
       const face::TubeSides sides = relaxed(fg.sides, c, r_cont);
       FaceNodes scratch;

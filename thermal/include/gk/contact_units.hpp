@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "gk/packing.hpp"
+#include "gk/pair.hpp"
 
 namespace gk {
 
@@ -14,13 +15,16 @@ struct ContactUnit {
   int32_t j = 0;     // grain row, or kBottomPlate / kTopPlate
   UnitKind kind = UnitKind::PairGap;
   double r_i = 0, r_j = 0;  // r_j = 0 for a wall
-  double r_eff = 0;         // r_ij (pair) or r_iw = 2 r_i (wall)
   double overlap = 0;       // d > 0 contacting; gap h = -d
   Vec3 normal{0, 0, 0};     // unit vector from grain i towards j (or the plate)
   bool is_wall() const { return j < 0; }
+  // r_ij (pair) or r_iw = 2 r_i (wall), computed rather than stored: a unit in 64 bytes, not 72,
+  // for every pass over the units (10^6 grains make 5 * 10^6 of them)
+  double r_eff() const { return is_wall() ? plate_effective_radius(r_i) : effective_radius(r_i, r_j); }
   bool is_contact() const { return overlap > 0; }
   double gap() const { return overlap > 0 ? 0.0 : -overlap; }
 };
+static_assert(sizeof(ContactUnit) == 64);
 
 struct UnitCounts {
   size_t pair_contact = 0, pair_gap = 0, wall_contact = 0, wall_gap = 0;
