@@ -39,8 +39,8 @@ enum class Op : int32_t { New, Factorize, Update, Rebuild, SetTolerance, SetMaxI
 struct Command {
   Op op = Op::Quit;
   int32_t id = 0;
-  int64_t n = 0;      // Factorize, Update: unknowns; Solve: 1 when an initial guess follows
-  double value = 0;   // SetTolerance: tolerance; SetMaxIter: iterations
+  int64_t n = 0;      // Solve: 1 when an initial guess follows
+  double value = 0;   // New, SetTolerance: tolerance; SetMaxIter: iterations
 };
 constexpr int kCommandTag = 7101, kDataTag = 7102;
 
@@ -509,7 +509,9 @@ class AmgSolver : public IterativeSolver {
   // MPI starts on the first analyse, so that its cost is the solver's, not the network's.
   explicit AmgSolver(double tol) : tol_(tol) {}
   ~AmgSolver() override {
-    if (local_) send_command({Op::Destroy, id_});
+    int down = 0;
+    MPI_Finalized(&down);  // a solver outliving main: MPI is gone, and the solver ranks with it
+    if (local_ && !down) send_command({Op::Destroy, id_});
   }
   // a literal: this module is loaded at run time and cannot call back into the executable
   // (the name is checked against solver_choices() by Solvers.NamesAreTheRegistryNames)
@@ -538,15 +540,13 @@ class AmgSolver : public IterativeSolver {
   }
 
   void do_factorize(const SymmetricLower& a) override {
-    send_command({Op::Factorize, id_});
-    local_->factorize(distribute(a));
+    local_->factorize(distribute(a, Op::Factorize));
     stale_ = false;
   }
 
   bool do_update_values(const SymmetricLower& a) override {
     if (!local_ || !local_->has_hierarchy()) return false;
-    send_command({Op::Update, id_});
-    local_->update(distribute(a));
+    local_->update(distribute(a, Op::Update));
     stale_ = true;
     return true;
   }
@@ -571,15 +571,20 @@ class AmgSolver : public IterativeSolver {
 
   HYPRE_BigInt old_of(HYPRE_BigInt k) const { return old_index_.empty() ? k : old_index_[k]; }
 
-  // Sends each solver rank its rows of `a` (they load theirs while rank 0 makes its own);
-  // returns rank 0's.
-  Rows distribute(const SymmetricLower& a) const {
-    std::vector<Rows> sent;  // the buffers being sent: moving a Rows keeps them in place
-    sent.reserve(g_ranks);
+  // Tells the solver ranks to `op` (Factorize or Update) and sends each its rows of `a` (they
+  // load theirs while rank 0 makes its own); returns rank 0's. The checks come first, and the
+  // solver ranks' blocks (the last one reads every column) are made before the command goes
+  // out: a throw here leaves no rank waiting for rows.
+  Rows distribute(const SymmetricLower& a, Op op) const {
+    if (2 * a.nonZeros() - a.cols() > std::numeric_limits<HYPRE_Int>::max())
+      throw std::runtime_error("the network has more nonzeros than hypre's 32-bit indices hold");
+    std::vector<Rows> blocks;  // the buffers being sent: moving a Rows keeps them in place
+    blocks.reserve(g_ranks - 1);
+    for (int r = 1; r < g_ranks; ++r) blocks.push_back(rows_of(a, first_row(r, n_), first_row(r + 1, n_), new_index_));
+    send_command({op, id_});
     std::vector<MPI_Request> requests;
     for (int r = 1; r < g_ranks; ++r) {
-      sent.push_back(rows_of(a, first_row(r, n_), first_row(r + 1, n_), new_index_));
-      const std::vector<MPI_Request> more = send_rows(sent.back(), r);
+      const std::vector<MPI_Request> more = send_rows(blocks[r - 1], r);
       requests.insert(requests.end(), more.begin(), more.end());
     }
     Rows own = rows_of(a, 0, first_row(1, n_), new_index_);
