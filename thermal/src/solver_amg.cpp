@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "gk/linear_solver.hpp"
+#include "gk/unknown_order.hpp"
 
 namespace gk {
 
@@ -156,74 +157,6 @@ Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi, const st
     }
   }
   return out;
-}
-
-// Whether the unknowns' order is scattered in space: more than 5 % of the couplings join
-// unknowns over min(65 536, n / 16) apart (a grain order from a DEM code's insertion, as in our
-// packer's files, 88 % for a 5000-grain bed). The 10^6-grain tiled bench bed, tile after tile,
-// has 1.2 %; the same bed shuffled, 88 %; the D40 LIGGGHTS dump in its file order, 7 %.
-bool scattered(const SymmetricLower& a) {
-  const int64_t near = std::min<int64_t>(65536, a.cols() / 16);
-  const int64_t* outer = a.outerIndexPtr();
-  const int64_t* inner = a.innerIndexPtr();
-  int64_t far = 0;
-  for (int64_t c = 0; c < a.cols(); ++c)
-    for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) far += inner[k] - c > near;
-  return far > (a.nonZeros() - a.cols()) / 20;
-}
-
-// A breadth-first numbering of the unknowns (new_index[u]), from a far end of each connected
-// part: neighbours get near numbers, so each rank's block of rows is a compact region whose
-// cut to the next block is one front of the search, and the rows' data sit close in memory.
-// The grains' own order (a DEM code's insertion order) can be random in space: then one
-// rank's set-up and solve took 2.5x as long, and two ranks shared nearly every row's columns.
-std::vector<HYPRE_BigInt> breadth_first_numbering(const SymmetricLower& a) {
-  const int64_t n = a.rows();
-  const int64_t* outer = a.outerIndexPtr();
-  const int64_t* inner = a.innerIndexPtr();
-  // the full pattern without the diagonal, by rows
-  std::vector<int64_t> start(n + 1, 0);
-  for (int64_t c = 0; c < n; ++c)
-    for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) ++start[c + 1], ++start[inner[k] + 1];
-  for (int64_t r = 0; r < n; ++r) start[r + 1] += start[r];
-  std::vector<int32_t> adjacent(start[n]);
-  {
-    std::vector<int64_t> next(start.begin(), start.end() - 1);
-    for (int64_t c = 0; c < n; ++c)
-      for (int64_t k = outer[c] + 1; k < outer[c + 1]; ++k) {
-        adjacent[next[c]++] = static_cast<int32_t>(inner[k]);
-        adjacent[next[inner[k]]++] = static_cast<int32_t>(c);
-      }
-  }
-  std::vector<HYPRE_BigInt> new_index(n, -1);
-  std::vector<int32_t> queue(n);
-  std::vector<uint8_t> seen(n, 0);
-  // From `root`, numbers its part from `first` on (queue[first...]); returns the part's end.
-  const auto search = [&](int32_t root, int64_t first, std::vector<uint8_t>& mark, uint8_t stamp) {
-    int64_t head = first, tail = first;
-    queue[tail++] = root;
-    mark[root] = stamp;
-    while (head < tail) {
-      const int32_t u = queue[head++];
-      for (int64_t k = start[u]; k < start[u + 1]; ++k)
-        if (mark[adjacent[k]] != stamp) {
-          mark[adjacent[k]] = stamp;
-          queue[tail++] = adjacent[k];
-        }
-    }
-    return tail;
-  };
-  int64_t numbered = 0;
-  for (int64_t u = 0; u < n; ++u) {
-    if (seen[u]) continue;
-    // a far end: the last grain reached from u (a pseudo-peripheral node after one sweep)
-    const int64_t end = search(static_cast<int32_t>(u), numbered, seen, 1);
-    const int32_t far = queue[end - 1];
-    search(far, numbered, seen, 2);
-    for (int64_t k = numbered; k < end; ++k) new_index[queue[k]] = k;
-    numbered = end;
-  }
-  return new_index;
 }
 
 // Starts sending `rows` to rank `to`; `rows` must live until the requests complete.
@@ -534,7 +467,10 @@ class AmgSolver : public IterativeSolver {
     }
     n_ = static_cast<HYPRE_BigInt>(a.rows());
     new_index_.clear();
-    if (scattered(a)) new_index_ = breadth_first_numbering(a);
+    if (order_is_scattered(a)) {
+      const std::vector<int64_t> renumber = breadth_first_numbering(a);
+      new_index_.assign(renumber.begin(), renumber.end());
+    }
     old_index_.resize(new_index_.size());
     for (size_t u = 0; u < new_index_.size(); ++u) old_index_[new_index_[u]] = static_cast<HYPRE_BigInt>(u);
   }
