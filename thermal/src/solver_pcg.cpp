@@ -28,17 +28,20 @@ class PcgSolver : public IterativeSolver {
   std::string name() const override { return solver_choices().name(SolverKind::Pcg); }
 
  protected:
-  // The full matrix by rows and where each row's diagonal sits in it.
+  // A new pattern: where each row's diagonal sits in the full matrix is found when the first
+  // factorize makes that matrix (making it here too cost a second conversion: 0.2-0.3 s at 10^6).
   void do_analyse(const SymmetricLower& lower) override {
-    take_full(lower);
-    n_ = static_cast<int>(a_.rows());
-    diag_.resize(n_);
-    const int *ptr = a_.outerIndexPtr(), *col = a_.innerIndexPtr();
-    for (int i = 0; i < n_; ++i) diag_[i] = static_cast<int>(std::lower_bound(col + ptr[i], col + ptr[i + 1], i) - col);
+    n_ = static_cast<int>(lower.rows());
+    diag_.clear();
   }
 
   void do_factorize(const SymmetricLower& lower) override {
     take_full(lower);
+    if (diag_.empty()) {  // the first since analyse
+      diag_.resize(n_);
+      const int *ptr = a_.outerIndexPtr(), *col = a_.innerIndexPtr();
+      for (int i = 0; i < n_; ++i) diag_[i] = static_cast<int>(std::lower_bound(col + ptr[i], col + ptr[i + 1], i) - col);
+    }
     const int *ptr = a_.outerIndexPtr(), *col = a_.innerIndexPtr();
     const double* a = a_.valuePtr();
     // DIC pivots. Dropped fill could leave a non-positive pivot on a matrix that is not an
