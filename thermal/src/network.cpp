@@ -109,9 +109,16 @@ bool lay_out_in_unit_order(ReducedNetwork& net, const std::vector<ContactUnit>& 
   net.matrix.resizeNonZeros(outer[m]);
   std::copy(outer.begin(), outer.end(), net.matrix.outerIndexPtr());
   int64_t* rows = net.matrix.innerIndexPtr();
-  std::fill(net.matrix.valuePtr(), net.matrix.valuePtr() + outer[m], 0.0);
-  std::vector<int64_t> next(outer.begin(), outer.end() - 1);
-  for (size_t k = 0; k < m; ++k) rows[next[k]++] = static_cast<int64_t>(k);  // diagonal first
+  double* values = net.matrix.valuePtr();
+  std::vector<int64_t> next(m);
+  // Each column's values zeroed and its diagonal placed first, by all threads: the first touch
+  // of the matrix's pages (0.06 s of the 10^6-grain pattern on one thread).
+#pragma omp parallel for num_threads(ranges) schedule(static)
+  for (int64_t k = 0; k < static_cast<int64_t>(m); ++k) {
+    std::fill(values + outer[k], values + outer[k + 1], 0.0);
+    rows[outer[k]] = k;
+    next[k] = outer[k] + 1;
+  }
   net.slot_off.assign(units.size(), -1);
 #pragma omp parallel for num_threads(ranges) schedule(static, 1)
   for (int t = 0; t < ranges; ++t) {
@@ -202,9 +209,11 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   // Lower-triangle pattern: the diagonal of every unknown plus one entry per active pair of two
   // unknowns (repeated pairs share it). A unit to a plate or a held grain adds to its unknown's
   // diagonal only.
-  net.active.assign(units.size(), 0);
-  for (size_t u = 0; u < units.size(); ++u)
-    if (g[u] > 0 && net.kept(units[u].i)) net.active[u] = 1;  // else both ends share a cluster
+  net.active.resize(units.size());
+  const int threads = units.size() > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int64_t u = 0; u < static_cast<int64_t>(units.size()); ++u)
+    net.active[u] = g[u] > 0 && net.kept(units[u].i);  // else both ends share a cluster
   net.one_pass_layout = lay_out_in_unit_order(net, units);
   if (!net.one_pass_layout) lay_out_by_triplets(net, units);
   return net;
