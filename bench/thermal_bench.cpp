@@ -674,27 +674,34 @@ int main(int argc, char** argv) {
       return 2;
     }
     const gk::Snapshot& s = *case_packing;
-    std::vector<std::pair<std::string, Row>> rows;
+    // amg on one rank in a child, on more through mpirun
+    const auto amg_on = [&](int ranks) {
+      return ranks == 1 ? in_child([&] { return direct(s, "amg"); }) : in_mpirun(size, "amg", ranks);
+    };
+    struct Case {
+      std::string solver;  // the table's label: amg/Nr on N > 1 ranks
+      int ranks;
+      Row row;
+    };
+    std::vector<Case> rows;
     for (const auto& solver : solvers) {
       if (size == "1e6-shuffled" && solver != "amg") continue;
-      if (solver == "amg")  // on one rank in a child, on more through mpirun
-        for (const int ranks : amg_ranks)
-          rows.push_back({ranks == 1 ? solver : fmt::format("amg/{}r", ranks),
-                          ranks == 1 ? in_child([&] { return direct(s, solver); }) : in_mpirun(size, solver, ranks)});
+      if (solver == "amg")
+        for (const int ranks : amg_ranks) rows.push_back({ranks == 1 ? solver : fmt::format("amg/{}r", ranks), ranks, amg_on(ranks)});
       else if (solver == "explicit")
-        rows.push_back({solver, in_child([&] {
+        rows.push_back({solver, 1, in_child([&] {
                           auto cfg = gk::load_thermal_config("", {"material.name=SiO2", "packing.max_overlap=0.1"},
                                                              gk::default_database_dir());
                           gk::ThermalProblem p(s, cfg, "bench");
                           return explicit_stepping(p, budget);
                         })});
       else
-        rows.push_back({solver, in_child([&] { return direct(s, solver); })});
+        rows.push_back({solver, 1, in_child([&] { return direct(s, solver); })});
     }
     const Row* exp = nullptr;
-    for (const auto& [n, r] : rows)
-      if (n == "explicit" && r.ok) exp = &r;
-    for (const auto& [solver, r] : rows) {
+    for (const Case& c : rows)
+      if (c.solver == "explicit" && c.row.ok) exp = &c.row;
+    for (const auto& [solver, ranks, r] : rows) {
       if (!r.ok) {
         fmt::print("{:<16} {:>8} FAILED (message on stderr)\n", name, solver);
         fmt::print(stderr, "thermal_bench: case \"{} {}\" cannot run\n", name, solver);
@@ -707,11 +714,7 @@ int main(int argc, char** argv) {
       fmt::print("{:<16} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.0f} {:>7} {:>10.6f} {:>8.1e} {:>8}\n",
                  name, solver, r.geometry, r.conductance, r.pattern, r.build, r.analyse, r.factor, r.solve, r.total,
                  r.peak_mb, iters, r.keff, r.balance, ratio);
-      if (size == "1e6" && solver.rfind("amg", 0) == 0) {
-        const int ranks = solver == "amg" ? 1 : std::atoi(solver.c_str() + 4);
-        amg_goal_line(r, ranks, [&] { return ranks == 1 ? in_child([&] { return direct(s, "amg"); }) : in_mpirun(size, "amg", ranks); },
-                      failed);
-      }
+      if (size == "1e6" && solver.rfind("amg", 0) == 0) amg_goal_line(r, ranks, [&, ranks = ranks] { return amg_on(ranks); }, failed);
     }
   }
   if (header)

@@ -40,11 +40,14 @@ int64_t unknown_j(const ReducedNetwork& net, const ContactUnit& c) {
   return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j];
 }
 
+// Threads for a pass over `count` units: ~5 units per grain, so one below kParallelAboveGrains grains.
+int threads_for_units(size_t count) { return count > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1; }
+
 // Unit ranges for threads, each boundary moved forward to where grain i changes (or a plate
 // unit is reached), so that every column of the pattern is written by one range only.
 std::vector<size_t> unit_ranges(const std::vector<ContactUnit>& units) {
   const size_t count = units.size();
-  const int threads = count > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1;
+  const int threads = threads_for_units(count);
   std::vector<size_t> cut{0};
   for (int t = 1; t < threads; ++t) {
     size_t u = std::max(cut.back(), count * t / threads);
@@ -210,8 +213,7 @@ ReducedNetwork build_reduced_network(size_t n, const std::vector<ContactUnit>& u
   // unknowns (repeated pairs share it). A unit to a plate or a held grain adds to its unknown's
   // diagonal only.
   net.active.resize(units.size());
-  const int threads = units.size() > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1;
-#pragma omp parallel for num_threads(threads) schedule(static)
+#pragma omp parallel for num_threads(threads_for_units(units.size())) schedule(static)
   for (int64_t u = 0; u < static_cast<int64_t>(units.size()); ++u)
     net.active[u] = g[u] > 0 && net.kept(units[u].i);  // else both ends share a cluster
   net.one_pass_layout = lay_out_in_unit_order(net, units);
@@ -247,9 +249,9 @@ void assemble(ReducedNetwork& net, const std::vector<ContactUnit>& units,
       values[net.slot_off[u]] -= g[u];
     } else if (a >= 0) {  // j is a plate or a held grain
       const double t_j = c.is_wall() ? (c.j == kBottomPlate ? plates.bottom : plates.top) : plates.of(net.held[c.j]);
-      rhs[net.unknown_of_grain[c.i]] += g[u] * t_j;
+      rhs[a] += g[u] * t_j;
     } else if (b >= 0) {  // i is a held grain
-      rhs[net.unknown_of_grain[c.j]] += g[u] * plates.of(net.held[c.i]);
+      rhs[b] += g[u] * plates.of(net.held[c.i]);
     }
   }
 }

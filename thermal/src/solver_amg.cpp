@@ -95,7 +95,7 @@ class HypreArray {
 };
 
 // One rank's rows of the full matrix: each row's diagonal first, then its other columns
-// (global indices) in increasing order.
+// (global indices; in increasing order unless the unknowns were renumbered).
 struct Rows {
   HYPRE_BigInt n = 0, lo = 0, hi = 0;
   HypreArray<HYPRE_Int> start;  // hi - lo + 1 row starts
@@ -107,12 +107,13 @@ struct Rows {
 // P renumbers unknown u as new_index[u] (empty: unchanged). Each stored entry (r, c) of A gives
 // row new(c) its column new(r) and row new(r) its column new(c); without renumbering only
 // columns below `hi` matter, and each row's columns come out increasing.
-Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi, const std::vector<HYPRE_BigInt>& new_index) {
+// The caller has checked that the whole matrix fits hypre's 32-bit indices.
+Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi, const std::vector<int64_t>& new_index) {
   const int64_t* outer = a.outerIndexPtr();
   const int64_t* inner = a.innerIndexPtr();
   const double* value = a.valuePtr();
   const bool renumbered = !new_index.empty();
-  const auto to_new = [&](int64_t u) { return renumbered ? new_index[u] : static_cast<HYPRE_BigInt>(u); };
+  const auto to_new = [&](int64_t u) { return static_cast<HYPRE_BigInt>(renumbered ? new_index[u] : u); };
   Rows out;
   out.n = static_cast<HYPRE_BigInt>(a.rows());
   out.lo = lo;
@@ -127,8 +128,6 @@ Rows rows_of(const SymmetricLower& a, HYPRE_BigInt lo, HYPRE_BigInt hi, const st
       if (const HYPRE_BigInt nr = to_new(inner[k]); mine(nr)) ++count[nr - lo + 1];
   }
   for (HYPRE_BigInt r = 0; r < rows; ++r) count[r + 1] += count[r];
-  if (count[rows] > std::numeric_limits<HYPRE_Int>::max())
-    throw std::runtime_error("the network has more nonzeros than hypre's 32-bit indices hold");
   out.start = HypreArray<HYPRE_Int>(rows + 1);
   std::copy(count.begin(), count.end(), out.start.data());
   out.col = HypreArray<HYPRE_BigInt>(count[rows]);
@@ -467,12 +466,9 @@ class AmgSolver : public IterativeSolver {
     }
     n_ = static_cast<HYPRE_BigInt>(a.rows());
     new_index_.clear();
-    if (order_is_scattered(a)) {
-      const std::vector<int64_t> renumber = breadth_first_numbering(a);
-      new_index_.assign(renumber.begin(), renumber.end());
-    }
+    if (order_is_scattered(a)) new_index_ = breadth_first_numbering(a);
     old_index_.resize(new_index_.size());
-    for (size_t u = 0; u < new_index_.size(); ++u) old_index_[new_index_[u]] = static_cast<HYPRE_BigInt>(u);
+    for (size_t u = 0; u < new_index_.size(); ++u) old_index_[new_index_[u]] = static_cast<int64_t>(u);
   }
 
   void do_factorize(const SymmetricLower& a) override {
@@ -505,7 +501,7 @@ class AmgSolver : public IterativeSolver {
   // PCG iterations on an old hierarchy before setting up a new one.
   static constexpr HYPRE_Int kStaleHierarchyIterations = 60;
 
-  HYPRE_BigInt old_of(HYPRE_BigInt k) const { return old_index_.empty() ? k : old_index_[k]; }
+  int64_t old_of(HYPRE_BigInt k) const { return old_index_.empty() ? k : old_index_[k]; }
 
   // Tells the solver ranks to `op` (Factorize or Update) and sends each its rows of `a` (they
   // load theirs while rank 0 makes its own); returns rank 0's. The checks come first, and the
@@ -565,7 +561,7 @@ class AmgSolver : public IterativeSolver {
   int32_t id_ = -1;
   HYPRE_BigInt n_ = 0;
   // the unknowns' numbering in hypre (breadth_first_numbering) and its inverse
-  std::vector<HYPRE_BigInt> new_index_, old_index_;
+  std::vector<int64_t> new_index_, old_index_;
   std::unique_ptr<RankSolver> local_;  // made on the first analyse
   bool stale_ = false;
 };
