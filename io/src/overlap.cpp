@@ -16,7 +16,7 @@ double plate_overlap_share(double r, double centre_to_plane) { return plate_over
 
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
                          double share) {
-  if (limit.allowed || !(share > limit.max_share)) return;
+  if (!overlap_share_refused(limit, share)) return;
   const std::string other = other_id == kBottomPlate ? "the bottom plate"
                             : other_id == kTopPlate    ? "the top plate"
                                                        : "grain id " + std::to_string(other_id);

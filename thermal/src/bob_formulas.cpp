@@ -81,7 +81,8 @@ double hemisphere_length(double r, double r_min, double r_cont) {
 
 double feature_length_pair_contact(double r_i, double r_j, double r_cont) {
   const double r_min = std::min(r_i, r_j);
-  return hemisphere_length(r_i, r_min, r_cont) + hemisphere_length(r_j, r_min, r_cont);
+  const double own = hemisphere_length(r_i, r_min, r_cont);
+  return own + (r_j == r_i ? own : hemisphere_length(r_j, r_min, r_cont));  // equal grains: the same bits, once
 }
 
 double feature_length_pair_gap(double r_i, double r_j, double h) {

@@ -71,39 +71,38 @@ std::vector<ContactUnit> find_contact_units(const Snapshot& s, double gap_cutoff
   const auto reach = [&](double r_i) { return link_reach(r_i, r_max, gap_cutoff) * (1 + 1e-12); };
   const NeighbourQuery query(s.container, s.position, reach(r_max));
 
-  // Grains are split into contiguous blocks, one per thread; concatenating the blocks in order
-  // gives the same units, in the same order (i, then j), whatever the thread count.
-  const int blocks = n <= kParallelAboveGrains
-                         ? 1
-                         : std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(n / 2000) + 1));
-  std::vector<std::vector<ContactUnit>> part(blocks);
-  std::vector<std::optional<InputError>> error(blocks);  // exceptions must not leave a thread
-  // Room reserved is address space only until written: the first block reserves room for all
-  // the units (and plate units), so the others are appended to it without a reallocation.
-  // Dense packings have ~6 pair units per grain (j > i); 8 leaves a margin.
+  // Grains are split into contiguous chunks (as many whatever the thread count), searched in
+  // parallel, each into its thread's own buffer, and appended in chunk order: the same units in
+  // the same order (i, then j) on any thread count. An append runs while the other threads
+  // search on, so the one list is written once, without a second copy of the units.
+  const bool parallel = n > kParallelAboveGrains;
+  const int chunks = parallel ? 64 : 1;
+  std::vector<std::optional<InputError>> error(chunks);  // exceptions must not leave a thread
+  std::vector<ContactUnit> units;
+  // Room reserved is address space only until written. Dense packings have ~6 pair units per
+  // grain (j > i); 8 leaves a margin.
   const size_t per_grain = 8;
-  part[0].reserve(n * per_grain + n / 4);
-#pragma omp parallel for num_threads(blocks) schedule(static, 1)
-  for (int b = 0; b < blocks; ++b) {
-    if (b > 0) part[b].reserve(n / blocks * per_grain);
-    try {
-      std::vector<Neighbour> near;
-      for (size_t i = n * b / blocks; i < n * (b + 1) / blocks; ++i)
-        pair_units_of(s, query, i, reach(s.radius[i]), gap_cutoff, near, part[b]);
-    } catch (const InputError& e) {
-      error[b] = e;
+  units.reserve(n * per_grain + n / 4);
+#pragma omp parallel num_threads(parallel ? omp_get_max_threads() : 1)
+  {
+    std::vector<Neighbour> near;
+    std::vector<ContactUnit> mine;
+    mine.reserve((n / chunks + 1) * per_grain);
+#pragma omp for ordered schedule(dynamic, 1)
+    for (int k = 0; k < chunks; ++k) {
+      mine.clear();
+      try {
+        for (size_t i = n * k / chunks; i < n * (k + 1) / chunks; ++i)
+          pair_units_of(s, query, i, reach(s.radius[i]), gap_cutoff, near, mine);
+      } catch (const InputError& e) {
+        error[k] = e;
+      }
+#pragma omp ordered
+      units.insert(units.end(), mine.begin(), mine.end());
     }
   }
   for (const auto& e : error)
     if (e) throw *e;
-  size_t total = 0;
-  for (const auto& p : part) total += p.size();
-  std::vector<ContactUnit> units = std::move(part[0]);
-  units.reserve(total + n / 4);  // a no-op unless a block outgrew its room
-  for (int b = 1; b < blocks; ++b) {
-    units.insert(units.end(), part[b].begin(), part[b].end());
-    std::vector<ContactUnit>().swap(part[b]);  // freed at once: the peak holds one copy of each
-  }
   if (!plate_units || !s.container.has_plates()) return units;
   for (size_t i = 0; i < n; ++i)
     for (int32_t plate : {kBottomPlate, kTopPlate}) {

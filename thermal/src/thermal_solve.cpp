@@ -64,12 +64,23 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   } catch (const InputError& e) {
     throw e.in_file(packing_file_);
   }
-  for (const ContactUnit& c : units_)  // every overlapping pair and plate contact is a unit
-    if (c.is_contact())
-      check_overlap_share(config_.overlap, packing_file_, snapshot_.id[c.i],
-                          c.is_wall() ? int64_t{c.j} : snapshot_.id[c.j],
-                          c.is_wall() ? plate_overlap_share(c.r_i, c.r_i - c.overlap)
-                                      : pair_overlap_share(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap));
+  // Every overlapping pair and plate contact is a unit: the first one (in unit order) past the
+  // limit is named, found on all threads.
+  const auto share = [](const ContactUnit& c) {
+    return c.is_wall() ? plate_overlap_share(c.r_i, c.r_i - c.overlap)
+                       : pair_overlap_share(c.r_i, c.r_j, c.r_i + c.r_j - c.overlap);
+  };
+  int64_t refused = static_cast<int64_t>(units_.size());
+  if (!config_.overlap.allowed) {
+#pragma omp parallel for reduction(min : refused) schedule(static) if (units_.size() > 5 * kParallelAboveGrains)
+    for (int64_t u = 0; u < static_cast<int64_t>(units_.size()); ++u)
+      if (units_[u].is_contact() && overlap_share_refused(config_.overlap, share(units_[u]))) refused = std::min(refused, u);
+  }
+  if (refused < static_cast<int64_t>(units_.size())) {
+    const ContactUnit& c = units_[refused];
+    check_overlap_share(config_.overlap, packing_file_, snapshot_.id[c.i], c.is_wall() ? int64_t{c.j} : snapshot_.id[c.j],
+                        share(c));
+  }
   if (plates || !snapshot_.container.has_plates()) {  // no layers to hold without a z boundary
     layers_.held.assign(snapshot_.size(), HeldAt::Free);
   } else {

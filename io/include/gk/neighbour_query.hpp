@@ -105,9 +105,20 @@ template <class F>
 void NeighbourQuery::scan_within(size_t i, double radius, size_t first, F&& f) const {
   check_radius(radius);
   const double r2 = radius * radius;
-  const Vec3& p = p_[i];
+  const Vec3 p = p_[i];
+  const uint32_t self = static_cast<uint32_t>(i);
+  // The distance first: most candidates leave on it, and a walled domain's displacement is a
+  // plain difference (the same bits as displacement() gives), kept out of the loop's branches.
+  if (!domain_.any_periodic()) {
+    for_each_in_block(i, block_reach(radius), [&f, p, r2, first, self](uint32_t j, const Vec3& p_j) {
+      const Vec3 d = {p_j[0] - p[0], p_j[1] - p[1], p_j[2] - p[2]};
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 <= r2 && j >= first && j != self) f(j, d, d2);
+    });
+    return;
+  }
   for_each_in_block(i, block_reach(radius), [&](uint32_t j, const Vec3& p_j) {
-    if (j < first || j == i) return;
+    if (j < first || j == self) return;
     const Vec3 d = domain_.displacement(p, p_j);
     const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (d2 <= r2) f(j, d, d2);

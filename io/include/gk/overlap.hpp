@@ -21,6 +21,11 @@ struct OverlapLimit {
   bool allowed = false;     // --allow-overlap: larger overlaps pass (recorded in provenance)
 };
 
+// Whether the limit refuses an overlap of this share (the rule check_overlap_share applies).
+inline bool overlap_share_refused(const OverlapLimit& limit, double share) {
+  return !limit.allowed && share > limit.max_share;
+}
+
 // Throws gk::InputError naming `file`, the grain ids (other_id < 0: kBottomPlate/kTopPlate)
 // and the share, unless the limit allows it. The one place the limit is applied.
 void check_overlap_share(const OverlapLimit& limit, const std::string& file, int64_t id, int64_t other_id,
