@@ -1,8 +1,8 @@
 # Geometry shared by the stages (below structure and thermal): radical (power) cells and the
 # faces two grains share, from CGAL's regular triangulation, for any Domain.
 find_package(CGAL REQUIRED)
-# CGAL's parallel regular triangulation and the per-grain loops of voronoi_cgal.cpp run on TBB
-# (found in cmake/GkDependencies.cmake); their results do not depend on the thread count.
+# The slabs of voronoi_cgal.cpp (one sequential CGAL triangulation and per-grain walk each) run
+# on TBB (found in cmake/GkDependencies.cmake); their results do not depend on the thread count.
 include(CGAL_TBB_support)
 
 # CGAL is header-heavy: it lives in these translation units behind a plain interface.

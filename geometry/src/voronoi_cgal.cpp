@@ -1,6 +1,10 @@
 // Power cells from a 3-D regular triangulation (CGAL; the periodic one: voronoi_periodic_cgal.cpp).
-// The triangulation is built in parallel (TBB) when CGAL is linked with it; its storage order
-// then changes from run to run, so nothing below depends on it: every cell's power centre is
+// Large inputs are cut into slabs, one per thread: each slab's grains get their cells from a
+// sequential triangulation of the sites within a halo of the slab, and a cell counts only when
+// every one of its vertices is provably closer in power to its own sites than to any site left
+// out (else the slab is redone with a deeper halo). The regular triangulation of a point set is
+// unique (CGAL breaks ties by symbolic perturbation), so such a cell is the cell of the whole
+// set: nothing below depends on the slab count or on storage order. Every cell's power centre is
 // computed from its vertices in site order, every face's ring starts and turns by site indices,
 // and every grain sums its faces in the order of the other site's index. The volumes are thus
 // the same bits for any thread count and any run.
@@ -11,6 +15,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #endif
 
 #include <algorithm>
@@ -29,11 +34,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using WPoint = K::Weighted_point_3;
 
-#ifdef CGAL_LINKED_WITH_TBB
-using Concurrency = CGAL::Parallel_tag;
-#else
-using Concurrency = CGAL::Sequential_tag;
-#endif
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K, Vb0>;
 // No cell info: a grain computes the power centres of its own cells (each is then computed by each
@@ -41,24 +41,13 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K, Vb0>;
 // small and every grain's work in cells it has just read.
 using Cb = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
                                                    CGAL::Discard_hidden_points>;
-using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, Concurrency>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;  // sequential: one slab per thread
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 using Cell = Regular::Cell_handle;
 using Vertex = Regular::Vertex_handle;
 
-// Grains per task of the per-grain loops: a fixed split, so the face list comes out in grain order.
-constexpr size_t kChunk = 2048;
-
-template <class Body>  // body(begin, end) over [0, n) in chunks of kChunk, in parallel when TBB is there
-void for_chunks(size_t n, Body body) {
-  const size_t chunks = (n + kChunk - 1) / kChunk;
-  const auto one = [&](size_t k) { body(k * kChunk, std::min(n, (k + 1) * kChunk)); };
-#ifdef CGAL_LINKED_WITH_TBB
-  tbb::parallel_for(size_t{0}, chunks, one);
-#else
-  for (size_t k = 0; k < chunks; ++k) one(k);
-#endif
-}
+// Slabs hold at least this many grains: below it a halo costs more than a second thread saves.
+constexpr size_t kMinSlabGrains = 2000;
 
 // Positions of cells in one grain's list, by address: an open-addressing table whose slots carry
 // the stamp of the grain that wrote them, so starting the next grain clears nothing. Replaces a
@@ -156,150 +145,225 @@ void record_face(PowerCells& out, const PowerSites& sites, uint32_t i, uint32_t 
   out.face_list.push_back(f);
 }
 
-}  // namespace
+// The grains whose cells one slab computes: centres with lo <= x[axis] < hi (the outer slabs
+// open-ended), in grain order.
+struct Slab {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  std::vector<uint32_t> grains;
+};
 
-PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces) {
-  const size_t n_all = sites.centre.size(), n = sites.n_real;
-  std::vector<std::pair<WPoint, uint32_t>> points;
-  points.reserve(n_all);
-  CGAL::Bbox_3 box;
-  for (size_t i = 0; i < n_all; ++i) {
-    const auto& p = sites.centre[i];
-    points.emplace_back(WPoint(K::Point_3(p[0], p[1], p[2]), sites.weight[i]), static_cast<uint32_t>(i));
-    box += points.back().first.bbox();
+struct SlabPlan {
+  int axis = 0;
+  double site_min = 0, site_max = 0;  // of all sites along axis
+  double w_max = 0;                   // largest weight of all sites
+  std::vector<Slab> slabs;
+};
+
+// `count` slabs of about equal grain counts across the widest extent of the grains.
+SlabPlan plan_slabs(const PowerSites& sites, size_t count) {
+  const size_t n = sites.n_real;
+  SlabPlan plan;
+  Vec3 lo = sites.centre[0], hi = sites.centre[0];
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], sites.centre[i][a]), hi[a] = std::max(hi[a], sites.centre[i][a]);
+  for (int a = 1; a < 3; ++a)
+    if (hi[a] - lo[a] > hi[plan.axis] - lo[plan.axis]) plan.axis = a;
+  const int axis = plan.axis;
+  plan.site_min = plan.site_max = sites.centre[0][axis];
+  for (const Vec3& c : sites.centre) plan.site_min = std::min(plan.site_min, c[axis]), plan.site_max = std::max(plan.site_max, c[axis]);
+  plan.w_max = *std::max_element(sites.weight.begin(), sites.weight.end());
+  std::vector<double> x(n);
+  for (size_t i = 0; i < n; ++i) x[i] = sites.centre[i][axis];
+  plan.slabs.resize(count);
+  for (size_t k = 1; k < count; ++k) {
+    std::nth_element(x.begin(), x.begin() + k * n / count, x.end());
+    plan.slabs[k].lo = plan.slabs[k - 1].hi = x[k * n / count];
   }
-#ifdef CGAL_LINKED_WITH_TBB
-  // The lock grid spans the sites, widened so that no axis is flat (the largest radius, or a
-  // millionth of the widest extent for weightless sites).
-  const double w_max = sites.weight.empty() ? 0.0 : *std::max_element(sites.weight.begin(), sites.weight.end());
-  const double extent = std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin(), 1.0});
-  const double margin = std::max(std::sqrt(std::max(w_max, 0.0)), 1e-6 * extent);
-  box = CGAL::Bbox_3(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin, box.xmax() + margin,
-                     box.ymax() + margin, box.zmax() + margin);
-  Regular::Lock_data_structure locks(box, 50);
-  Regular rt(points.begin(), points.end(), &locks);  // spatially sorted, parallel insertion
-  rt.set_lock_data_structure(nullptr);                // read only from here on
-#else
-  Regular rt(points.begin(), points.end());  // spatially sorted insertion
-#endif
-  points.clear();
-  points.shrink_to_fit();
+  for (uint32_t i = 0; i < n; ++i) {
+    const double c = sites.centre[i][axis];
+    size_t k = 0;
+    while (k + 1 < count && c >= plan.slabs[k + 1].lo) ++k;
+    plan.slabs[k].grains.push_back(i);
+  }
+  return plan;
+}
 
-  PowerCells out;
-  out.volume.assign(n, 0.0);
-  out.faces.assign(n, 0);
-  out.flags.assign(n, kCellHidden);
-  std::vector<Vertex> vertex_of(n, Vertex());
-  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
-    if (v->info() < n) {
-      vertex_of[v->info()] = v;
-      out.flags[v->info()] = 0;
+// The cells of one slab's grains from the sites within `halo` of it. Writes the slab's grains
+// of `out` (and their faces to `recorded`); returns false when a cell may reach a site left out,
+// and then what it wrote does not count.
+bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab, double halo,
+                const VertexFlags& vertex_flags, bool record_faces, PowerCells& out, PowerCells& recorded) {
+  const size_t n = sites.n_real, first_wall = n + sites.n_periodic;
+  const int axis = plan.axis;
+  const double from = slab.lo - halo, to = slab.hi + halo;  // sites kept: from <= x < to
+  const bool all_below = from <= plan.site_min, all_above = to > plan.site_max;
+  for (uint32_t i : slab.grains) out.volume[i] = 0, out.faces[i] = 0, out.flags[i] = kCellHidden;
+  recorded.face_list.clear();
+  recorded.face_vertices.clear();
+
+  Regular rt;
+  {
+    std::vector<std::pair<WPoint, uint32_t>> points;
+    for (size_t k = 0; k < sites.centre.size(); ++k) {
+      const auto& p = sites.centre[k];
+      if (p[axis] >= from && p[axis] < to)
+        points.emplace_back(WPoint(K::Point_3(p[0], p[1], p[2]), sites.weight[k]), static_cast<uint32_t>(k));
     }
-
-  // The faces of every real grain i, one per neighbour site j: the ring of power centres around
-  // the edge (i, j) starts at the cell of the lowest pair of other vertices and turns towards the
-  // lower of its two neighbours, and the face is measured from the lower of i and j, so both
-  // grains of a face see the same area bits. i's volume sums its pyramids in the order of j.
-  // Grains are visited in the triangulation's vertex order (neighbours' cells lie near each
-  // other in memory), or in grain order when faces are recorded (the face list comes out in
-  // grain order); no grain's result depends on the order.
-  std::vector<uint32_t> visit;
-  visit.reserve(n);
-  if (record_faces) {
-    for (uint32_t i = 0; i < n; ++i) visit.push_back(i);
-  } else {
-    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
-      if (v->info() < n) visit.push_back(v->info());
+    rt.insert(points.begin(), points.end());  // spatially sorted insertion
   }
-  const size_t first_wall = n + sites.n_periodic;
+  std::vector<Vertex> vertex_of(n, Vertex());  // of the slab's grains
+  std::vector<uint32_t> visit;  // the slab's visible grains
+  visit.reserve(slab.grains.size());
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+    const uint32_t i = v->info();
+    if (i >= n || sites.centre[i][axis] < slab.lo || sites.centre[i][axis] >= slab.hi) continue;
+    vertex_of[i] = v;
+    out.flags[i] = 0;
+    visit.push_back(i);
+  }
+  // Grains are visited in the triangulation's vertex order (neighbours' cells lie near each other
+  // in memory), or in grain order when faces are recorded (the face list comes out in grain
+  // order); no grain's result depends on the order.
+  if (record_faces) std::sort(visit.begin(), visit.end());
+
+  // A cell vertex x of power `power` is one of the whole set's when every site left out is
+  // farther in power: those lie beyond from or to along axis, so |x - p|^2 - w >= reach^2 - w_max.
+  const auto closed = [&](const Vec3& x, double power) {
+    double reach = std::numeric_limits<double>::infinity();
+    if (!all_below) reach = std::min(reach, x[axis] - from);
+    if (!all_above) reach = std::min(reach, to - x[axis]);
+    // (with room for round-off in power and reach)
+    return reach > 0 && reach * reach * (1 - 1e-9) > (power + plan.w_max) * (1 + 1e-9) + 1e-9 * plan.w_max;
+  };
   auto end_of = [&](uint32_t k) -> power_face::End {
     return {sites.centre[k], sites.weight[k], k < n ? int64_t(k) : -1, k >= first_wall};
   };
   const auto weighted_circumcentre = rt.geom_traits().construct_weighted_circumcenter_3_object();
-  const size_t chunks = (visit.size() + kChunk - 1) / kChunk;
-  std::vector<PowerCells> recorded(record_faces ? chunks : 0);
-  for_chunks(visit.size(), [&](size_t begin, size_t end) {
-    std::vector<Cell> cells;
-    CellIndex index;
-    std::vector<Vec3> centre;                           // of cells[k]
-    std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
-    std::vector<std::pair<uint64_t, size_t>> keyed;
-    std::vector<Vec3> ring;
-    for (size_t k_visit = begin; k_visit < end; ++k_visit) {
-      const uint32_t i = visit[k_visit];
-      const Vertex v = vertex_of[i];
-      if (v == Vertex()) continue;  // hidden
-      incident_cells(v, cells, index);
-      centre.assign(cells.size(), Vec3{0, 0, 0});
-      uint8_t bad = 0;
-      neighbours.clear();
-      for (size_t m = 0; m < cells.size(); ++m) {
-        const Cell c = cells[m];
-        if (rt.is_infinite(c)) {
-          bad |= kCellUnbounded;
-          continue;
-        }
-        // The power centre from the vertices in site order (a sorting network of four).
-        Vertex w[4] = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
-        const auto swap_if = [&](int a, int b) {
-          if (w[b]->info() < w[a]->info()) std::swap(w[a], w[b]);
-        };
-        swap_if(0, 1), swap_if(2, 3), swap_if(0, 2), swap_if(1, 3), swap_if(1, 2);
-        const auto& p0 = w[0]->point();
-        const auto x = weighted_circumcentre(p0, w[1]->point(), w[2]->point(), w[3]->point());
-        centre[m] = {x.x(), x.y(), x.z()};
-        bad |= vertex_flags(centre[m], power_face::power(centre[m], {p0.x(), p0.y(), p0.z()}, p0.weight()));
-        for (const Vertex u : w) {
-          if (u == v) continue;
-          const uint32_t j = u->info();
-          if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& e) { return e.first == j; }))
-            neighbours.emplace_back(j, m);
-        }
+  std::vector<Cell> cells;
+  CellIndex index;
+  std::vector<Vec3> centre;                             // of cells[k]
+  std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
+  std::vector<std::pair<uint64_t, size_t>> keyed;
+  std::vector<Vec3> ring;
+  // The faces of grain i, one per neighbour site j: the ring of power centres around the edge
+  // (i, j) starts at the cell of the lowest pair of other vertices and turns towards the lower of
+  // its two neighbours, and the face is measured from the lower of i and j, so both grains of a
+  // face see the same area bits. i's volume sums its pyramids in the order of j.
+  for (const uint32_t i : visit) {
+    const Vertex v = vertex_of[i];
+    incident_cells(v, cells, index);
+    centre.assign(cells.size(), Vec3{0, 0, 0});
+    uint8_t bad = 0;
+    neighbours.clear();
+    for (size_t m = 0; m < cells.size(); ++m) {
+      const Cell c = cells[m];
+      if (rt.is_infinite(c)) {
+        if (!(all_below && all_above)) return false;  // the hull of the slab's sites, maybe not of all
+        bad |= kCellUnbounded;
+        continue;
       }
-      out.flags[i] |= bad;
-      if (bad & kCellUnbounded) continue;  // no volume: NaN below
-      std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      PowerCells* rec = record_faces ? &recorded[begin / kChunk] : nullptr;
-      for (const auto& [j, m0] : neighbours) {
-        // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
-        keyed.clear();
-        const Cell c0 = cells[m0];
-        const int ia = c0->index(v);
-        int ja = 0;
-        while (c0->vertex(ja) == v || c0->vertex(ja)->info() != j) ++ja;
-        auto cc = rt.incident_cells(c0, ia, ja), done = cc;
-        do {
-          const Cell h = cc;  // finite: a grain with an infinite cell was left above
-          uint32_t other[2], k = 0;
-          for (int a = 0; a < 4; ++a) {
-            const Vertex u = h->vertex(a);
-            if (u != v && u->info() != j) other[k++] = u->info();
-          }
-          const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
-          keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(index.find(&*h)));
-        } while (++cc != done);
-        const size_t m = keyed.size();
-        size_t first = 0;
-        for (size_t k = 1; k < m; ++k)
-          if (keyed[k].first < keyed[first].first) first = k;
-        const bool forward = keyed[(first + 1) % m].first < keyed[(first + m - 1) % m].first;
-        ring.clear();
-        for (size_t k = 0; k < m; ++k) ring.push_back(centre[keyed[forward ? (first + k) % m : (first + m - k) % m].second]);
-        const uint32_t lo = std::min<uint32_t>(uint32_t(i), j), hi = std::max<uint32_t>(uint32_t(i), j);
-        const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
-        // only grain i's entries: each grain is written by the one task that visits it
-        power_face::add_to_cell(out, end_of(uint32_t(i)), end_of(j), f);
-        if (rec && (j >= n || i < j)) record_face(*rec, sites, uint32_t(i), j, ring, f.area);
+      // The power centre from the vertices in site order (a sorting network of four).
+      Vertex w[4] = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
+      const auto swap_if = [&](int a, int b) {
+        if (w[b]->info() < w[a]->info()) std::swap(w[a], w[b]);
+      };
+      swap_if(0, 1), swap_if(2, 3), swap_if(0, 2), swap_if(1, 3), swap_if(1, 2);
+      const auto& p0 = w[0]->point();
+      const auto x = weighted_circumcentre(p0, w[1]->point(), w[2]->point(), w[3]->point());
+      centre[m] = {x.x(), x.y(), x.z()};
+      const double power = power_face::power(centre[m], {p0.x(), p0.y(), p0.z()}, p0.weight());
+      if (!closed(centre[m], power)) return false;
+      bad |= vertex_flags(centre[m], power);
+      for (const Vertex u : w) {
+        if (u == v) continue;
+        const uint32_t j = u->info();
+        if (std::none_of(neighbours.begin(), neighbours.end(), [&](const auto& e) { return e.first == j; }))
+          neighbours.emplace_back(j, m);
       }
     }
-  });
-  if (record_faces)
-    for (PowerCells& r : recorded) {
-      const uint32_t offset = static_cast<uint32_t>(out.face_vertices.size());
-      for (CellFace& f : r.face_list) f.first_vertex += offset;
-      out.face_list.insert(out.face_list.end(), r.face_list.begin(), r.face_list.end());
-      out.face_vertices.insert(out.face_vertices.end(), r.face_vertices.begin(), r.face_vertices.end());
+    out.flags[i] |= bad;
+    if (bad & kCellUnbounded) continue;  // no volume: NaN below
+    std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [j, m0] : neighbours) {
+      // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
+      keyed.clear();
+      const Cell c0 = cells[m0];
+      const int ia = c0->index(v);
+      int ja = 0;
+      while (c0->vertex(ja) == v || c0->vertex(ja)->info() != j) ++ja;
+      auto cc = rt.incident_cells(c0, ia, ja), done = cc;
+      do {
+        const Cell h = cc;  // finite: a grain with an infinite cell was left above
+        uint32_t other[2], k = 0;
+        for (int a = 0; a < 4; ++a) {
+          const Vertex u = h->vertex(a);
+          if (u != v && u->info() != j) other[k++] = u->info();
+        }
+        const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
+        keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(index.find(&*h)));
+      } while (++cc != done);
+      const size_t m = keyed.size();
+      size_t first = 0;
+      for (size_t k = 1; k < m; ++k)
+        if (keyed[k].first < keyed[first].first) first = k;
+      const bool forward = keyed[(first + 1) % m].first < keyed[(first + m - 1) % m].first;
+      ring.clear();
+      for (size_t k = 0; k < m; ++k) ring.push_back(centre[keyed[forward ? (first + k) % m : (first + m - k) % m].second]);
+      const uint32_t lo = std::min(i, j), hi = std::max(i, j);
+      const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
+      // only grain i's entries: each grain is written by the one slab that holds it
+      power_face::add_to_cell(out, end_of(i), end_of(j), f);
+      if (record_faces && (j >= n || i < j)) record_face(recorded, sites, i, j, ring, f.area);
     }
+  }
+  return true;
+}
+
+size_t thread_count() {
+#ifdef CGAL_LINKED_WITH_TBB
+  return size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+#else
+  return 1;
+#endif
+}
+
+}  // namespace
+
+PowerCells power_cells(const PowerSites& sites, const VertexFlags& vertex_flags, bool record_faces) {
+  const size_t n = sites.n_real;
+  PowerCells out;
+  out.volume.assign(n, 0.0);
+  out.faces.assign(n, 0);
+  out.flags.assign(n, kCellHidden);
+  if (n == 0) return out;
+  const SlabPlan plan = plan_slabs(sites, std::clamp<size_t>(n / kMinSlabGrains, 1, thread_count()));
+  std::vector<PowerCells> recorded(plan.slabs.size());
+  const auto one = [&](size_t k) {
+    const double extent = plan.site_max - plan.site_min;
+    // Two largest diameters, doubled until every cell closes (at the latest when all sites are in).
+    for (double halo = std::max(4 * std::sqrt(std::max(plan.w_max, 0.0)), 1e-6 * extent);; halo *= 2) {
+      if (slab_cells(sites, plan, plan.slabs[k], halo, vertex_flags, record_faces, out, recorded[k])) return;
+      if (!(halo <= 2 * extent)) throw std::logic_error("power_cells: a slab did not close with every site in it");
+    }
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  tbb::parallel_for(size_t{0}, plan.slabs.size(), one, tbb::simple_partitioner());
+#else
+  for (size_t k = 0; k < plan.slabs.size(); ++k) one(k);
+#endif
+  if (record_faces) {  // the slabs' faces in grain order (each grain's own are in the order of j)
+    std::vector<std::pair<const CellFace*, const PowerCells*>> faces;
+    for (const PowerCells& r : recorded)
+      for (const CellFace& f : r.face_list) faces.emplace_back(&f, &r);
+    std::stable_sort(faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.first->grain < b.first->grain; });
+    for (const auto& [f, r] : faces) {
+      out.face_list.push_back(*f);
+      out.face_list.back().first_vertex = static_cast<uint32_t>(out.face_vertices.size());
+      const auto first = r->face_vertices.begin() + f->first_vertex;
+      out.face_vertices.insert(out.face_vertices.end(), first, first + f->n_vertices);
+    }
+  }
   for (size_t i = 0; i < n; ++i)
     if (out.flags[i] & (kCellUnbounded | kCellHidden))
       out.volume[i] = std::numeric_limits<double>::quiet_NaN();

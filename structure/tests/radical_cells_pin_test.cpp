@@ -154,4 +154,38 @@ TEST(RadicalCellsPinned, ThreadCountChangesNoBit) {
   for (double v : cells.volume) ASSERT_NEAR(v, kA * kA * kA, 1e-12 * kA * kA * kA);
 }
 
+// Slabs whose first halo is too thin: grains of radius 0.05 a have cells of size a, so the halo
+// of two diameters (0.2 a) leaves cell vertices that a site beyond it could reach, and a slab
+// is redone deeper. With images 10 diameters deep no grain is on the hull, so only the vertex
+// test guards the cells; with 3 diameters some grains are (their infinite cells send a slab on
+// until it holds every site). On 2 and 4 threads (2 and 4 slabs) the same bits as on one thread
+// (one triangulation of every site), faces too.
+TEST(RadicalCellsPinned, SlabsDeepenTheirHaloUntilEveryCellCloses) {
+  gk::Snapshot sparse = grains(gk::Domain::box(0, 20 * kA, 0, 20 * kA, 0, 20 * kA), kA, 6);
+  for (double& r : sparse.radius) r = 0.05 * kA;
+  ASSERT_GT(sparse.size(), 7000u);
+  for (const double depth : {10.0, 3.0}) {
+    const auto on = [&](int threads, bool faces) {
+      tbb::task_arena arena(threads);
+      gk::PowerCells c;
+      arena.execute([&] { c = gk::radical_cells(sparse, depth, faces); });
+      return c;
+    };
+    const gk::PowerCells one = on(1, true);
+    size_t unbounded = 0, bounded = 0;
+    double sum = 0;
+    for (size_t i = 0; i < one.flags.size(); ++i) {
+      unbounded += (one.flags[i] & gk::kCellUnbounded) != 0;
+      if (one.flags[i] == 0) ++bounded, sum += one.volume[i];
+    }
+    if (depth == 10.0) EXPECT_EQ(unbounded, 0u);
+    else EXPECT_GT(unbounded, 0u);
+    EXPECT_GT(bounded, 4000u);
+    EXPECT_EQ(hex(digest(on(2, true))), hex(digest(one))) << "images " << depth << " diameters deep";
+    EXPECT_EQ(hex(digest(on(4, false))), hex(digest(on(1, false)))) << "images " << depth << " diameters deep";
+    // The interior cells tile the space their grains' lattice spans: mean volume a^3 to 2 %.
+    EXPECT_NEAR(sum / bounded, kA * kA * kA, 0.02 * kA * kA * kA);
+  }
+}
+
 }  // namespace
