@@ -60,9 +60,9 @@ Vec3 radial_reflection(const Vec3& p, const Domain& d) {
 }
 
 // Distance from x to the nearest face, on a periodic axis, of the box grown by `depth`: every
-// site left out lies at least this far from x (infinite without periodic axes).
-double reach_of_copies(const Domain& d, const Vec3& x, double depth) {
-  const Vec3 lo = d.lower(), len = d.lengths();
+// site left out lies at least this far from x (infinite without periodic axes). `lo` and `len`
+// are d.lower() and d.lengths() (asked once: this runs for every cell vertex).
+double reach_of_copies(const Domain& d, const Vec3& lo, const Vec3& len, const Vec3& x, double depth) {
   double reach = std::numeric_limits<double>::infinity();
   for (int axis = 0; axis < 3; ++axis)
     if (d.periodic(axis))
@@ -152,11 +152,13 @@ PowerCells radical_cells(const Domain& d, const std::vector<Vec3>& position, con
   // for the doubling to start above zero); walls need no more than the depth asked.
   const double enough = sure_depth(d, *w_max - *w_min);
   if (d.any_periodic()) depth = std::min(std::max(depth, r_max), enough);
+  const Vec3 lo = d.lower();
+  const bool periodic = d.any_periodic();
   for (;; depth = std::min(2 * depth, enough)) {
     const PowerSites sites = domain_sites(d, position, weight, depth);
     PowerCells cells = power_cells(sites, [&](const Vec3& x, double power) -> uint8_t {
       return (d.contains(x, tolerance) ? 0 : kCellOutside) |
-             (copies_suffice(reach_of_copies(d, x, depth), power, *w_max) ? 0 : kCellShallowImages);
+             (!periodic || copies_suffice(reach_of_copies(d, lo, len, x, depth), power, *w_max) ? 0 : kCellShallowImages);
     }, record_faces);
     const bool shallow = std::any_of(cells.flags.begin(), cells.flags.end(),
                                      [](uint8_t f) { return f & kCellShallowImages; });
