@@ -137,27 +137,14 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   thread_local std::vector<std::pair<double, uint32_t>> sure;
   // Keep only grains within the radius the block surely covers (no grain outside it is nearer);
   // widen the block until k of them are found.
-  const bool walled = !domain_.any_periodic();
   const uint32_t self = static_cast<uint32_t>(i);
+  auto& found = sure;
   for (int64_t reach = 1;; ++reach) {
     const double c = covered_radius(i, reach), c2 = c * c;
     sure.clear();
-    if (walled) {  // a plain difference, as in scan_within
-      const Vec3 q = p;
-      auto& found = sure;
-      for_each_in_block(i, reach, [&found, q, c2, self](uint32_t j, const Vec3& p_j) {
-        const double dx = p_j[0] - q[0], dy = p_j[1] - q[1], dz = p_j[2] - q[2];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= c2 && j != self) found.push_back({d2, j});
-      });
-    } else {
-      for_each_in_block(i, reach, [&](uint32_t j, const Vec3& p_j) {
-        if (j == i) return;
-        const Vec3 d = domain_.displacement(p, p_j);
-        const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (d2 <= c2) sure.push_back({d2, j});
-      });
-    }
+    for_each_offset(i, reach, [&found, c2, self](uint32_t j, const Vec3&, double d2) {
+      if (d2 <= c2 && j != self) found.push_back({d2, j});
+    });
     if (sure.size() >= k) break;
   }
   std::nth_element(sure.begin(), sure.begin() + (k - 1), sure.end());

@@ -29,8 +29,7 @@ class ModifiedBobModel : public ConductanceModel {
     std::vector<double> g(units.size());
     double sum_alpha = 0, sum_chi = 0;
     size_t n_cyl = 0;
-    // ~5 units per grain: one thread for packings of up to kParallelAboveGrains grains.
-#pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static) if (units.size() > 5 * kParallelAboveGrains)
+#pragma omp parallel for reduction(+ : sum_alpha, sum_chi, n_cyl) schedule(static) if (units_in_parallel(units.size()))
     for (size_t u = 0; u < units.size(); ++u) {
       const ContactUnit& c = units[u];
       const double k_s = props ? props->k_s[u] : k_s_config;

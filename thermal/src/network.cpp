@@ -40,8 +40,8 @@ int64_t unknown_j(const ReducedNetwork& net, const ContactUnit& c) {
   return c.is_wall() ? int64_t{-1} : net.unknown_of_grain[c.j];
 }
 
-// Threads for a pass over `count` units: ~5 units per grain, so one below kParallelAboveGrains grains.
-int threads_for_units(size_t count) { return count > 5 * kParallelAboveGrains ? std::max(1, omp_get_max_threads()) : 1; }
+// Threads for a pass over `count` units.
+int threads_for_units(size_t count) { return units_in_parallel(count) ? std::max(1, omp_get_max_threads()) : 1; }
 
 // Unit ranges for threads, each boundary moved forward to where grain i changes (or a plate
 // unit is reached), so that every column of the pattern is written by one range only.

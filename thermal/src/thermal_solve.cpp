@@ -72,7 +72,7 @@ ThermalProblem::ThermalProblem(Snapshot snapshot, ThermalConfig config, std::str
   };
   int64_t refused = static_cast<int64_t>(units_.size());
   if (!config_.overlap.allowed) {
-#pragma omp parallel for reduction(min : refused) schedule(static) if (units_.size() > 5 * kParallelAboveGrains)
+#pragma omp parallel for reduction(min : refused) schedule(static) if (units_in_parallel(units_.size()))
     for (int64_t u = 0; u < static_cast<int64_t>(units_.size()); ++u)
       if (units_[u].is_contact() && overlap_share_refused(config_.overlap, share(units_[u]))) refused = std::min(refused, u);
   }

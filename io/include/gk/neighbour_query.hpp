@@ -41,10 +41,14 @@ class NeighbourQuery {
     int count = 0;
   };
   Runs runs(int64_t centre, int64_t reach, int axis) const;
-  // f(j, delta, d2) for every grain j >= first, j != i, within radius; j < first is skipped
-  // before any arithmetic.
+  // f(j, delta, d2) for every grain j >= first, j != i, within radius.
   template <class F>
   void scan_within(size_t i, double radius, size_t first, F&& f) const;
+  // f(j, delta, d2) for every grain j in the block of `reach` cells around grain i (i too),
+  // delta = p_j - p_i by the minimum image: a plain difference on a walled domain, decided once
+  // per block rather than per grain (the test dominated the 10^6-grain searches).
+  template <class F>
+  void for_each_offset(size_t i, int64_t reach, F&& f) const;
   // Cells around grain i, `reach` cells each way: f(member, its position) for every grain in them.
   template <class F>
   void for_each_in_block(size_t i, int64_t reach, F&& f) const;
@@ -105,24 +109,23 @@ template <class F>
 void NeighbourQuery::scan_within(size_t i, double radius, size_t first, F&& f) const {
   check_radius(radius);
   const double r2 = radius * radius;
-  const Vec3 p = p_[i];
   const uint32_t self = static_cast<uint32_t>(i);
-  // The distance first: most candidates leave on it, and a walled domain's displacement is a
-  // plain difference (the same bits as displacement() gives), kept out of the loop's branches.
-  if (!domain_.any_periodic()) {
-    for_each_in_block(i, block_reach(radius), [&f, p, r2, first, self](uint32_t j, const Vec3& p_j) {
-      const Vec3 d = {p_j[0] - p[0], p_j[1] - p[1], p_j[2] - p[2]};
-      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (d2 <= r2 && j >= first && j != self) f(j, d, d2);
-    });
-    return;
-  }
-  for_each_in_block(i, block_reach(radius), [&](uint32_t j, const Vec3& p_j) {
-    if (j < first || j == self) return;
-    const Vec3 d = domain_.displacement(p, p_j);
-    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (d2 <= r2) f(j, d, d2);
+  // the distance first: most candidates leave on it
+  for_each_offset(i, block_reach(radius), [&f, r2, first, self](uint32_t j, const Vec3& d, double d2) {
+    if (d2 <= r2 && j >= first && j != self) f(j, d, d2);
   });
+}
+
+template <class F>
+void NeighbourQuery::for_each_offset(size_t i, int64_t reach, F&& f) const {
+  const Vec3 p = p_[i];
+  const auto offset = [&f](uint32_t j, const Vec3& d) { f(j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); };
+  if (!domain_.any_periodic())  // the same bits as displacement() gives there
+    for_each_in_block(i, reach, [&offset, p](uint32_t j, const Vec3& p_j) {
+      offset(j, Vec3{p_j[0] - p[0], p_j[1] - p[1], p_j[2] - p[2]});
+    });
+  else
+    for_each_in_block(i, reach, [&](uint32_t j, const Vec3& p_j) { offset(j, domain_.displacement(p, p_j)); });
 }
 
 template <class F>

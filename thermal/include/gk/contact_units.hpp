@@ -36,6 +36,8 @@ struct UnitCounts {
 // of libgomp spinning in the 5000-grain D40 `thermal solve`, which took 118 ms at load 3.5 and
 // 106 ms with OMP_WAIT_POLICY=passive).
 constexpr size_t kParallelAboveGrains = 20000;
+// The same rule for a pass over `count` units (~5 units per grain).
+constexpr bool units_in_parallel(size_t count) { return count > 5 * kParallelAboveGrains; }
 
 // All pair units with d > 0 or gap h <= cutoff * r_ij, and (with `plate_units`) all plate
 // units with h <= cutoff * 2 r_i. The lateral wall is adiabatic and makes no unit.
