@@ -118,7 +118,12 @@ void incident_cells(Vertex v, std::vector<Cell>& cells, CellIndex& index) {
       if (c->vertex(f) == v) continue;  // the face opposite v does not hold v
       const Cell nb = c->neighbor(f);
       index.find_or_insert(&*nb, static_cast<uint32_t>(cells.size()), inserted);
-      if (inserted) cells.push_back(nb);
+      if (!inserted) continue;
+      // Its memory is read when the walk reaches it: fetch it now (the walk waited on these
+      // loads; single thread, 3 * 10^5 grains: cells 3.98 s without, 3.79 s with).
+      __builtin_prefetch(&*nb);
+      __builtin_prefetch(reinterpret_cast<const char*>(&*nb) + 64);
+      cells.push_back(nb);
     }
   }
 }

@@ -123,8 +123,24 @@ void NeighbourQuery::check_radius(double radius) const {
 }
 
 void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour>& out) const {
-  out.clear();
-  scan_within(i, radius, i + 1, [&](uint32_t j, const Vec3& d, double d2) { out.push_back({j, d, d2}); });
+  check_radius(radius);
+  const double r2 = radius * radius;
+  const uint32_t self = static_cast<uint32_t>(i);
+  // Every candidate is written, and kept by advancing the count: most are dropped, by a test no
+  // branch predictor guesses (as a branch it dominated the 10^6-grain thermal search: 0.42 s on
+  // one thread, 0.33 s so).
+  thread_local std::vector<Neighbour> slots(256);
+  size_t kept = 0;
+  Neighbour* slot = slots.data();
+  for_each_offset(i, block_reach(radius), [&](uint32_t j, const Vec3& d, double d2) {
+    if (kept == slots.size()) {
+      slots.resize(2 * slots.size());
+      slot = slots.data();
+    }
+    slot[kept] = {j, d, d2};
+    kept += (d2 <= r2) & (j > self);
+  });
+  out.assign(slot, slot + kept);
   std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
 }
 

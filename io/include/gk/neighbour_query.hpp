@@ -41,9 +41,6 @@ class NeighbourQuery {
     int count = 0;
   };
   Runs runs(int64_t centre, int64_t reach, int axis) const;
-  // f(j, delta, d2) for every grain j >= first, j != i, within radius.
-  template <class F>
-  void scan_within(size_t i, double radius, size_t first, F&& f) const;
   // f(j, delta, d2) for every grain j in the block of `reach` cells around grain i (i too),
   // delta = p_j - p_i by the minimum image: a plain difference on a walled domain, decided once
   // per block rather than per grain (the test dominated the 10^6-grain searches).
@@ -106,17 +103,6 @@ void NeighbourQuery::for_each_in_block(size_t i, int64_t reach, F&& f) const {
 }
 
 template <class F>
-void NeighbourQuery::scan_within(size_t i, double radius, size_t first, F&& f) const {
-  check_radius(radius);
-  const double r2 = radius * radius;
-  const uint32_t self = static_cast<uint32_t>(i);
-  // the distance first: most candidates leave on it
-  for_each_offset(i, block_reach(radius), [&f, r2, first, self](uint32_t j, const Vec3& d, double d2) {
-    if (d2 <= r2 && j >= first && j != self) f(j, d, d2);
-  });
-}
-
-template <class F>
 void NeighbourQuery::for_each_offset(size_t i, int64_t reach, F&& f) const {
   const Vec3 p = p_[i];
   const auto offset = [&f](uint32_t j, const Vec3& d) { f(j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); };
@@ -130,7 +116,12 @@ void NeighbourQuery::for_each_offset(size_t i, int64_t reach, F&& f) const {
 
 template <class F>
 void NeighbourQuery::for_each_within(size_t i, double radius, F&& f) const {
-  scan_within(i, radius, 0, f);
+  check_radius(radius);
+  const double r2 = radius * radius;
+  const uint32_t self = static_cast<uint32_t>(i);
+  for_each_offset(i, block_reach(radius), [&f, r2, self](uint32_t j, const Vec3& d, double d2) {
+    if (d2 <= r2 && j != self) f(j, d, d2);  // the distance first: most candidates leave on it
+  });
 }
 
 }  // namespace gk
