@@ -275,8 +275,9 @@ TEST(NeighbourQuery, GrainPairAcrossThePeriodicFace) {
   ASSERT_EQ(units.size(), 1u);
   EXPECT_EQ(units[0].kind, gk::UnitKind::PairContact);
   EXPECT_NEAR(units[0].overlap, 2e-3 - 1.2e-3, 1e-15);
-  EXPECT_NEAR(units[0].normal[0], -1, 1e-12);  // from grain 0 back across x = 0 to grain 1
-  EXPECT_NEAR(units[0].normal[1], 0, 1e-12);
+  const gk::Vec3 normal = gk::unit_normal(s.container, s.position, units[0]);
+  EXPECT_NEAR(normal[0], -1, 1e-12);  // from grain 0 back across x = 0 to grain 1
+  EXPECT_NEAR(normal[1], 0, 1e-12);
 }
 
 // The query keeps the domain it was built on (a copy: the caller's may go), and asks it for

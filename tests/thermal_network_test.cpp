@@ -91,7 +91,7 @@ TEST(Network, ParallelColumnsGiveTheSameConductivity) {
   EXPECT_NEAR(b.k_eff_flux / series_keff(cfg, 6, kR, -kGap, 1e5), 1.0, 1e-12);
   // lateral contacts carry no heat in a perfect lattice
   for (size_t u = 0; u < nine.units().size(); ++u) {
-    if (!nine.units()[u].is_wall() && std::abs(nine.units()[u].normal[2]) < 0.5) {
+    if (!nine.units()[u].is_wall() && std::abs(gk::unit_normal(nine.snapshot().container, nine.snapshot().position, nine.units()[u])[2]) < 0.5) {
       EXPECT_NEAR(b.unit_heat_flow[u], 0.0, 1e-15);
     }
   }

@@ -94,20 +94,22 @@ void expect_balanced(const gk::TensorResult& r, double limit) {
 
 // The one conductance of the units `which` picks (all equal on a lattice).
 double conductance_of(const gk::Snapshot& s, const gk::ThermalConfig& c,
-                      const std::function<bool(const gk::ContactUnit&)>& which) {
+                      const std::function<bool(const gk::Snapshot&, const gk::ContactUnit&)>& which) {
   const gk::ThermalProblem p(s, c, "bed");
   gk::ModelStats stats;
   const std::vector<double> g = p.conductances(c.pressure, stats);
   double found = NAN;
   for (size_t u = 0; u < g.size(); ++u)
-    if (which(p.units()[u])) {
+    if (which(s, p.units()[u])) {
       if (std::isnan(found)) found = g[u];
       EXPECT_NEAR(g[u] / found, 1, 1e-12);  // sqrt of a 2 um overlap: distances' round-off grows
     }
   return found;
 }
 
-bool along(const gk::ContactUnit& u, int axis) { return !u.is_wall() && std::abs(std::abs(u.normal[axis]) - 1) < 1e-12; }
+bool along(const gk::Snapshot& s, const gk::ContactUnit& u, int axis) {
+  return !u.is_wall() && std::abs(std::abs(gk::unit_normal(s.container, s.position, u)[axis]) - 1) < 1e-12;
+}
 
 }  // namespace
 
@@ -182,9 +184,9 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
   const double ax = 2 * kR + 0.2 * kR, a = 2 * kR - 2e-6;
   const gk::ThermalConfig c = config();
   const gk::Snapshot s = sc_stack(n, nz, ax, a);
-  const double g_x = conductance_of(s, c, [](const gk::ContactUnit& u) { return along(u, 0); });
-  const double g_c = conductance_of(s, c, [](const gk::ContactUnit& u) { return along(u, 1); });
-  const double g_p = conductance_of(s, c, [](const gk::ContactUnit& u) { return u.is_wall(); });
+  const double g_x = conductance_of(s, c, [](const gk::Snapshot& g, const gk::ContactUnit& u) { return along(g, u, 0); });
+  const double g_c = conductance_of(s, c, [](const gk::Snapshot& g, const gk::ContactUnit& u) { return along(g, u, 1); });
+  const double g_p = conductance_of(s, c, [](const gk::Snapshot&, const gk::ContactUnit& u) { return u.is_wall(); });
   ASSERT_GT(std::abs(g_c / g_x - 1), 0.1);
   const double h = s.container.height();
   const gk::TensorResult r = tensor(s, c);
@@ -231,7 +233,7 @@ TEST(ThermalTensorLateral, OrderedStackFollowsItsSeriesSums) {
   // In a vacuum (contacts only, no x gap) K_xx = K_yy = nz g / H by the same sum.
   const gk::Snapshot t = sc_stack(n, nz, a, a);
   const gk::ThermalConfig v = vacuum_config();
-  const double g = conductance_of(t, v, [](const gk::ContactUnit& u) { return along(u, 0); });
+  const double g = conductance_of(t, v, [](const gk::Snapshot& g, const gk::ContactUnit& u) { return along(g, u, 0); });
   const gk::TensorResult w = tensor(t, v);
   expect_balanced(w, 1e-12);
   EXPECT_NEAR(w.k(0, 0) / (nz * g / t.container.height()), 1, 1e-10);

@@ -111,7 +111,7 @@ double conductance_along(const gk::Snapshot& s, const gk::ThermalConfig& c, int 
   const std::vector<double> g = p.conductances(c.pressure, stats);
   double found = NAN;
   for (size_t u = 0; u < g.size(); ++u)
-    if (std::abs(std::abs(p.units()[u].normal[axis]) - 1) < 1e-12) {
+    if (std::abs(std::abs(gk::unit_normal(s.container, s.position, p.units()[u])[axis]) - 1) < 1e-12) {
       if (std::isnan(found)) found = g[u];
       EXPECT_NEAR(g[u] / found, 1, 1e-14);
     }

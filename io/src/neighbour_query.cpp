@@ -130,12 +130,13 @@ void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour
   // branch predictor guesses (as a branch it dominated the 10^6-grain thermal search: 0.42 s on
   // one thread, 0.33 s so).
   thread_local std::vector<Neighbour> slots(256);
-  size_t kept = 0;
-  Neighbour* slot = slots.data();
+  std::vector<Neighbour>& grown = slots;  // the thread-local's address, once
+  size_t kept = 0, room = grown.size();   // locals: the loop keeps them in registers
+  Neighbour* slot = grown.data();
   for_each_offset(i, block_reach(radius), [&](uint32_t j, const Vec3& d, double d2) {
-    if (kept == slots.size()) {
-      slots.resize(2 * slots.size());
-      slot = slots.data();
+    if (kept == room) {
+      grown.resize(room *= 2);
+      slot = grown.data();
     }
     slot[kept] = {j, d, d2};
     kept += (d2 <= r2) & (j > self);

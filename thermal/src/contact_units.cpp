@@ -24,7 +24,6 @@ ContactUnit wall_unit(const Snapshot& s, int32_t i, int32_t plate) {
   u.r_i = r;
   u.overlap = plate_overlap(r, dist);
   u.kind = u.overlap > 0 ? UnitKind::WallContact : UnitKind::WallGap;
-  u.normal = {0, 0, plate == kBottomPlate ? -1.0 : 1.0};
   return u;
 }
 
@@ -56,7 +55,6 @@ void pair_units_of(const Snapshot& s, const NeighbourQuery& query, size_t i, dou
     u.r_j = r_j;
     u.overlap = overlap;
     u.kind = overlap > 0 ? UnitKind::PairContact : UnitKind::PairGap;
-    u.normal = {nb.delta[0] / dist, nb.delta[1] / dist, nb.delta[2] / dist};
     out.push_back(u);
   }
 }
@@ -143,6 +141,13 @@ GrainLayers find_grain_layers(const Snapshot& s) {
   layers.z_bottom = layers.bottom ? sum_bottom / layers.bottom : z_min;
   layers.z_top = layers.top ? sum_top / layers.top : z_max;
   return layers;
+}
+
+Vec3 unit_normal(const Domain& domain, const std::vector<Vec3>& position, const ContactUnit& u) {
+  if (u.is_wall()) return {0, 0, u.j == kBottomPlate ? -1.0 : 1.0};
+  const Vec3 d = domain.displacement(position[u.i], position[u.j]);
+  const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  return {d[0] / dist, d[1] / dist, d[2] / dist};
 }
 
 UnitCounts count_units(const std::vector<ContactUnit>& units) {

@@ -40,7 +40,7 @@ uint64_t pair_key(uint32_t a, uint32_t b) {
 class PartitionedBobModel : public ConductanceModel {
  public:
   PartitionedBobModel(const ThermalConfig& cfg, const Snapshot& s, const HertzRescaling& rescaling)
-      : cfg_(cfg), rescaling_(rescaling), vacuum_(cfg.gas.is_vacuum()), table_(cfg.unit_table, "model.unit_table", false),
+      : cfg_(cfg), rescaling_(rescaling), domain_(s.container), position_(s.position), vacuum_(cfg.gas.is_vacuum()), table_(cfg.unit_table, "model.unit_table", false),
         gamma_(vacuum_ ? 0.0 : bob::gamma_coefficient(cfg.material.molar_mass, cfg.gas.molar_mass)) {
     build_faces(s);
     unit_excess_contact_ = tabulate_unit_excess(true);
@@ -339,10 +339,11 @@ class PartitionedBobModel : public ConductanceModel {
     const uint32_t j = uint32_t(c.j);  // a plate's sentinel as a key (above every grain row)
     const auto it = index_.find(pair_key(i, j));
     if (it == index_.end()) return -1;
+    const Vec3 normal = unit_normal(domain_, position_, c);
     int best = -1;
     double best_align = 0.99;
     for (const auto& [k, from] : it->second) {
-      const double align = (from == i ? 1.0 : -1.0) * dot(faces_[k].direction, c.normal);
+      const double align = (from == i ? 1.0 : -1.0) * dot(faces_[k].direction, normal);
       if (align > best_align) {
         best_align = align;
         best = int(k);
@@ -353,6 +354,8 @@ class PartitionedBobModel : public ConductanceModel {
 
   const ThermalConfig& cfg_;
   HertzRescaling rescaling_;
+  Domain domain_;  // copies for the units' normals (the problem that owns this model may move)
+  std::vector<Vec3> position_;
   bool vacuum_;
   UnitTable table_;
   double gamma_;

@@ -325,10 +325,13 @@ void ThermalProblem::post_process(const std::vector<ContactUnit>& units, const s
     if (!std::isfinite(temp[c.i]) || !(g[u] > 0)) continue;
     const double t_j = plates.far_end(c, temp);
     const double h = g[u] * (temp[c.i] - t_j);  // heat leaving i through this unit
-    if (u < units_.size()) r.unit_heat_flow[u] = h;
-    // grain i: contact point at r_i along the normal (extra nodes of a radiosity network have none)
+    // the conduction units come first; radiation units (to radiosity nodes too) have no normal
+    const bool conduction = u < units_.size();
+    const Vec3 normal = conduction ? unit_normal(s.container, s.position, c) : Vec3{0, 0, 0};
+    if (conduction) r.unit_heat_flow[u] = h;
+    // grain i: contact point at r_i along the normal
     if (c.i < n) {
-      for (int k = 0; k < 3; ++k) r.heat_moment[c.i][k] += c.r_i * c.normal[k] * h;
+      for (int k = 0; k < 3; ++k) r.heat_moment[c.i][k] += c.r_i * normal[k] * h;
       r.heat_flow[c.i] += std::max(h, 0.0);
     }
     if (c.is_wall()) {
@@ -338,7 +341,7 @@ void ThermalProblem::post_process(const std::vector<ContactUnit>& units, const s
       (c.j == kTopPlate ? r.heat_out_top : r.heat_out_bottom) += h;
     } else if (c.j < n) {
       // grain j: contact point at -r_j n, heat leaving j is -h
-      for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += c.r_j * c.normal[k] * h;
+      for (int k = 0; k < 3; ++k) r.heat_moment[c.j][k] += c.r_j * normal[k] * h;
       r.heat_flow[c.j] += std::max(-h, 0.0);
       if (c.i >= n) continue;
       // Grain layers: heat crossing a layer's edge (units inside a layer carry none).

@@ -488,8 +488,10 @@ TensorResult solve_tensor(const ThermalProblem& problem, double pressure, const 
   const std::vector<double> g = problem.conductances(pressure, r.model);
   const std::vector<Vec3> d = unit_vectors(s, units, g, file);
   std::vector<Vec3> arm(units.size());  // contact points: r_i n_ij from i, r_j n_ij to j (r_j = 0 at a plate)
-  for (size_t u = 0; u < units.size(); ++u)
-    for (int k = 0; k < 3; ++k) arm[u][k] = (units[u].r_i + units[u].r_j) * units[u].normal[k];
+  for (size_t u = 0; u < units.size(); ++u) {
+    const Vec3 normal = unit_normal(s.container, s.position, units[u]);
+    for (int k = 0; k < 3; ++k) arm[u][k] = (units[u].r_i + units[u].r_j) * normal[k];
+  }
   if (r.cell == TensorCell::LaterallyPeriodic) r.bulk.slab = interior_slab(s);
   if (const RadiationNetwork* rad = problem.radiation()) {
     // Radiation at the mean temperature: every unit conducts 4 sigma T^3 A (R-2 at T_a = T_b).
