@@ -151,23 +151,32 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   if (k == 0) return;
   const Vec3& p = p_[i];
   // Candidates as (d2, j): equal distances order by index, so the result never depends on the cells.
-  thread_local std::vector<std::pair<double, uint32_t>> sure;
+  thread_local std::vector<std::pair<double, uint32_t>> candidates(256);
+  std::vector<std::pair<double, uint32_t>>& sure = candidates;  // the thread-local's address, once
   // Keep only grains within the radius the block surely covers (no grain outside it is nearer);
-  // widen the block until k of them are found.
+  // widen the block until k of them are found. Every candidate is written and kept by advancing
+  // the count, as in later_within.
   const uint32_t self = static_cast<uint32_t>(i);
-  auto& found = sure;
+  size_t kept = 0;
   for (int64_t reach = 1;; ++reach) {
     const double c = covered_radius(i, reach), c2 = c * c;
-    sure.clear();
-    for_each_offset(i, reach, [&found, c2, self](uint32_t j, const Vec3&, double d2) {
-      if (d2 <= c2 && j != self) found.push_back({d2, j});
+    size_t room = sure.size();
+    auto* slot = sure.data();
+    kept = 0;
+    for_each_offset(i, reach, [&](uint32_t j, const Vec3&, double d2) {
+      if (kept == room) {
+        sure.resize(room *= 2);
+        slot = sure.data();
+      }
+      slot[kept] = {d2, j};
+      kept += (d2 <= c2) & (j != self);
     });
-    if (sure.size() >= k) break;
+    if (kept >= k) break;
   }
-  std::nth_element(sure.begin(), sure.begin() + (k - 1), sure.end());
-  std::sort(sure.begin(), sure.begin() + k);
-  sure.resize(k);
-  for (const auto& [d2, j] : sure) out.push_back({j, domain_.displacement(p, p_[j]), d2});
+  const auto first = sure.begin(), last = sure.begin() + kept;
+  std::nth_element(first, first + (k - 1), last);
+  std::sort(first, first + k);
+  for (auto it = first; it != first + k; ++it) out.push_back({it->second, domain_.displacement(p, p_[it->second]), it->first});
 }
 
 }  // namespace gk
