@@ -145,7 +145,7 @@ void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour
   std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
 }
 
-void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) const {
+void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out, double likely_radius) const {
   out.clear();
   k = std::min(k, p_.empty() ? 0 : p_.size() - 1);
   if (k == 0) return;
@@ -158,7 +158,7 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out) co
   // the count, as in later_within.
   const uint32_t self = static_cast<uint32_t>(i);
   size_t kept = 0;
-  for (int64_t reach = 1;; ++reach) {
+  for (int64_t reach = likely_radius > 0 ? block_reach(likely_radius) : 1;; ++reach) {
     const double c = covered_radius(i, reach), c2 = c * c;
     size_t room = sure.size();
     auto* slot = sure.data();

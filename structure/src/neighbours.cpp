@@ -41,7 +41,9 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
   // ~1.5 x kQuery centres on average inside the cell radius: few grains need a wider block.
   const double cell =
       std::max(link_reach(r_max, r_max, gap_epsilon), sphere_radius_holding(3 * kQuery / 2, position, r_max));
-  const NeighbourQuery query(domain, position, cell);
+  // Cells half as wide, the first block two cells each way: it covers the same radius with 125/216
+  // of the volume, so fewer candidates (one thread, 3e5 grains: neighbours 0.51-0.52 -> 0.44-0.51 s).
+  const NeighbourQuery query(domain, position, 0.5 * cell);
 
   // Each thread's grains write their sorted links to one list of its own (no vector per grain);
   // the lists are joined in grain order.
@@ -53,7 +55,7 @@ NeighbourTable build_neighbours(const Domain& domain, const std::vector<Vec3>& p
     std::vector<uint32_t> links;
     links.reserve((end - begin) * 8);
     for (size_t i = begin; i < end; ++i) {
-      query.nearest(i, kQuery, near);
+      query.nearest(i, kQuery, near, cell);
       for (int a = 0; a < k; ++a) {
         t.nearest[i * k + a] = near[a].j;
         t.nearest_dist[i * k + a] = std::sqrt(near[a].d2);

@@ -32,7 +32,9 @@ class NeighbourQuery {
   // Grains j > i within radius, ordered by j: each pair once, in a fixed order.
   void later_within(size_t i, double radius, std::vector<Neighbour>& out) const;
   // The k nearest grains j != i, closest first, ties by smaller j (fewer if there are not k).
-  void nearest(size_t i, size_t k, std::vector<Neighbour>& out) const;
+  // `likely_radius`: a radius that usually holds k grains (the first block covers it, so that a
+  // query on cells finer than it rarely scans twice); 0: start from the 27 cells around i.
+  void nearest(size_t i, size_t k, std::vector<Neighbour>& out, double likely_radius = 0) const;
 
  private:
   // Up to two inclusive runs of cell coordinates along one axis (a periodic run may wrap).
