@@ -12,6 +12,7 @@
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/parallel_for.h>
@@ -36,11 +37,16 @@ using WPoint = K::Weighted_point_3;
 
 using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
 using Vb = CGAL::Triangulation_vertex_base_with_info_3<uint32_t, K, Vb0>;
-// No cell info: a grain computes the power centres of its own cells (each is then computed by each
-// of its four vertices, in the same way, so to the same bits), which keeps the triangulation
-// small and every grain's work in cells it has just read.
-using Cb = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>,
-                                                   CGAL::Discard_hidden_points>;
+// A cell's position in the list of cells around the grain now walked, valid while `walk` is that
+// walk's number: finding a cell again is a read of memory the walk has just touched (a hash of
+// its address was a seventh of the walk at 10^6 grains, before that a linear search). No power
+// centre is stored: a grain computes those of its own cells (each is then computed by each of
+// its four vertices, in the same way, so to the same bits).
+struct WalkMark {
+  uint32_t walk = 0, position = 0;
+};
+using Cb0 = CGAL::Regular_triangulation_cell_base_3<K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<WalkMark, K, Cb0>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;  // sequential: one slab per thread
 using Regular = CGAL::Regular_triangulation_3<K, Tds>;
 using Cell = Regular::Cell_handle;
@@ -49,76 +55,19 @@ using Vertex = Regular::Vertex_handle;
 // Slabs hold at least this many grains: below it a halo costs more than a second thread saves.
 constexpr size_t kMinSlabGrains = 2000;
 
-// Positions of cells in one grain's list, by address: an open-addressing table whose slots carry
-// the stamp of the grain that wrote them, so starting the next grain clears nothing. Replaces a
-// linear search of the list (a seventh of the walk's time at 10^6 grains).
-class CellIndex {
- public:
-  void reset() {
-    if (++stamp_ == 0) {  // wrapped: old stamps could match again
-      std::fill(slots_.begin(), slots_.end(), Slot{});
-      stamp_ = 1;
-    }
-    size_ = 0;
-  }
-  // The position of c, inserting it at `position` when it is not there; `inserted` tells which.
-  uint32_t find_or_insert(const void* c, uint32_t position, bool& inserted) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    Slot& s = probe(c);
-    inserted = s.stamp != stamp_;
-    if (inserted) {
-      s = {c, position, stamp_};
-      ++size_;
-    }
-    return s.position;
-  }
-  uint32_t find(const void* c) {
-    const Slot& s = probe(c);
-    if (s.stamp != stamp_) throw std::logic_error("power_cells: a ring cell is not among the grain's cells");
-    return s.position;
-  }
-
- private:
-  struct Slot {
-    const void* key = nullptr;
-    uint32_t position = 0, stamp = 0;
-  };
-  Slot& probe(const void* c) {
-    const size_t mask = slots_.size() - 1;
-    size_t h = (reinterpret_cast<uintptr_t>(c) >> 4) * 0x9E3779B97F4A7C15ull >> 20;
-    while (true) {
-      Slot& s = slots_[h & mask];
-      if (s.stamp != stamp_ || s.key == c) return s;
-      ++h;
-    }
-  }
-  void grow() {
-    std::vector<Slot> old;
-    old.swap(slots_);
-    slots_.assign(std::max<size_t>(64, 2 * old.size()), Slot{});
-    for (const Slot& s : old)
-      if (s.stamp == stamp_) probe(s.key) = s;
-  }
-  std::vector<Slot> slots_;
-  uint32_t stamp_ = 0;
-  size_t size_ = 0;
-};
-
 // The cells around vertex v (a breadth-first walk over the cells that share a face with v),
-// each indexed by its position in `cells`.
-void incident_cells(Vertex v, std::vector<Cell>& cells, CellIndex& index) {
+// each marked with walk number `walk` and its position in `cells`.
+void incident_cells(Vertex v, uint32_t walk, std::vector<Cell>& cells) {
   cells.clear();
-  index.reset();
-  bool inserted = false;
   cells.push_back(v->cell());
-  index.find_or_insert(&*v->cell(), 0, inserted);
+  v->cell()->info() = {walk, 0};
   for (size_t k = 0; k < cells.size(); ++k) {
     const Cell c = cells[k];
     for (int f = 0; f < 4; ++f) {
       if (c->vertex(f) == v) continue;  // the face opposite v does not hold v
       const Cell nb = c->neighbor(f);
-      index.find_or_insert(&*nb, static_cast<uint32_t>(cells.size()), inserted);
-      if (!inserted) continue;
+      if (nb->info().walk == walk) continue;
+      nb->info() = {walk, static_cast<uint32_t>(cells.size())};
       // Its memory is read when the walk reaches it: fetch it now (the walk waited on these
       // loads; single thread, 3 * 10^5 grains: cells 3.98 s without, 3.79 s with).
       __builtin_prefetch(&*nb);
@@ -246,7 +195,7 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
   };
   const auto weighted_circumcentre = rt.geom_traits().construct_weighted_circumcenter_3_object();
   std::vector<Cell> cells;
-  CellIndex index;
+  uint32_t walk = 0;  // cells are made with 0
   std::vector<Vec3> centre;                             // of cells[k]
   std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
   std::vector<std::pair<uint64_t, size_t>> keyed;
@@ -257,7 +206,7 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
   // face see the same area bits. i's volume sums its pyramids in the order of j.
   for (const uint32_t i : visit) {
     const Vertex v = vertex_of[i];
-    incident_cells(v, cells, index);
+    incident_cells(v, ++walk, cells);
     centre.assign(cells.size(), Vec3{0, 0, 0});
     uint8_t bad = 0;
     neighbours.clear();
@@ -306,7 +255,8 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
           if (u != v && u->info() != j) other[k++] = u->info();
         }
         const uint32_t lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
-        keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(index.find(&*h)));
+        if (h->info().walk != walk) throw std::logic_error("power_cells: a ring cell is not among the grain's cells");
+        keyed.emplace_back(uint64_t(lo) << 32 | hi, size_t(h->info().position));
       } while (++cc != done);
       const size_t m = keyed.size();
       size_t first = 0;
