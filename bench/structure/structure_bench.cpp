@@ -3,17 +3,19 @@
 // then STRUCTURE.h5 written and phi_V / S6 mapped as `structure analyse` and `structure map`
 // do. Each size runs in a child process, so its peak resident memory and CPU time are its own.
 // Up to 2e5 grains it computes the radical cells twice in one process and fails unless the
-// volumes are the same bits. At 10^6 grains it prints whether issue 21's goal is met:
-// analyse_structure (the one neighbour query, the cells, S6) at most 10 s wall on 2 cores
-// (issue 13's was 20 s) and the child's peak below 1.5 GiB. Wall times depend on the machine's
-// load (printed).
+// volumes are the same bits. At 10^6 grains it runs three times and prints whether issue 21's
+// goal is met by the median: analyse_structure (the one neighbour query, the cells, S6) at most
+// 10 s wall on 2 cores (issue 13's was 20 s) and the children's largest peak below 1.5 GiB. Wall
+// times depend on the machine's load (printed).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -39,6 +41,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kGoalSeconds = 10, kGoalMiB = 1.5 * 1024;  // issue 21
 constexpr size_t kGoalGrains = 1000000;
+constexpr int kGoalRuns = 3;  // the verdict takes the median: one run says more about the machine's hour
 
 // FCC with about n grains, every centre displaced by up to 5 % of the radius.
 gk::Snapshot jittered_fcc(size_t n) {
@@ -127,50 +130,61 @@ int main(int argc, char** argv) {
   std::string bits;  // the bit-identity lines of the sizes that check it
   std::string goal = "goal: at most 10 s and below 1.5 GiB at 10^6 grains: not measured (no size >= 10^6)";
   for (size_t n : sizes) {
-    std::fflush(stdout);
-    int fd[2];
-    if (pipe(fd) != 0) return 1;
-    const pid_t pid = fork();
-    if (pid == 0) {
-      close(fd[0]);
-      dup2(fd[1], 3);
-      _exit(run_case(n, dir.string()));
-    }
-    close(fd[1]);
-    char buf[256] = {};
-    const ssize_t got = read(fd[0], buf, sizeof buf - 1);
-    close(fd[0]);
-    int status = 0;
-    rusage ru{};
-    wait4(pid, &status, 0, &ru);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || got <= 0) {
-      std::printf("\nsize %zu failed\n", n);
-      rc = 1;
-      break;
-    }
+    std::vector<double> analyse_runs, cpu_runs, stage_runs;
+    double peak_max = 0;
     size_t grains = 0;
-    double analyse = 0, stage = 0, analyse_cpu = 0;
-    int same_bits = -1;
-    std::sscanf(buf, "%zu %lf %lf %lf %d", &grains, &analyse, &stage, &analyse_cpu, &same_bits);
-    if (same_bits >= 0) {
-      bits = fmt::format("{}two calls of the radical cells in one process ({} grains): volumes {}\n", bits, grains,
-                         same_bits ? "bit-identical" : "NOT bit-identical");
-      if (!same_bits) rc = 1;
+    for (int run = 0; run < (n >= kGoalGrains ? kGoalRuns : 1); ++run) {
+      std::fflush(stdout);
+      int fd[2];
+      if (pipe(fd) != 0) return 1;
+      const pid_t pid = fork();
+      if (pid == 0) {
+        close(fd[0]);
+        dup2(fd[1], 3);
+        _exit(run_case(n, dir.string()));
+      }
+      close(fd[1]);
+      char buf[256] = {};
+      const ssize_t got = read(fd[0], buf, sizeof buf - 1);
+      close(fd[0]);
+      int status = 0;
+      rusage ru{};
+      wait4(pid, &status, 0, &ru);
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || got <= 0) {
+        std::printf("\nsize %zu failed\n", n);
+        rc = 1;
+        break;
+      }
+      double analyse = 0, stage = 0, analyse_cpu = 0;
+      int same_bits = -1;
+      std::sscanf(buf, "%zu %lf %lf %lf %d", &grains, &analyse, &stage, &analyse_cpu, &same_bits);
+      if (same_bits >= 0) {
+        bits = fmt::format("{}two calls of the radical cells in one process ({} grains): volumes {}\n", bits, grains,
+                           same_bits ? "bit-identical" : "NOT bit-identical");
+        if (!same_bits) rc = 1;
+      }
+      const double cpu = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+      const double peak = ru.ru_maxrss / 1024.0;
+      analyse_runs.push_back(analyse);
+      cpu_runs.push_back(analyse_cpu);
+      stage_runs.push_back(stage);
+      peak_max = std::max(peak_max, peak);
+      std::printf(" %8.2f %9.0f  %s\n", cpu, peak, grains >= kGoalGrains ? fmt::format("run {} of {}", run + 1, kGoalRuns).c_str() : "-");
     }
-    const double cpu = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
-    const double peak = ru.ru_maxrss / 1024.0;
-    std::string verdict = "-";
+    if (rc != 0) break;
     if (grains >= kGoalGrains) {
-      const bool time_ok = analyse <= kGoalSeconds, memory_ok = peak < kGoalMiB;
-      verdict = time_ok && memory_ok ? "met"
-                                     : fmt::format("NOT met ({}{}{})", time_ok ? "" : "time",
-                                                   time_ok || memory_ok ? "" : ", ", memory_ok ? "" : "memory");
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      const double analyse = median(analyse_runs), analyse_cpu = median(cpu_runs), stage = median(stage_runs);
+      const bool time_ok = analyse <= kGoalSeconds, memory_ok = peak_max < kGoalMiB;
       goal = fmt::format(
-          "goal: at most 10 s ({}: analyse {:.2f} s wall, {:.2f} s CPU of all threads; stage {:.2f} s), "
-          "below 1.5 GiB ({}: peak {:.3f} GiB)",
-          time_ok ? "met" : "not met", analyse, analyse_cpu, stage, memory_ok ? "met" : "not met", peak / 1024);
+          "goal: at most 10 s ({}: analyse {:.2f} s wall, median of {} ({}); {:.2f} s CPU of all threads; stage {:.2f} s), "
+          "below 1.5 GiB ({}: largest peak {:.3f} GiB)",
+          time_ok ? "met" : "NOT met", analyse, analyse_runs.size(), fmt::format("{:.2f}", fmt::join(analyse_runs, ", ")),
+          analyse_cpu, stage, memory_ok ? "met" : "NOT met", peak_max / 1024);
     }
-    std::printf(" %8.2f %9.0f  %s\n", cpu, peak, verdict.c_str());
   }
   double load_end[1] = {0};
   getloadavg(load_end, 1);
