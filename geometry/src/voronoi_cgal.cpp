@@ -14,6 +14,9 @@
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/property_map.h>
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -167,19 +170,33 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
     rt.insert(points.begin(), points.end());  // spatially sorted insertion
   }
   std::vector<Vertex> vertex_of(n, Vertex());  // of the slab's grains
+  enum : uint8_t { kElsewhere = 0, kToWalk = 1, kWalked = 2 };
+  std::vector<uint8_t> state(n, kElsewhere);
   std::vector<uint32_t> visit;  // the slab's visible grains
   visit.reserve(slab.grains.size());
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
     const uint32_t i = v->info();
     if (i >= n || sites.centre[i][axis] < slab.lo || sites.centre[i][axis] >= slab.hi) continue;
     vertex_of[i] = v;
+    state[i] = kToWalk;
     out.flags[i] = 0;
     visit.push_back(i);
   }
-  // Grains are visited in the triangulation's vertex order (neighbours' cells lie near each other
-  // in memory), or in grain order when faces are recorded (the face list comes out in grain
-  // order); no grain's result depends on the order.
-  if (record_faces) std::sort(visit.begin(), visit.end());
+  // Grains are visited in Hilbert order (neighbours' cells lie near each other in memory, and few
+  // faces wait for their second grain at a time: 2.6 * 10^4 of 3e5 grains' 2.1 * 10^6), or in
+  // grain order when faces are recorded (the face list comes out in grain order, each face
+  // recorded with its ring by its lower grain, so none is kept); no grain's result depends on
+  // the order.
+  if (record_faces) {
+    std::sort(visit.begin(), visit.end());
+  } else {
+    std::vector<std::pair<K::Point_3, uint32_t>> order;
+    order.reserve(visit.size());
+    for (uint32_t i : visit) order.emplace_back(K::Point_3(sites.centre[i][0], sites.centre[i][1], sites.centre[i][2]), i);
+    using Map = CGAL::First_of_pair_property_map<std::pair<K::Point_3, uint32_t>>;
+    CGAL::hilbert_sort(order.begin(), order.end(), CGAL::Spatial_sort_traits_adapter_3<K, Map>());
+    for (size_t k = 0; k < order.size(); ++k) visit[k] = order[k].second;
+  }
 
   // A cell vertex x of power `power` is one of the whole set's when every site left out is
   // farther in power: those lie beyond from or to along axis, so |x - p|^2 - w >= reach^2 - w_max.
@@ -200,6 +217,16 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
   std::vector<std::pair<uint32_t, size_t>> neighbours;  // (site j, a cell holding i and j)
   std::vector<std::pair<uint64_t, size_t>> keyed;
   std::vector<Vec3> ring;
+  // Faces measured and kept for their other grain: per grain a list in a pool whose entries are
+  // reused (with grains walked in Hilbert order, a few 10^4 at a time).
+  struct Kept {
+    uint32_t from, next;
+    power_face::Measure face;
+  };
+  constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> kept_head(n, kNone);
+  std::vector<Kept> kept_pool;
+  uint32_t kept_free = kNone;
   // The faces of grain i, one per neighbour site j: the ring of power centres around the edge
   // (i, j) starts at the cell of the lowest pair of other vertices and turns towards the lower of
   // its two neighbours, and the face is measured from the lower of i and j, so both grains of a
@@ -237,9 +264,26 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
       }
     }
     out.flags[i] |= bad;
+    state[i] = kWalked;
     if (bad & kCellUnbounded) continue;  // no volume: NaN below
     std::sort(neighbours.begin(), neighbours.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [j, m0] : neighbours) {
+      const uint32_t lo = std::min(i, j), hi = std::max(i, j);
+      // A face whose other grain is walked later in this slab is kept for it (the second walk
+      // finds the same ring, so the same bits): each is measured once, not twice.
+      const bool shared = !record_faces && j < n && state[j] != kElsewhere;
+      if (shared && state[j] == kWalked) {
+        uint32_t* link = &kept_head[i];
+        while (*link != kNone && kept_pool[*link].from != j) link = &kept_pool[*link].next;
+        if (*link != kNone) {
+          const uint32_t e = *link;
+          power_face::add_to_cell(out, end_of(i), end_of(j), kept_pool[e].face);
+          *link = kept_pool[e].next;
+          kept_pool[e].next = kept_free;
+          kept_free = e;
+          continue;
+        }
+      }
       // The ring around edge (i, j), each cell keyed by its two other sites (low, high).
       keyed.clear();
       const Cell c0 = cells[m0];
@@ -265,8 +309,18 @@ bool slab_cells(const PowerSites& sites, const SlabPlan& plan, const Slab& slab,
       const bool forward = keyed[(first + 1) % m].first < keyed[(first + m - 1) % m].first;
       ring.clear();
       for (size_t k = 0; k < m; ++k) ring.push_back(centre[keyed[forward ? (first + k) % m : (first + m - k) % m].second]);
-      const uint32_t lo = std::min(i, j), hi = std::max(i, j);
       const power_face::Measure f = power_face::measure(end_of(lo), end_of(hi), ring);
+      if (shared && state[j] == kToWalk) {
+        uint32_t e = kept_free;
+        if (e != kNone) {
+          kept_free = kept_pool[e].next;
+        } else {
+          e = static_cast<uint32_t>(kept_pool.size());
+          kept_pool.emplace_back();
+        }
+        kept_pool[e] = {i, kept_head[j], f};
+        kept_head[j] = e;
+      }
       // only grain i's entries: each grain is written by the one slab that holds it
       power_face::add_to_cell(out, end_of(i), end_of(j), f);
       if (record_faces && (j >= n || i < j)) record_face(recorded, sites, i, j, ring, f.area);
