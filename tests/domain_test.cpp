@@ -280,6 +280,49 @@ TEST(NeighbourQuery, GrainPairAcrossThePeriodicFace) {
   EXPECT_NEAR(normal[1], 0, 1e-12);
 }
 
+// A unit's normal is computed where it is used, not stored: it must be the very bits of the
+// search's delta over its distance (the heat moments and the tensor's arms were made from those),
+// on walled axes (where the search takes a plain difference) and across periodic faces alike.
+TEST(NeighbourQuery, UnitNormalIsTheSearchsDeltaToTheBit) {
+  for (const gk::Domain& d : {gk::Domain::box(0, 0.02, 0, 0.02, 0, 0.02), gk::Domain::periodic_box(0, 0.02, 0, 0.02, 0, 0.02),
+                              gk::Domain::laterally_periodic_box(0, 0.02, 0, 0.02, 0, 0.02),
+                              gk::Domain::cylinder(0.01, 0.01, 0.01, 0, 0.02)}) {
+    // a cubic grid of 1 mm spacing jittered by up to 0.05 mm: contacts and gaps, wrapped centres
+    gk::Snapshot s;
+    s.container = d;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> jitter(-5e-5, 5e-5);
+    for (int x = 0; x < 20; ++x)
+      for (int y = 0; y < 20; ++y)
+        for (int z = 1; z < 19; ++z) {
+          gk::Vec3 c = {1e-3 * x + jitter(rng), 1e-3 * y + jitter(rng), 1e-3 * z + jitter(rng)};
+          for (int k = 0; k < 3; ++k)
+            if (d.periodic(k)) c[k] = gk::wrap_coordinate(c[k], 0, 0.02);
+          s.position.push_back(c);
+          s.radius.push_back(4.8e-4);
+          s.id.push_back(int64_t(s.id.size()) + 1);
+        }
+    const auto units = gk::find_contact_units(s, 0.5);
+    const gk::NeighbourQuery q(s.container, s.position, 2e-3);
+    std::vector<gk::Neighbour> near;
+    size_t pairs = 0;
+    for (const gk::ContactUnit& u : units) {
+      const gk::Vec3 n = gk::unit_normal(s.container, s.position, u);
+      if (u.is_wall()) {
+        EXPECT_EQ(n[2], u.j == gk::kBottomPlate ? -1.0 : 1.0);
+        continue;
+      }
+      q.later_within(size_t(u.i), 2e-3, near);
+      const auto it = std::find_if(near.begin(), near.end(), [&](const gk::Neighbour& nb) { return nb.j == uint32_t(u.j); });
+      ASSERT_NE(it, near.end());
+      const double dist = std::sqrt(it->d2);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(n[k], it->delta[k] / dist) << "unit " << u.i << "-" << u.j;
+      ++pairs;
+    }
+    EXPECT_GT(pairs, 15000u);  // about three pairs a grain: every axis of the grid
+  }
+}
+
 // The query keeps the domain it was built on (a copy: the caller's may go), and asks it for
 // periodicity and minimum images.
 TEST(NeighbourQuery, HoldsTheDomainItWasBuiltOn) {
