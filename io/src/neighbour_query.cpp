@@ -126,22 +126,12 @@ void NeighbourQuery::later_within(size_t i, double radius, std::vector<Neighbour
   check_radius(radius);
   const double r2 = radius * radius;
   const uint32_t self = static_cast<uint32_t>(i);
-  // Every candidate is written, and kept by advancing the count: most are dropped, by a test no
-  // branch predictor guesses (as a branch it dominated the 10^6-grain thermal search: 0.42 s on
-  // one thread, 0.33 s so).
-  thread_local std::vector<Neighbour> slots(256);
-  std::vector<Neighbour>& grown = slots;  // the thread-local's address, once
-  size_t kept = 0, room = grown.size();   // locals: the loop keeps them in registers
-  Neighbour* slot = grown.data();
-  for_each_offset(i, block_reach(radius), [&](uint32_t j, const Vec3& d, double d2) {
-    if (kept == room) {
-      grown.resize(room *= 2);
-      slot = grown.data();
-    }
-    slot[kept] = {j, d, d2};
-    kept += (d2 <= r2) & (j > self);
-  });
-  out.assign(slot, slot + kept);
+  thread_local std::vector<Neighbour> slots;
+  std::vector<Neighbour>& mine = slots;  // the thread-local's address, once
+  const size_t kept = gather(
+      i, block_reach(radius), mine, [](uint32_t j, const Vec3& d, double d2) { return Neighbour{j, d, d2}; },
+      [r2, self](uint32_t j, double d2) { return (d2 <= r2) & (j > self); });
+  out.assign(mine.begin(), mine.begin() + kept);
   std::sort(out.begin(), out.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
 }
 
@@ -151,26 +141,17 @@ void NeighbourQuery::nearest(size_t i, size_t k, std::vector<Neighbour>& out, do
   if (k == 0) return;
   const Vec3& p = p_[i];
   // Candidates as (d2, j): equal distances order by index, so the result never depends on the cells.
-  thread_local std::vector<std::pair<double, uint32_t>> candidates(256);
+  thread_local std::vector<std::pair<double, uint32_t>> candidates;
   std::vector<std::pair<double, uint32_t>>& sure = candidates;  // the thread-local's address, once
   // Keep only grains within the radius the block surely covers (no grain outside it is nearer);
-  // widen the block until k of them are found. Every candidate is written and kept by advancing
-  // the count, as in later_within.
+  // widen the block until k of them are found.
   const uint32_t self = static_cast<uint32_t>(i);
   size_t kept = 0;
   for (int64_t reach = likely_radius > 0 ? block_reach(likely_radius) : 1;; ++reach) {
     const double c = covered_radius(i, reach), c2 = c * c;
-    size_t room = sure.size();
-    auto* slot = sure.data();
-    kept = 0;
-    for_each_offset(i, reach, [&](uint32_t j, const Vec3&, double d2) {
-      if (kept == room) {
-        sure.resize(room *= 2);
-        slot = sure.data();
-      }
-      slot[kept] = {d2, j};
-      kept += (d2 <= c2) & (j != self);
-    });
+    kept = gather(
+        i, reach, sure, [](uint32_t j, const Vec3&, double d2) { return std::pair<double, uint32_t>{d2, j}; },
+        [c2, self](uint32_t j, double d2) { return (d2 <= c2) & (j != self); });
     if (kept >= k) break;
   }
   const auto first = sure.begin(), last = sure.begin() + kept;

@@ -48,6 +48,12 @@ class NeighbourQuery {
   // per block rather than per grain (the test dominated the 10^6-grain searches).
   template <class F>
   void for_each_offset(size_t i, int64_t reach, F&& f) const;
+  // Every candidate of the block around grain i written to slots[0, count) by make(j, delta, d2)
+  // and kept by advancing the count by keep(j, d2): no branch on the test, which no predictor
+  // guesses (as a branch it dominated the 10^6-grain thermal search: 0.42 s on one thread, 0.33
+  // s so). `slots` grows as needed and is never shrunk; returns the count kept.
+  template <class T, class Make, class Keep>
+  size_t gather(size_t i, int64_t reach, std::vector<T>& slots, Make&& make, Keep&& keep) const;
   // Cells around grain i, `reach` cells each way: f(member, its position) for every grain in them.
   template <class F>
   void for_each_in_block(size_t i, int64_t reach, F&& f) const;
@@ -114,6 +120,22 @@ void NeighbourQuery::for_each_offset(size_t i, int64_t reach, F&& f) const {
     });
   else
     for_each_in_block(i, reach, [&](uint32_t j, const Vec3& p_j) { offset(j, domain_.displacement(p, p_j)); });
+}
+
+template <class T, class Make, class Keep>
+size_t NeighbourQuery::gather(size_t i, int64_t reach, std::vector<T>& slots, Make&& make, Keep&& keep) const {
+  if (slots.empty()) slots.resize(256);
+  size_t kept = 0, room = slots.size();  // locals: the loop keeps them in registers
+  T* slot = slots.data();
+  for_each_offset(i, reach, [&](uint32_t j, const Vec3& d, double d2) {
+    if (kept == room) {
+      slots.resize(room *= 2);
+      slot = slots.data();
+    }
+    slot[kept] = make(j, d, d2);
+    kept += keep(j, d2);
+  });
+  return kept;
 }
 
 template <class F>
